@@ -1,0 +1,81 @@
+#pragma once
+// The Motion and Housekeeping Manager: the one entry point of the core.
+// Live, the DDS adapter calls it from the manager's own thread; in mhm_sim the
+// event engine calls it in virtual time; in unit tests a test calls it by hand.
+// It never reads a clock: every call gets `now`.
+
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "mhm/core/config.hpp"
+#include "mhm/core/plant_state.hpp"
+#include "mhm/core/requests.hpp"
+#include "mhm/core/types.hpp"
+
+namespace mhm::core {
+
+// The seam to the outside world, implemented by the DDS adapter, the
+// simulator and tests. Calls happen synchronously inside Manager calls.
+class ManagerOutputs {
+ public:
+  virtual ~ManagerOutputs() = default;
+  virtual void send(const Action& command) = 0;             // to the action's agent
+  virtual void publish(const RequestStatus& status) = 0;    // every status change
+  // Informational events (fault noticed, agent out of service...), for logs.
+  virtual void note(TimeUs /*now*/, const std::string& /*text*/) {}
+};
+
+struct ManagerSnapshot {
+  int queued{0};       // accepted, not yet playing
+  int playing{0};
+  std::uint64_t served{0};  // reached playing at least once
+  std::uint64_t ended{0};
+  double wait_mean_s{0.0};
+  std::size_t net_actions{0};     // actions in the procedural net
+  std::size_t in_flight{0};
+};
+
+class Manager {
+ public:
+  Manager(const PlantConfig& cfg, ManagerOutputs& out, TimeUs now);
+  // Starts from a known plant state (a restart, or a test's layout).
+  Manager(const PlantConfig& cfg, ManagerOutputs& out, TimeUs now, PlantState initial);
+  ~Manager();
+  Manager(const Manager&) = delete;
+  Manager& operator=(const Manager&) = delete;
+
+  // --- requests (DESIGN.md section 4)
+  Result<RequestId> play(const PlayRequest& r, TimeUs now);
+  Result<RequestId> stop(const UserId& user, TimeUs now);       // the request stopped
+  Result<RequestId> cancel(RequestId id, TimeUs now);
+  Result<RequestId> abandon(RequestId id, TimeUs now);          // the user gave up waiting
+  Result<double> set_priority(const UserId& user, double factor, TimeUs now);
+
+  // --- agents
+  void on_report(const ActionReport& report, TimeUs now);
+  void on_agent_alive(AgentId agent, bool alive, TimeUs now);
+  void set_in_service(AgentId agent, bool in_service, TimeUs now);
+
+  // Timeouts, housekeeping, deferred planning. Call at next_wakeup() or later.
+  void tick(TimeUs now);
+  TimeUs next_wakeup() const;  // kNever when nothing is due
+
+  // --- views
+  const PlantConfig& config() const;
+  const PlantState& current_state() const;
+  PlantState virtual_state() const;
+  const PlantState& predicted_state() const;
+  const RequestStatus* request(RequestId id) const;
+  std::vector<RequestStatus> requests() const;   // not yet final, by id
+  ManagerSnapshot snapshot() const;
+  // Popularity of each disc (decayed request count) at `now`.
+  std::vector<double> popularity(TimeUs now) const;
+  bool agent_in_service(AgentId a) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace mhm::core
