@@ -1,0 +1,42 @@
+#include "mhm/core/timing.hpp"
+
+#include <cmath>
+#include <cstdlib>
+
+namespace mhm::core {
+
+TimingModel::TimingModel(const PlantConfig& cfg)
+    : gripper_(cfg.gripper),
+      carousel_(cfg.carousel),
+      pick_(from_seconds(cfg.gripper.pick_s)),
+      place_(from_seconds(cfg.gripper.place_s)),
+      load_(from_seconds(cfg.player.load_s)),
+      eject_(from_seconds(cfg.player.eject_s)),
+      connect_(from_seconds(cfg.matrix.connect_s)) {}
+
+double TimingModel::trapezoid_s(double distance, double v_max, double a_max) {
+  if (distance <= 0.0) return 0.0;
+  // Beyond v^2/a the axis reaches v_max (accelerating and braking each take
+  // v/a and cover v^2/(2a)); below it the profile is a triangle.
+  if (distance > v_max * v_max / a_max) return distance / v_max + v_max / a_max;
+  return 2.0 * std::sqrt(distance / a_max);
+}
+
+TimeUs TimingModel::move(int from_level, int to_level) const {
+  const double distance = std::abs(to_level - from_level) * gripper_.shelf_pitch_m;
+  return from_seconds(trapezoid_s(distance, gripper_.v_max_m_s, gripper_.a_max_m_s2));
+}
+
+TimeUs TimingModel::rotate(double from_deg, double to_deg) const {
+  const double distance = std::abs(angle_delta(from_deg, to_deg));
+  return from_seconds(trapezoid_s(distance, carousel_.v_max_deg_s, carousel_.a_max_deg_s2));
+}
+
+double TimingModel::angle_delta(double from_deg, double to_deg) {
+  double delta = std::fmod(to_deg - from_deg, 360.0);  // in (-360, 360)
+  if (delta > 180.0) delta -= 360.0;
+  if (delta <= -180.0) delta += 360.0;
+  return delta;
+}
+
+}  // namespace mhm::core
