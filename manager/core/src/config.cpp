@@ -11,7 +11,6 @@
 #include <exception>
 #include <filesystem>
 #include <fstream>
-#include <iterator>
 #include <optional>
 #include <set>
 #include <sstream>
@@ -432,9 +431,12 @@ std::variant<PlantConfig, ConfigError> load_plant_config(const std::string& path
   }
   std::ifstream in{path, std::ios::binary};
   if (!in) return ConfigError{path, "<file>", std::string{"cannot read: "} + std::strerror(errno)};
-  std::string text{std::istreambuf_iterator<char>{in}, std::istreambuf_iterator<char>{}};
-  if (in.bad()) return ConfigError{path, "<file>", "cannot read: input error"};
-  return parse_plant_config(text, path);
+  std::ostringstream text;
+  // Streaming an empty buffer sets failbit on `text`; an empty file is the
+  // parser's to refuse, not a read error.
+  if (in.peek() != std::ifstream::traits_type::eof()) text << in.rdbuf();
+  if (in.bad() || text.fail()) return ConfigError{path, "<file>", "cannot read: input error"};
+  return parse_plant_config(text.str(), path);
 }
 
 }  // namespace mhm::core
