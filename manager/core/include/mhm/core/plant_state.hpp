@@ -49,6 +49,15 @@ class PlantState {
 
   bool known_disc(DiscId d) const { return d >= 0 && d < discs(); }
   Place where(DiscId d) const { return where_[static_cast<std::size_t>(d)]; }
+  // Why the gripper of `column` cannot reach `p` now (wrong column, wrong
+  // level, slot not aligned), or nullopt when it can.
+  std::optional<std::string> reachable(int column, const Place& p) const;
+  // The level of a player or of the carousel port in its column.
+  int player_level(int player_id) const {
+    return player_levels_[static_cast<std::size_t>(player_id % players_per_column_)];
+  }
+  int carousel_level() const { return carousel_level_; }
+  int players_per_column() const { return players_per_column_; }
   // The carousel slot aligned with a column's port at the current angle, -1 if none.
   int aligned_slot(int column) const;
 
@@ -61,7 +70,7 @@ class PlantState {
   bool operator==(const PlantState&) const = default;
 
  private:
-  DiscId& at(const Place& p);
+  DiscId* at(const Place& p);  // nullptr for PlaceKind::None
   std::size_t shelf_index(int column, int level) const;
 
   int columns_{0};
