@@ -1,0 +1,41 @@
+#pragma once
+// The flags every mhm process shares, spelled once (CLI11):
+//   --domain N        DDS domain 0..232 (else $MHM_DOMAIN, else 0)
+//   --transport T     udp (default) | shm | default
+//   --peer ADDR       unicast initial peer (repeatable)
+//   --config FILE     the plant (launch/plant.yaml)
+//   --time-scale X    simulated devices run X times faster than real
+
+#include <string>
+#include <variant>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "mhm/core/config.hpp"
+#include "mhm/wire/node.hpp"
+
+namespace mhm::wire {
+
+struct CommonOptions {
+  int domain{0};
+  std::string transport{"udp"};
+  std::vector<std::string> peers;
+  std::string config;
+  double time_scale{1.0};
+};
+
+enum class CommonFlag : std::uint8_t { Dds = 1, Config = 2, TimeScale = 4 };
+inline constexpr unsigned kAllFlags = 7;
+
+// Adds the shared flags (the set `which` asks for) to `app`.
+void add_common_options(CLI::App& app, CommonOptions& o, unsigned which = kAllFlags, bool config_required = true);
+
+// The NodeOptions of these flags; the domain and transport were validated by
+// CLI11 already.
+NodeOptions node_options(const CommonOptions& o, const std::string& participant_name);
+
+// Loads --config; the error names the file, key and problem.
+std::variant<core::PlantConfig, std::string> load_config(const CommonOptions& o);
+
+}  // namespace mhm::wire

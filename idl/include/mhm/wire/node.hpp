@@ -1,0 +1,135 @@
+#pragma once
+// One DDS participant with one publisher and one subscriber, and typed
+// writer/reader helpers. Entities are created participant, type, topic,
+// publisher, writer (after the Fast DDS 2.x examples); the destructor deletes
+// everything it created. A process has one Node.
+
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <variant>
+#include <vector>
+
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/DataWriterListener.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
+
+#include "mhm/wire/types.hpp"
+
+namespace mhm::wire {
+
+namespace dds = eprosima::fastdds::dds;
+
+// udp: UDPv4 only (the default: works across hosts and containers, and a
+// killed process leaves nothing in /dev/shm). shm: shared memory only (one
+// host). builtin: Fast DDS's own choice (UDPv4 plus shared memory).
+enum class Transport : std::uint8_t { Udp, Shm, Builtin };
+const char* to_string(Transport t);
+std::optional<Transport> parse_transport(const std::string& text);  // udp|shm|default
+
+inline constexpr int kMaxDomain = 232;
+
+struct NodeOptions {
+  std::string name{"mhm"};              // participant name, for tools and logs
+  int domain{0};                        // 0 .. kMaxDomain
+  Transport transport{Transport::Udp};
+  std::vector<std::string> initial_peers;  // IPv4 addresses of unicast peers
+};
+
+// The error of a failed creation, naming what failed.
+struct NodeError {
+  std::string message;
+};
+
+template <class T>
+class Writer {
+ public:
+  Writer() = default;
+  explicit Writer(dds::DataWriter* w) : writer_(w) {}
+  // False when the sample could not be queued (resource limits, timeout).
+  bool write(const T& sample) const { return writer_->write(const_cast<T*>(&sample)); }
+  // Frees a keyed instance in the writer (see QosLimits).
+  bool unregister(const T& key_sample) const {
+    return writer_->unregister_instance(const_cast<T*>(&key_sample), dds::HANDLE_NIL) ==
+           eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK;
+  }
+  dds::DataWriter* raw() const { return writer_; }
+
+ private:
+  dds::DataWriter* writer_{nullptr};
+};
+
+template <class T>
+class Reader {
+ public:
+  Reader() = default;
+  explicit Reader(dds::DataReader* r) : reader_(r) {}
+  // Takes every valid sample now in the reader; instance state changes
+  // (unregistered, disposed) are dropped.
+  std::vector<T> take() const {
+    std::vector<T> out;
+    T sample;
+    dds::SampleInfo info;
+    while (reader_->take_next_sample(&sample, &info) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+      if (info.valid_data) out.push_back(sample);
+    }
+    return out;
+  }
+  dds::DataReader* raw() const { return reader_; }
+
+ private:
+  dds::DataReader* reader_{nullptr};
+};
+
+class Node {
+ public:
+  static std::variant<std::unique_ptr<Node>, NodeError> create(const NodeOptions& options);
+  ~Node();
+  Node(const Node&) = delete;
+  Node& operator=(const Node&) = delete;
+
+  // Creating a writer or reader fails only on misuse (inconsistent QoS, a
+  // topic name reused with another type): std::logic_error naming the topic.
+  // Listeners must outlive the Node.
+  template <class T>
+  Writer<T> writer(const std::string& topic, const dds::DataWriterQos& qos,
+                   dds::DataWriterListener* listener = nullptr) {
+    return Writer<T>(make_writer(topic_for<T>(topic), qos, listener));
+  }
+  template <class T>
+  Reader<T> reader(const std::string& topic, const dds::DataReaderQos& qos,
+                   dds::DataReaderListener* listener = nullptr) {
+    return Reader<T>(make_reader(topic_for<T>(topic), qos, listener));
+  }
+
+  const NodeOptions& options() const { return options_; }
+  dds::DomainParticipant* participant() const { return participant_; }
+
+ private:
+  explicit Node(NodeOptions options) : options_(std::move(options)) {}
+  std::optional<NodeError> start();
+
+  template <class T>
+  dds::Topic* topic_for(const std::string& name) {
+    return topic(name, dds::TypeSupport(new typename PubSubOf<T>::type()));
+  }
+  dds::Topic* topic(const std::string& name, dds::TypeSupport type);
+  dds::DataWriter* make_writer(dds::Topic* t, const dds::DataWriterQos& qos, dds::DataWriterListener* l);
+  dds::DataReader* make_reader(dds::Topic* t, const dds::DataReaderQos& qos, dds::DataReaderListener* l);
+
+  NodeOptions options_;
+  dds::DomainParticipant* participant_{nullptr};
+  dds::Publisher* publisher_{nullptr};
+  dds::Subscriber* subscriber_{nullptr};
+  std::map<std::string, dds::Topic*> topics_;
+};
+
+}  // namespace mhm::wire

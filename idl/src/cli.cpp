@@ -1,0 +1,42 @@
+#include "mhm/wire/cli.hpp"
+
+namespace mhm::wire {
+
+void add_common_options(CLI::App& app, CommonOptions& o, unsigned which, bool config_required) {
+  if (which & static_cast<unsigned>(CommonFlag::Dds)) {
+    app.add_option("--domain", o.domain, "DDS domain id")
+        ->envname("MHM_DOMAIN")
+        ->check(CLI::Range(0, kMaxDomain))
+        ->capture_default_str();
+    app.add_option("--transport", o.transport, "udp (any host, container), shm (one host), default (Fast DDS's)")
+        ->check(CLI::IsMember({"udp", "shm", "default"}))
+        ->capture_default_str();
+    app.add_option("--peer", o.peers, "unicast initial peer (IPv4 or host name), repeatable");
+  }
+  if (which & static_cast<unsigned>(CommonFlag::Config)) {
+    auto* opt = app.add_option("--config", o.config, "plant file (launch/plant.yaml)")->check(CLI::ExistingFile);
+    if (config_required) opt->required();
+  }
+  if (which & static_cast<unsigned>(CommonFlag::TimeScale)) {
+    app.add_option("--time-scale", o.time_scale, "run simulated devices X times faster (50 = fifty times)")
+        ->check(CLI::PositiveNumber)
+        ->capture_default_str();
+  }
+}
+
+NodeOptions node_options(const CommonOptions& o, const std::string& participant_name) {
+  NodeOptions n;
+  n.name = participant_name;
+  n.domain = o.domain;
+  n.transport = parse_transport(o.transport).value_or(Transport::Udp);
+  n.initial_peers = o.peers;
+  return n;
+}
+
+std::variant<core::PlantConfig, std::string> load_config(const CommonOptions& o) {
+  auto loaded = core::load_plant_config(o.config);
+  if (auto* err = std::get_if<core::ConfigError>(&loaded)) return err->message();
+  return std::get<core::PlantConfig>(std::move(loaded));
+}
+
+}  // namespace mhm::wire

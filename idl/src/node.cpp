@@ -1,0 +1,139 @@
+#include "mhm/wire/node.hpp"
+
+#include <stdexcept>
+
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
+#include <fastrtps/utils/IPLocator.h>
+
+namespace mhm::wire {
+
+using eprosima::fastrtps::rtps::IPLocator;
+using eprosima::fastrtps::rtps::Locator_t;
+using eprosima::fastrtps::types::ReturnCode_t;
+
+const char* to_string(Transport t) {
+  switch (t) {
+    case Transport::Udp: return "udp";
+    case Transport::Shm: return "shm";
+    case Transport::Builtin: return "default";
+  }
+  return "?";
+}
+
+std::optional<Transport> parse_transport(const std::string& text) {
+  if (text == "udp") return Transport::Udp;
+  if (text == "shm") return Transport::Shm;
+  if (text == "default") return Transport::Builtin;
+  return std::nullopt;
+}
+
+namespace {
+
+// Peers probed per initial-peer address: every process of a plant on one
+// host (23) gets its own participant id, and 2.9 probes only ids 0 to 4.
+constexpr uint32_t kInitialPeersRange = 32;
+
+void choose_transport(dds::DomainParticipantQos& qos, Transport t, bool has_peers) {
+  auto& tq = qos.transport();
+  switch (t) {
+    case Transport::Builtin:
+      return;
+    case Transport::Udp: {
+      tq.use_builtin_transports = false;
+      auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
+      if (has_peers) udp->maxInitialPeersRange = kInitialPeersRange;
+      tq.user_transports.push_back(udp);
+      return;
+    }
+    case Transport::Shm:
+      tq.use_builtin_transports = false;
+      tq.user_transports.push_back(std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>());
+      return;
+  }
+}
+
+// An IPv4 address or a host name (a compose service); nullopt if unresolvable.
+std::optional<Locator_t> peer_locator(const std::string& peer) {
+  std::string ip = peer;
+  if (!IPLocator::isIPv4(peer)) {
+    const auto resolved = IPLocator::resolveNameDNS(peer).first;
+    if (resolved.empty()) return std::nullopt;
+    ip = *resolved.begin();
+  }
+  Locator_t loc;
+  if (!IPLocator::setIPv4(loc, ip)) return std::nullopt;
+  return loc;
+}
+
+}  // namespace
+
+std::variant<std::unique_ptr<Node>, NodeError> Node::create(const NodeOptions& options) {
+  if (options.domain < 0 || options.domain > kMaxDomain) {
+    return NodeError{"DDS domain " + std::to_string(options.domain) + " is out of range (0.." +
+                     std::to_string(kMaxDomain) + ")"};
+  }
+  std::unique_ptr<Node> node(new Node(options));
+  if (auto err = node->start()) return *err;
+  return node;
+}
+
+std::optional<NodeError> Node::start() {
+  dds::DomainParticipantQos qos = dds::PARTICIPANT_QOS_DEFAULT;
+  qos.name(options_.name);
+  choose_transport(qos, options_.transport, !options_.initial_peers.empty());
+  for (const auto& peer : options_.initial_peers) {
+    auto loc = peer_locator(peer);
+    if (!loc) return NodeError{"initial peer '" + peer + "' is neither an IPv4 address nor a known host"};
+    qos.wire_protocol().builtin.initialPeersList.push_back(*loc);
+  }
+  participant_ = dds::DomainParticipantFactory::get_instance()->create_participant(
+      static_cast<dds::DomainId_t>(options_.domain), qos);
+  if (!participant_) {
+    return NodeError{"cannot create a DDS participant on domain " + std::to_string(options_.domain) +
+                     " with transport " + to_string(options_.transport)};
+  }
+  publisher_ = participant_->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
+  subscriber_ = participant_->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);
+  if (!publisher_ || !subscriber_) return NodeError{"cannot create the DDS publisher/subscriber"};
+  return std::nullopt;
+}
+
+Node::~Node() {
+  if (!participant_) return;
+  // Readers first, so no listener runs while the rest goes.
+  participant_->delete_contained_entities();
+  dds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+}
+
+dds::Topic* Node::topic(const std::string& name, dds::TypeSupport type) {
+  if (auto it = topics_.find(name); it != topics_.end()) {
+    if (it->second->get_type_name() != type.get_type_name()) {
+      throw std::logic_error("topic " + name + " already has type " + it->second->get_type_name());
+    }
+    return it->second;
+  }
+  const std::string type_name = type.get_type_name();
+  if (!participant_->find_type(type_name).get() && type.register_type(participant_) != ReturnCode_t::RETCODE_OK) {
+    throw std::logic_error("cannot register DDS type " + type_name);
+  }
+  dds::Topic* t = participant_->create_topic(name, type_name, dds::TOPIC_QOS_DEFAULT);
+  if (!t) throw std::logic_error("cannot create DDS topic " + name);
+  topics_.emplace(name, t);
+  return t;
+}
+
+dds::DataWriter* Node::make_writer(dds::Topic* t, const dds::DataWriterQos& qos, dds::DataWriterListener* l) {
+  dds::DataWriter* w = publisher_->create_datawriter(t, qos, l);
+  if (!w) throw std::logic_error("cannot create a DDS writer on " + t->get_name() + " (inconsistent QoS?)");
+  return w;
+}
+
+dds::DataReader* Node::make_reader(dds::Topic* t, const dds::DataReaderQos& qos, dds::DataReaderListener* l) {
+  dds::DataReader* r = subscriber_->create_datareader(t, qos, l);
+  if (!r) throw std::logic_error("cannot create a DDS reader on " + t->get_name() + " (inconsistent QoS?)");
+  return r;
+}
+
+}  // namespace mhm::wire
