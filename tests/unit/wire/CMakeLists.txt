@@ -1,0 +1,3 @@
+mhm_gtest(mhm_wire_test LABEL unit
+  SOURCES convert_test.cpp qos_test.cpp cli_test.cpp
+  LIBS mhm_wire)

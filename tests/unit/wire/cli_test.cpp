@@ -1,0 +1,63 @@
+// The shared flags: domain from --domain or MHM_DOMAIN, validated; transport choice.
+#include <cstdlib>
+
+#include <gtest/gtest.h>
+
+#include "mhm/wire/cli.hpp"
+
+namespace mhm::wire {
+namespace {
+
+struct Parsed {
+  bool ok;
+  CommonOptions options;
+};
+
+Parsed parse(std::vector<std::string> args) {
+  CLI::App app("test");
+  CommonOptions o;
+  add_common_options(app, o, static_cast<unsigned>(CommonFlag::Dds) | static_cast<unsigned>(CommonFlag::TimeScale));
+  args.insert(args.begin(), "prog");
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  try {
+    app.parse(static_cast<int>(argv.size()), argv.data());
+    return {true, o};
+  } catch (const CLI::ParseError&) {
+    return {false, o};
+  }
+}
+
+TEST(Cli, DomainFromFlagThenEnvironment) {
+  ::unsetenv("MHM_DOMAIN");
+  EXPECT_EQ(parse({}).options.domain, 0);
+  EXPECT_EQ(parse({"--domain", "17"}).options.domain, 17);
+  ::setenv("MHM_DOMAIN", "42", 1);
+  EXPECT_EQ(parse({}).options.domain, 42);
+  EXPECT_EQ(parse({"--domain", "3"}).options.domain, 3);
+  ::unsetenv("MHM_DOMAIN");
+}
+
+TEST(Cli, RefusesDomainOutsideZeroTo232) {
+  EXPECT_TRUE(parse({"--domain", "232"}).ok);
+  EXPECT_FALSE(parse({"--domain", "233"}).ok);
+  EXPECT_FALSE(parse({"--domain", "-1"}).ok);
+  EXPECT_FALSE(parse({"--domain", "x"}).ok);
+}
+
+TEST(Cli, TransportDefaultsToUdp) {
+  const auto p = parse({});
+  EXPECT_EQ(node_options(p.options, "n").transport, Transport::Udp);
+  EXPECT_EQ(node_options(parse({"--transport", "shm"}).options, "n").transport, Transport::Shm);
+  EXPECT_EQ(node_options(parse({"--transport", "default"}).options, "n").transport, Transport::Builtin);
+  EXPECT_FALSE(parse({"--transport", "tcp"}).ok);
+}
+
+TEST(Cli, TimeScaleMustBePositive) {
+  EXPECT_DOUBLE_EQ(parse({"--time-scale", "50"}).options.time_scale, 50.0);
+  EXPECT_FALSE(parse({"--time-scale", "0"}).ok);
+  EXPECT_FALSE(parse({"--time-scale", "-2"}).ok);
+}
+
+}  // namespace
+}  // namespace mhm::wire
