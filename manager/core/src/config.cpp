@@ -3,7 +3,6 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
-#include <array>
 #include <cerrno>
 #include <cmath>
 #include <cstdint>
@@ -18,12 +17,10 @@
 #include <type_traits>
 #include <variant>
 
+#include "mhm/core/high_level_planner.hpp"
+
 namespace mhm::core {
 namespace {
-
-// The planner policies a config may name. The planner's registry must offer
-// each of them; add a new policy here and there.
-constexpr std::array<std::string_view, 2> kPlannerPolicies{"fifo", "spt"};
 
 using Failure = std::optional<ConfigError>;
 
@@ -236,6 +233,10 @@ Failure Reader::read_document(const YAML::Node& root, PlantConfig& cfg) const {
   for (const auto& k : top_keys) known.push_back(k.name);
   for (const auto& s : sections) known.push_back(s.name);
   if (auto f = check_keys(root, "", known)) return f;
+  // columns, posts and discs are one-value sections of the plant.
+  for (const auto& k : top_keys) {
+    if (!root[std::string{k.name}].IsDefined()) return fail(std::string{k.name}, "missing section");
+  }
   // The plant's size comes first in the file and in the messages.
   if (auto f = read_keys(root, "", {top_keys.front()}, true)) return f;
   for (const auto& s : sections) {
@@ -357,11 +358,12 @@ Failure Validator::check_discs() const {
 }
 
 Failure Validator::check_planner() const {
+  // The planner's registry is the one list of policies a config may name.
   const auto& policy = cfg_.planner.policy;
-  if (std::find(kPlannerPolicies.begin(), kPlannerPolicies.end(), policy) ==
-      kPlannerPolicies.end()) {
+  const auto& names = policy_names();
+  if (std::find(names.begin(), names.end(), policy) == names.end()) {
     std::string known;
-    for (const auto name : kPlannerPolicies) known += (known.empty() ? "" : ", ") + std::string{name};
+    for (const auto& name : names) known += (known.empty() ? "" : ", ") + name;
     return fail("planner.policy", "unknown policy '" + policy + "' (known: " + known + ")");
   }
   if (auto f = at_least("planner.timeout_factor", cfg_.planner.timeout_factor, 1.0)) return f;
@@ -427,7 +429,7 @@ std::variant<PlantConfig, ConfigError> load_plant_config(const std::string& path
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) {
     return ConfigError{path, "<file>", ec ? "cannot read: " + ec.message()
-                                          : "cannot read: no such regular file"};
+                                          : "cannot read: not a regular file"};
   }
   std::ifstream in{path, std::ios::binary};
   if (!in) return ConfigError{path, "<file>", std::string{"cannot read: "} + std::strerror(errno)};
