@@ -23,6 +23,8 @@ class ManagerOutputs {
   virtual void send(const Action& command) = 0;             // to the action's agent
   virtual void publish(const RequestStatus& status) = 0;    // every status change
   // Informational events (fault noticed, agent out of service...), for logs.
+  // Implementations must not call back into the Manager from these calls:
+  // schedule the consequence (a report, a refusal) as a later event.
   virtual void note(TimeUs /*now*/, const std::string& /*text*/) {}
 };
 

@@ -1,0 +1,1101 @@
+// The Motion and Housekeeping Manager: requests in, commands out.
+//
+// Flow (paper, Fig. 1): a request becomes a macro action in the list of the
+// linear element of its disc's column (high-level planner). Whenever a
+// gripper has nothing left to start, the least macro action of its list is
+// expanded into elementary actions in the procedural net (low-level planner),
+// choosing player, shelf, carousel slot and angle from the predicted state.
+// The executor sends every action whose parents are done and matches the
+// end-of-action reports, which update the current state.
+
+#include "mhm/core/manager.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <deque>
+#include <limits>
+#include <map>
+#include <set>
+#include <unordered_map>
+
+#include "mhm/core/high_level_planner.hpp"
+#include "mhm/core/housekeeper.hpp"
+#include "mhm/core/procedural_net.hpp"
+#include "mhm/core/statistics.hpp"
+#include "mhm/core/timing.hpp"
+#include "mhm/core/users.hpp"
+
+namespace mhm::core {
+
+namespace {
+
+std::size_t ix(int i) { return static_cast<std::size_t>(i); }
+
+enum class TaskKind : std::uint8_t { Deliver, Return, Stow, Relocate, Park, Stop };
+
+// One committed macro action (or a stop), while its actions are in the net.
+struct Task {
+  TaskKind kind{TaskKind::Deliver};
+  RequestId request{0};
+  DiscId disc{kNoDisc};
+  int player{-1};
+  PostId post{-1};
+  int nodes_left{0};
+  int to_play{0};       // Deliver: Play and Connect still to end
+  NodeId connect{0};    // Deliver: the Connect node
+};
+
+struct RequestRecord {
+  RequestStatus status;
+  MacroId macro{0};     // while its macro action waits in a list
+  TaskId task{0};       // while its actions are in the net
+  bool withdrawn{false};  // cancelled or abandoned after commit: stop on arrival
+  int attempts{0};
+};
+
+// Why an agent is out of service; in service when none holds.
+struct Service {
+  bool operator_out{false};
+  bool dead{false};
+  bool faulted{false};
+  std::string why;
+  bool in() const { return !operator_out && !dead && !faulted; }
+};
+
+// Where a macro action takes its disc and how, decided from the predicted
+// state (the paper's step (i): select player and shelf).
+struct Route {
+  Place source;          // shelf, gripper, carousel slot or player
+  int column{-1};        // the gripper that acquires the disc
+  int to_column{-1};     // the gripper that delivers it (== column unless via carousel)
+  int player{-1};        // destination player, or -1 for a shelf
+  int shelf{-1};         // destination shelf level in to_column
+  int slot{-1};          // carousel slot used for a transfer
+  double estimate_s{0};
+};
+
+constexpr int kMaxAttempts = 2;         // a request is tried again once after a fault
+constexpr int kFailuresOutOfService = 3;  // consecutive failed actions take an agent out
+constexpr std::size_t kFinalKept = 2048;  // ended requests still answered by request()
+
+double normalize_deg(double a) {
+  a = std::fmod(a, 360.0);
+  return a < 0 ? a + 360.0 : a;
+}
+
+}  // namespace
+
+struct Manager::Impl {
+  Impl(const PlantConfig& c, ManagerOutputs& o, TimeUs now, PlantState initial)
+      : cfg(c),
+        out(o),
+        timing(c),
+        housekeeper(c, timing),
+        stats(c.discs, c.housekeeper.half_life_h * 3600.0),
+        users(c.users),
+        planner(c.columns, make_policy(c.planner.policy)),
+        current(std::move(initial)),
+        predicted(current),
+        by_disc(ix(c.discs), 0),
+        by_post(ix(c.posts), 0),
+        uncertain(ix(c.discs), false),
+        idle_since(ix(c.columns), kNever),
+        settled(ix(c.columns), false),
+        matrix_post(ix(c.posts), 0),
+        matrix_player(ix(c.players()), 0),
+        start(now) {}
+
+  const PlantConfig cfg;
+  ManagerOutputs& out;
+  TimingModel timing;
+  Housekeeper housekeeper;
+  RequestStatistics stats;
+  UserRegistry users;
+  HighLevelPlanner planner;
+  PlantState current;
+  PlantState predicted;
+  ProceduralNet net;
+
+  std::map<RequestId, RequestRecord> requests;
+  std::deque<RequestStatus> finals;
+  std::unordered_map<UserId, RequestId> by_user;
+  std::vector<RequestId> by_disc;
+  std::vector<RequestId> by_post;
+  std::vector<bool> uncertain;
+  std::unordered_map<TaskId, Task> tasks;
+  std::map<AgentId, Service> service;
+  std::map<AgentId, int> failures;
+  std::set<AgentId> busy;
+  std::vector<TimeUs> idle_since;
+  std::vector<bool> settled;
+  std::vector<NodeId> matrix_post;
+  std::vector<NodeId> matrix_player;
+
+  RequestId next_request{1};
+  MacroId next_macro{1};
+  TaskId next_task{1};
+  std::uint64_t served{0};
+  std::uint64_t ended{0};
+  double wait_sum_s{0};
+  TimeUs start;
+  TimeUs popularity_at{-1};
+  std::vector<double> popularity_cache;
+
+  // ---------------------------------------------------------------- helpers
+  bool in_service(AgentId a) const {
+    auto it = service.find(a);
+    return it == service.end() || it->second.in();
+  }
+
+  const std::vector<double>& popularity(TimeUs now) {
+    if (now != popularity_at) {
+      popularity_cache = stats.weights(now);
+      popularity_at = now;
+    }
+    return popularity_cache;
+  }
+
+  void note(TimeUs now, const std::string& text) { out.note(now, text); }
+
+  void publish(RequestRecord& r, RequestState s, std::string reason, TimeUs now) {
+    r.status.state = s;
+    r.status.reason = std::move(reason);
+    r.status.changed_at = now;
+    out.publish(r.status);
+  }
+
+  double align_angle(int slot, int column) const {
+    return normalize_deg(cfg.column_angle_deg(column) - cfg.slot_angle_deg(slot));
+  }
+
+  // ------------------------------------------------------ player and route
+  bool player_free(int p) const {
+    return in_service(player(p)) && predicted.player_mode(p) == PlayerMode::Empty &&
+           predicted.player_disc(p) == kNoDisc;
+  }
+
+  // The nearest free player of a column to a level, -1 when none.
+  int nearest_free_player(int column, int from_level) const {
+    int best = -1;
+    int best_d = std::numeric_limits<int>::max();
+    const int ppc = cfg.players_per_column();
+    for (int i = 0; i < ppc; ++i) {
+      const int p = column * ppc + i;
+      if (!player_free(p)) continue;
+      const int d = std::abs(cfg.player_level(p) - from_level);
+      if (d < best_d) best = p, best_d = d;
+    }
+    return best;
+  }
+
+  // A column can take a disc from elsewhere only if it keeps a shelf for it
+  // once every disc now out on its players is back.
+  bool has_spare_shelf(int column) const {
+    int free_shelves = 0;
+    for (int l = 0; l < cfg.column.shelves; ++l)
+      if (predicted.shelf(column, l) == kNoDisc) ++free_shelves;
+    int out_discs = predicted.gripper(column) != kNoDisc ? 1 : 0;
+    const int ppc = cfg.players_per_column();
+    for (int i = 0; i < ppc; ++i)
+      if (predicted.player_disc(column * ppc + i) != kNoDisc) ++out_discs;
+    return free_shelves > out_discs;
+  }
+
+  int empty_slot_nearest(int column) const {
+    int best = -1;
+    TimeUs best_t = kNever;
+    for (int k = 0; k < predicted.slots(); ++k) {
+      if (predicted.slot(k) != kNoDisc) continue;
+      const TimeUs t = timing.rotate(predicted.carousel_angle(), align_angle(k, column));
+      if (t < best_t) best = k, best_t = t;
+    }
+    return best;
+  }
+
+  // Seconds for gripper `column`, from its predicted level, to hold the disc at `src`.
+  // Sets `at_level` to where it then is.
+  double acquire_s(int column, const Place& src, int& at_level) const {
+    const int g = predicted.gripper_level(column);
+    const int cl = cfg.column.carousel_level;
+    switch (src.kind) {
+      case PlaceKind::Shelf:
+        at_level = src.index;
+        return to_seconds(timing.move(g, src.index) + timing.pick());
+      case PlaceKind::Player:
+        at_level = cfg.player_level(src.index);
+        return to_seconds(timing.move(g, at_level) + timing.pick());
+      case PlaceKind::CarouselSlot: {
+        at_level = cl;
+        const TimeUs rot = timing.rotate(predicted.carousel_angle(), align_angle(src.index, column));
+        return to_seconds(std::max(rot, timing.move(g, cl)) + timing.pick());
+      }
+      case PlaceKind::Gripper:
+      case PlaceKind::None: break;
+    }
+    at_level = g;
+    return 0.0;
+  }
+
+  // The remaining seconds of a route after acquisition, ending at a player or shelf.
+  void finish_estimate(Route& r, double acquired_s, int level) const {
+    const int cl = cfg.column.carousel_level;
+    double t = acquired_s;
+    int col = r.column;
+    if (r.to_column != r.column) {
+      const TimeUs rot1 = timing.rotate(predicted.carousel_angle(), align_angle(r.slot, r.column));
+      t = std::max(t + to_seconds(timing.move(level, cl)), to_seconds(rot1)) +
+          to_seconds(timing.place());
+      t += to_seconds(timing.rotate(align_angle(r.slot, r.column), align_angle(r.slot, r.to_column)));
+      const TimeUs approach = timing.move(predicted.gripper_level(r.to_column), cl);
+      t = std::max(t, to_seconds(approach)) + to_seconds(timing.pick());
+      level = cl;
+      col = r.to_column;
+    }
+    (void)col;
+    const int dest = r.player >= 0 ? cfg.player_level(r.player) : r.shelf;
+    t += to_seconds(timing.move(level, dest) + timing.place());
+    if (r.player >= 0) t += to_seconds(timing.load());
+    r.estimate_s = t;
+  }
+
+  bool gripper_can_carry(int column, DiscId d) const {
+    const DiscId held = predicted.gripper(column);
+    return in_service(linear_element(column)) && (held == kNoDisc || held == d);
+  }
+
+  // The column whose gripper can acquire the disc, -1 if none can now.
+  int acquiring_column(DiscId d, int preferred) const {
+    const Place w = predicted.where(d);
+    switch (w.kind) {
+      case PlaceKind::Shelf:
+      case PlaceKind::Gripper: return w.column;
+      case PlaceKind::Player: return cfg.column_of_player(w.index);
+      case PlaceKind::CarouselSlot:
+        return in_service(carousel()) ? preferred : -1;
+      case PlaceKind::None: break;
+    }
+    return -1;
+  }
+
+  std::optional<Route> route_deliver(const MacroAction& m) const {
+    const DiscId d = m.disc;
+    if (uncertain[ix(d)]) return std::nullopt;
+    const Place src = predicted.where(d);
+    if (src.kind == PlaceKind::Player || src.kind == PlaceKind::None) return std::nullopt;  // in transit
+    const int a = acquiring_column(d, m.column);
+    if (a != m.column || !gripper_can_carry(a, d)) return std::nullopt;
+    if (!in_service(switching_matrix())) return std::nullopt;
+    int level = 0;
+    const double acquired = acquire_s(a, src, level);
+    Route r{.source = src, .column = a, .to_column = a};
+    if (const int p = nearest_free_player(a, level); p >= 0) {
+      r.player = p;
+      finish_estimate(r, acquired, level);
+      return r;
+    }
+    // No free player in the disc's column: one in another column, through the carousel.
+    if (!in_service(carousel()) || src.kind == PlaceKind::CarouselSlot) return std::nullopt;
+    const int slot = empty_slot_nearest(a);
+    if (slot < 0) return std::nullopt;
+    std::optional<Route> best;
+    for (int b = 0; b < cfg.columns; ++b) {
+      if (b == a || !in_service(linear_element(b)) || predicted.gripper(b) != kNoDisc) continue;
+      const int p = nearest_free_player(b, cfg.column.carousel_level);
+      if (p < 0 || !has_spare_shelf(b)) continue;
+      Route cand{.source = src, .column = a, .to_column = b, .player = p, .slot = slot};
+      finish_estimate(cand, acquired, level);
+      if (!best || cand.estimate_s < best->estimate_s) best = cand;
+    }
+    return best;
+  }
+
+  // Return (player -> shelf) and Stow (gripper or slot -> shelf) in the macro's column.
+  std::optional<Route> route_home(const MacroAction& m, TimeUs now) {
+    const DiscId d = m.disc;
+    const Place src = predicted.where(d);
+    const int c = m.column;
+    if (!gripper_can_carry(c, d)) return std::nullopt;
+    if (m.kind == MacroKind::Return) {
+      if (src.kind != PlaceKind::Player || src.index != m.player ||
+          predicted.player_mode(m.player) != PlayerMode::Tray)
+        return std::nullopt;
+    } else if (src.kind == PlaceKind::CarouselSlot) {
+      if (!in_service(carousel())) return std::nullopt;
+    } else if (src.kind != PlaceKind::Gripper || src.column != c) {
+      return std::nullopt;
+    }
+    const int shelf = housekeeper.return_shelf(c, d, predicted, popularity(now));
+    if (shelf < 0) return std::nullopt;
+    int level = 0;
+    const double acquired = acquire_s(c, src, level);
+    Route r{.source = src, .column = c, .to_column = c, .shelf = shelf};
+    finish_estimate(r, acquired, level);
+    return r;
+  }
+
+  std::optional<Route> route(const MacroAction& m, TimeUs now) {
+    if (m.kind == MacroKind::Deliver) return route_deliver(m);
+    return route_home(m, now);
+  }
+
+  // ------------------------------------------------- low-level expansion
+  NodeId add_node(TaskId task, Action a, std::vector<NodeId> after, std::vector<AgentId> chains,
+                  TimeUs now) {
+    const NodeId id = net.add(a, task, after, std::move(chains));
+    a.id = id;
+    if (auto err = predicted.apply(a)) {
+      // A planner bug: the predicted state refuses the plan. Say it loudly;
+      // the device will refuse too and the fault path recovers.
+      note(now, "planner inconsistency on " + to_string(a.agent) + " " + to_string(a.kind) + ": " + *err);
+    }
+    ++tasks[task].nodes_left;
+    return id;
+  }
+
+  Action make(ActionKind k, AgentId agent) const {
+    Action a;
+    a.kind = k;
+    a.agent = agent;
+    return a;
+  }
+
+  NodeId add_move(TaskId t, int column, int level, TimeUs now) {
+    Action a = make(ActionKind::Move, linear_element(column));
+    a.level = level;
+    a.estimate = timing.move(predicted.gripper_level(column), level);
+    return add_node(t, a, {}, {a.agent}, now);
+  }
+
+  NodeId add_rotate(TaskId t, double angle, TimeUs now) {
+    Action a = make(ActionKind::Rotate, carousel());
+    a.angle_deg = angle;
+    a.estimate = timing.rotate(predicted.carousel_angle(), angle);
+    return add_node(t, a, {}, {a.agent}, now);
+  }
+
+  // Pick or place by a gripper; at the carousel port it also holds the carousel.
+  NodeId add_hand(TaskId t, ActionKind k, int column, Place place, DiscId d,
+                  std::vector<NodeId> after, TimeUs now) {
+    Action a = make(k, linear_element(column));
+    a.place = place;
+    a.disc = d;
+    a.level = place.kind == PlaceKind::Shelf    ? place.index
+              : place.kind == PlaceKind::Player ? cfg.player_level(place.index)
+                                                : cfg.column.carousel_level;
+    a.estimate = k == ActionKind::Pick ? timing.pick() : timing.place();
+    std::vector<AgentId> chains{a.agent};
+    if (place.kind == PlaceKind::CarouselSlot) chains.push_back(carousel());
+    return add_node(t, a, std::move(after), std::move(chains), now);
+  }
+
+  NodeId add_player_action(TaskId t, ActionKind k, int p, DiscId d, std::vector<NodeId> after,
+                           TimeUs now) {
+    Action a = make(k, player(p));
+    a.player = p;
+    a.disc = d;
+    a.estimate = k == ActionKind::Load ? timing.load() : k == ActionKind::Eject ? timing.eject() : timing.play();
+    return add_node(t, a, std::move(after), {a.agent}, now);
+  }
+
+  // The matrix serves posts independently, so its actions are not chained in
+  // one line; only actions on the same post or player keep their order.
+  NodeId add_matrix(TaskId t, ActionKind k, PostId post, int p, std::vector<NodeId> after, TimeUs now) {
+    Action a = make(k, switching_matrix());
+    a.post = post;
+    a.player = p;
+    a.estimate = timing.connect();
+    for (NodeId prior : {matrix_post[ix(post)], matrix_player[ix(p)]})
+      if (prior != 0 && net.find(prior) != nullptr) after.push_back(prior);
+    const NodeId id = add_node(t, a, std::move(after), {}, now);
+    matrix_post[ix(post)] = id;
+    matrix_player[ix(p)] = id;
+    return id;
+  }
+
+  // Expands a route into the net. Returns the gripper's last node at the destination.
+  void expand(TaskId t, const Route& r, DiscId d, TimeUs now) {
+    const int a = r.column;
+    const int cl = cfg.column.carousel_level;
+    switch (r.source.kind) {
+      case PlaceKind::Shelf:
+        add_move(t, a, r.source.index, now);
+        add_hand(t, ActionKind::Pick, a, r.source, d, {}, now);
+        break;
+      case PlaceKind::Player: {
+        add_move(t, a, cfg.player_level(r.source.index), now);
+        std::vector<NodeId> after;
+        if (NodeId ej = net.last_on(player(r.source.index)); ej != 0) after.push_back(ej);
+        add_hand(t, ActionKind::Pick, a, r.source, d, after, now);
+        break;
+      }
+      case PlaceKind::CarouselSlot: {
+        const NodeId rot = add_rotate(t, align_angle(r.source.index, a), now);
+        add_move(t, a, cl, now);
+        add_hand(t, ActionKind::Pick, a, r.source, d, {rot}, now);
+        break;
+      }
+      case PlaceKind::Gripper:
+      case PlaceKind::None: break;
+    }
+    int b = a;
+    if (r.to_column != a) {
+      // The carousel hand-off: an empty slot aligned with column a, place,
+      // rotate it to column b, pick. Gripper b travels meanwhile.
+      b = r.to_column;
+      const NodeId rot1 = add_rotate(t, align_angle(r.slot, a), now);
+      add_move(t, a, cl, now);
+      const NodeId placed = add_hand(t, ActionKind::Place, a, slot_place(r.slot), d, {rot1}, now);
+      const NodeId rot2 = add_rotate(t, align_angle(r.slot, b), now);
+      (void)placed;
+      add_move(t, b, cl, now);
+      add_hand(t, ActionKind::Pick, b, slot_place(r.slot), d, {rot2}, now);
+    }
+    Task& task = tasks[t];
+    if (r.player >= 0) {
+      add_move(t, b, cfg.player_level(r.player), now);
+      const NodeId placed = add_hand(t, ActionKind::Place, b, player_place(b, r.player), d, {}, now);
+      const NodeId load = add_player_action(t, ActionKind::Load, r.player, d, {placed}, now);
+      add_player_action(t, ActionKind::Play, r.player, d, {load}, now);
+      tasks[t].connect = add_matrix(t, ActionKind::Connect, task.post, r.player, {placed}, now);
+      tasks[t].to_play = 2;
+    } else {
+      add_move(t, b, r.shelf, now);
+      add_hand(t, ActionKind::Place, b, shelf_place(b, r.shelf), d, {}, now);
+    }
+  }
+
+  // ------------------------------------------------------------- planning
+  // A gripper takes its next macro action once nothing of its own is left to
+  // start: the decision is made as late as possible, with the most requests
+  // known, from the predicted state where its current work leaves it.
+  bool can_commit(int c) const {
+    return in_service(linear_element(c)) && net.waiting_on(linear_element(c)) == 0;
+  }
+
+  void plan_all(TimeUs now) {
+    bool progress = true;
+    while (progress) {
+      progress = false;
+      for (int c = 0; c < cfg.columns; ++c) {
+        if (!can_commit(c) || planner.pending(c).empty()) continue;
+        std::map<MacroId, Route> routes;
+        auto estimate = [&](const MacroAction& m) -> std::optional<double> {
+          auto r = route(m, now);
+          if (!r) return std::nullopt;
+          routes[m.id] = *r;
+          return r->estimate_s;
+        };
+        const auto chosen = planner.select(c, estimate, now);
+        if (!chosen) continue;
+        commit(*planner.take(*chosen), routes.at(*chosen), now);
+        progress = true;
+      }
+    }
+  }
+
+  void commit(const MacroAction& m, const Route& r, TimeUs now) {
+    const TaskId t = next_task++;
+    Task& task = tasks[t];
+    task.disc = m.disc;
+    task.request = m.request;
+    if (m.kind == MacroKind::Deliver) {
+      task.kind = TaskKind::Deliver;
+      task.player = r.player;
+      RequestRecord& rec = requests.at(m.request);
+      task.post = rec.status.post;
+      rec.macro = 0;
+      rec.task = t;
+      rec.status.player = r.player;
+      std::string how = "player " + std::to_string(r.player);
+      if (r.to_column != r.column)
+        how += " through the carousel (column " + std::to_string(r.column) + " -> " +
+               std::to_string(r.to_column) + ")";
+      publish(rec, RequestState::Assigned, how, now);
+    } else {
+      task.kind = m.kind == MacroKind::Return ? TaskKind::Return : TaskKind::Stow;
+    }
+    expand(t, r, m.disc, now);
+  }
+
+  // ------------------------------------------------------------- executor
+  void dispatch(TimeUs now) {
+    // Copy: sending never changes readiness, but a synchronous refusal might.
+    const std::vector<NodeId> ready(net.ready().begin(), net.ready().end());
+    for (NodeId id : ready) {
+      const NetNode* n = net.find(id);
+      if (n == nullptr || n->state != NodeState::Waiting) continue;
+      const AgentId agent = n->action.agent;
+      if (busy.contains(agent) || !in_service(agent)) continue;
+      const double allowed = cfg.planner.timeout_factor * to_seconds(n->action.estimate) +
+                             cfg.planner.timeout_margin_s;
+      net.mark_sent(id, now, now + from_seconds(allowed));
+      busy.insert(agent);
+      const Task task = task_copy(n->task);
+      if (task.kind == TaskKind::Deliver) {
+        auto it = requests.find(task.request);
+        if (it != requests.end() && it->second.status.state == RequestState::Assigned)
+          publish(it->second, RequestState::Executing, it->second.status.reason, now);
+      }
+      out.send(n->action);
+    }
+  }
+
+  void node_gone(const NetNode& n) {
+    auto it = tasks.find(n.task);
+    if (it == tasks.end()) return;
+    if (--it->second.nodes_left <= 0) tasks.erase(it);
+  }
+
+  void recompute_predicted() {
+    predicted = current;
+    for (const auto& [id, n] : net.nodes()) (void)predicted.apply(n.action);
+  }
+
+  PlantState virtual_view() const {
+    PlantState v = current;
+    for (const auto& [id, n] : net.nodes())
+      if (n.state == NodeState::Sent) (void)v.apply(n.action);
+    return v;
+  }
+
+  void on_report(const ActionReport& r, TimeUs now) {
+    const NetNode* found = net.find(r.id);
+    if (found == nullptr || found->state != NodeState::Sent) {
+      note(now, "ignored a report for unknown or unsent action " + std::to_string(r.id) + " from " +
+                    to_string(r.agent));
+      return;
+    }
+    if (found->action.agent != r.agent) {
+      note(now, "ignored a report for action " + std::to_string(r.id) + " from " +
+                    to_string(r.agent) + ": it was sent to " + to_string(found->action.agent));
+      return;
+    }
+    const NetNode n = *found;
+    busy.erase(n.action.agent);
+    if (!r.ok) {
+      fault(n, r.reason.empty() ? "failed" : r.reason, false, now);
+    } else {
+      failures[n.action.agent] = 0;
+      if (auto err = current.apply(n.action))
+        note(now, "report of " + to_string(n.action.agent) + " contradicts the manager's state: " + *err);
+      net.complete(n.action.id);
+      progress_task(n, now);
+      node_gone(n);
+      unsettle_for(n.action.agent);
+    }
+    after_change(now);
+  }
+
+  void progress_task(const NetNode& n, TimeUs now) {
+    auto it = tasks.find(n.task);
+    if (it == tasks.end()) return;
+    Task& task = it->second;
+    if (task.kind != TaskKind::Deliver || task.to_play <= 0) return;
+    if (n.action.kind != ActionKind::Play && n.action.kind != ActionKind::Connect) return;
+    if (--task.to_play > 0) return;
+    auto rit = requests.find(task.request);
+    if (rit == requests.end()) return;
+    RequestRecord& rec = rit->second;
+    rec.task = 0;
+    if (rec.withdrawn) {
+      stop_playing(task.disc, task.player, task.post, now);
+      release_post(rec.status.post, rec.status.id);
+      finish_record(rit);
+      return;
+    }
+    rec.status.playing_at = now;
+    ++served;
+    wait_sum_s += to_seconds(now - rec.status.accepted_at);
+    publish(rec, RequestState::Playing, "player " + std::to_string(task.player), now);
+  }
+
+  // Disconnect, eject, and a Return macro action to bring the disc home.
+  void stop_playing(DiscId d, int p, PostId post, TimeUs now) {
+    const TaskId t = next_task++;
+    tasks[t].kind = TaskKind::Stop;
+    add_matrix(t, ActionKind::Disconnect, post, p, {}, now);
+    add_player_action(t, ActionKind::Eject, p, d, {}, now);
+    add_return(d, p, now);
+  }
+
+  void add_return(DiscId d, int p, TimeUs now) {
+    MacroAction m;
+    m.id = next_macro++;
+    m.kind = MacroKind::Return;
+    m.column = cfg.column_of_player(p);
+    m.disc = d;
+    m.player = p;
+    m.created = now;
+    planner.add(m);
+  }
+
+  // ---------------------------------------------------------------- faults
+  void fault(const NetNode& n, const std::string& reason, bool timed_out, TimeUs now) {
+    const AgentId agent = n.action.agent;
+    const std::string what = to_string(agent) + " " + to_string(n.action.kind) + ": " + reason;
+    note(now, "fault: " + what);
+    if (timed_out) {
+      // The outcome is unknown: the disc it handled is not promised to
+      // anyone until an audit finds it, and the agent is out of service.
+      if (n.action.disc != kNoDisc && current.known_disc(n.action.disc)) uncertain[ix(n.action.disc)] = true;
+      take_out(agent, "faulted", "no end-of-action report for action " + std::to_string(n.action.id), now);
+    } else if (++failures[agent] >= kFailuresOutOfService) {
+      take_out(agent, "faulted", std::to_string(failures[agent]) + " failed actions in a row", now);
+    }
+    const Task task = task_copy(n.task);
+    net.remove(n.action.id);
+    node_gone(n);
+    withdraw_task(n.task, task, what, now);
+    recover_orphans(now);
+  }
+
+  Task task_copy(TaskId t) const {
+    auto it = tasks.find(t);
+    return it == tasks.end() ? Task{} : it->second;
+  }
+
+  // Removes the task's actions not yet started (they would act on a plan
+  // that no longer holds) and puts its request back in a list (once), or
+  // fails it with the reason. `task` is the task as it was before the fault.
+  void withdraw_task(TaskId t, const Task& task, const std::string& why, TimeUs now) {
+    for (NodeId id : net.nodes_of(t)) {
+      const NetNode* n = net.find(id);
+      if (n == nullptr || n->state != NodeState::Waiting) continue;
+      const NetNode copy = *n;
+      net.remove(id);
+      node_gone(copy);
+    }
+    recompute_predicted();
+    // Whatever of it is still in flight just ends; it will not play.
+    if (auto it = tasks.find(t); it != tasks.end()) it->second.to_play = 0;
+    if (task.kind != TaskKind::Deliver || task.to_play <= 0) return;
+    auto rit = requests.find(task.request);
+    if (rit == requests.end()) return;
+    RequestRecord& rec = rit->second;
+    rec.task = 0;
+    if (rec.withdrawn) {
+      release_post(rec.status.post, rec.status.id);
+      finish_record(rit);
+      return;
+    }
+    if (++rec.attempts < kMaxAttempts && !uncertain[ix(rec.status.disc)]) {
+      queue_deliver(rec, now);
+      publish(rec, RequestState::Queued, "replanned after a fault: " + why, now);
+    } else {
+      end_request(rit, RequestState::Failed, "a fault made it impossible: " + why, now);
+    }
+  }
+
+  bool disc_has_work(DiscId d) const {
+    if (by_disc[ix(d)] != 0) return true;
+    for (const auto& [id, n] : net.nodes())
+      if (n.action.disc == d) return true;
+    for (int c = 0; c < cfg.columns; ++c)
+      for (const auto& m : planner.pending(c))
+        if (m.disc == d) return true;
+    return false;
+  }
+
+  // A disc left where nobody will take it (in a gripper, a slot, on a tray)
+  // gets a macro action to bring it home.
+  void recover_orphans(TimeUs now) {
+    for (DiscId d = 0; d < predicted.discs(); ++d) {
+      const Place w = predicted.where(d);
+      if (w.kind == PlaceKind::Shelf || w.kind == PlaceKind::None || uncertain[ix(d)]) continue;
+      if (disc_has_work(d)) continue;
+      MacroAction m;
+      m.id = next_macro++;
+      m.disc = d;
+      m.created = now;
+      if (w.kind == PlaceKind::Player) {
+        if (predicted.player_mode(w.index) != PlayerMode::Tray) continue;
+        m.kind = MacroKind::Return;
+        m.player = w.index;
+        m.column = cfg.column_of_player(w.index);
+      } else {
+        m.kind = MacroKind::Stow;
+        m.column = w.kind == PlaceKind::Gripper ? w.column : first_column_in_service();
+        if (m.column < 0) continue;
+      }
+      note(now, "recovering disc " + std::to_string(d) + " from " + to_string(w));
+      planner.add(m);
+    }
+  }
+
+  int first_column_in_service() const {
+    for (int c = 0; c < cfg.columns; ++c)
+      if (in_service(linear_element(c))) return c;
+    return -1;
+  }
+
+  void take_out(AgentId a, const char* kind, const std::string& why, TimeUs now) {
+    Service& s = service[a];
+    const bool was_in = s.in();
+    if (std::string_view(kind) == "operator") s.operator_out = true;
+    else if (std::string_view(kind) == "dead") s.dead = true;
+    else s.faulted = true;
+    s.why = why;
+    if (!was_in) return;
+    note(now, to_string(a) + " out of service: " + why);
+    // Work not yet started on it goes back to the planner.
+    std::set<TaskId> affected;
+    for (const auto& [id, n] : net.nodes()) {
+      if (n.state != NodeState::Waiting) continue;
+      if (n.action.agent == a || std::find(n.chains.begin(), n.chains.end(), a) != n.chains.end())
+        affected.insert(n.task);
+    }
+    for (TaskId t : affected) withdraw_task(t, task_copy(t), to_string(a) + " out of service: " + why, now);
+    recover_orphans(now);
+    explain_waits(now);
+  }
+
+  void bring_in(AgentId a, const char* kind, TimeUs now) {
+    auto it = service.find(a);
+    if (it == service.end()) return;
+    Service& s = it->second;
+    const bool was_in = s.in();
+    if (std::string_view(kind) == "operator") s.operator_out = false;
+    if (std::string_view(kind) == "dead") s.dead = false;
+    // A restarted agent, or one an operator put back, is trusted again.
+    s.faulted = false;
+    failures[a] = 0;
+    if (!was_in && s.in()) note(now, to_string(a) + " back in service");
+  }
+
+  // Requests held by an agent out of service say so in their status.
+  void explain_waits(TimeUs now) {
+    for (auto& [id, rec] : requests) {
+      if (rec.status.state != RequestState::Queued) continue;
+      const Place w = predicted.where(rec.status.disc);
+      std::string why;
+      if (w.kind == PlaceKind::Shelf && !in_service(linear_element(w.column)))
+        why = "waiting: " + to_string(linear_element(w.column)) + " is out of service";
+      else if (!in_service(switching_matrix()))
+        why = "waiting: the switching matrix is out of service";
+      if (!why.empty() && why != rec.status.reason) publish(rec, RequestState::Queued, why, now);
+    }
+  }
+
+  void check_timeouts(TimeUs now) {
+    std::vector<NetNode> late;
+    for (const auto& [id, n] : net.nodes())
+      if (n.state == NodeState::Sent && n.deadline <= now) late.push_back(n);
+    for (const NetNode& n : late) {
+      if (net.find(n.action.id) == nullptr) continue;
+      busy.erase(n.action.agent);
+      fault(n, "timed out", true, now);
+    }
+  }
+
+  // ---------------------------------------------------------- housekeeping
+  void unsettle_for(AgentId a) {
+    if (a.kind == AgentKind::LinearElement) settled[ix(a.index)] = false;
+  }
+
+  bool column_idle(int c) const {
+    const AgentId le = linear_element(c);
+    return in_service(le) && planner.pending(c).empty() && net.waiting_on(le) == 0 &&
+           !busy.contains(le) && predicted.gripper(c) == kNoDisc;
+  }
+
+  void housekeep(TimeUs now) {
+    if (!cfg.housekeeper.enabled) return;
+    for (int c = 0; c < cfg.columns; ++c) {
+      if (!column_idle(c)) {
+        idle_since[ix(c)] = kNever;
+        continue;
+      }
+      if (idle_since[ix(c)] == kNever) idle_since[ix(c)] = now;
+      if (settled[ix(c)] || now - idle_since[ix(c)] < from_seconds(cfg.housekeeper.idle_delay_s))
+        continue;
+      auto move = housekeeper.propose(c, predicted, popularity(now));
+      if (!move || (move->kind == HousekeepingMove::Kind::Relocate && disc_has_work(move->disc))) {
+        settled[ix(c)] = true;
+        continue;
+      }
+      const TaskId t = next_task++;
+      if (move->kind == HousekeepingMove::Kind::Park) {
+        tasks[t].kind = TaskKind::Park;
+        add_move(t, c, move->park_level, now);
+      } else {
+        tasks[t].kind = TaskKind::Relocate;
+        tasks[t].disc = move->disc;
+        Route r{.source = shelf_place(c, move->from_level), .column = c, .to_column = c,
+                .shelf = move->to_level};
+        expand(t, r, move->disc, now);
+      }
+      idle_since[ix(c)] = kNever;
+    }
+  }
+
+  TimeUs housekeeping_due() const {
+    if (!cfg.housekeeper.enabled) return kNever;
+    TimeUs due = kNever;
+    for (int c = 0; c < cfg.columns; ++c) {
+      if (settled[ix(c)] || idle_since[ix(c)] == kNever) continue;
+      due = std::min(due, idle_since[ix(c)] + from_seconds(cfg.housekeeper.idle_delay_s));
+    }
+    return due;
+  }
+
+  void after_change(TimeUs now) {
+    plan_all(now);
+    housekeep(now);
+    dispatch(now);
+  }
+
+  // -------------------------------------------------------------- requests
+  void queue_deliver(RequestRecord& rec, TimeUs now) {
+    MacroAction m;
+    m.id = next_macro++;
+    m.kind = MacroKind::Deliver;
+    m.request = rec.status.id;
+    m.disc = rec.status.disc;
+    m.priority = users.priority(rec.status.user);
+    m.created = rec.status.accepted_at;
+    const Place w = predicted.where(m.disc);
+    m.column = acquiring_column(m.disc, w.kind == PlaceKind::CarouselSlot ? first_column_in_service() : 0);
+    if (m.column < 0) m.column = std::max(0, first_column_in_service());
+    (void)now;
+    rec.macro = m.id;
+    planner.add(m);
+  }
+
+  void release_post(PostId post, RequestId id) {
+    if (post >= 0 && post < cfg.posts && by_post[ix(post)] == id) by_post[ix(post)] = 0;
+  }
+
+  void finish_record(std::map<RequestId, RequestRecord>::iterator it) {
+    finals.push_back(it->second.status);
+    if (finals.size() > kFinalKept) finals.pop_front();
+    requests.erase(it);
+  }
+
+  // Ends a request: publishes, frees its user and disc (its post stays taken
+  // while a stop is still to disconnect it).
+  void end_request(std::map<RequestId, RequestRecord>::iterator it, RequestState s,
+                   std::string reason, TimeUs now, bool keep_post = false) {
+    RequestRecord& rec = it->second;
+    publish(rec, s, std::move(reason), now);
+    ++ended;
+    users.on_ended(rec.status.user);
+    auto u = by_user.find(rec.status.user);
+    if (u != by_user.end() && u->second == rec.status.id) by_user.erase(u);
+    if (by_disc[ix(rec.status.disc)] == rec.status.id) by_disc[ix(rec.status.disc)] = 0;
+    if (keep_post || rec.withdrawn) return;  // a later stop releases it
+    release_post(rec.status.post, rec.status.id);
+    if (rec.task == 0) finish_record(it);
+  }
+
+  Rejection reject(RejectReason code, std::string reason) { return Rejection{code, std::move(reason)}; }
+
+  Result<RequestId> play(const PlayRequest& req, TimeUs now) {
+    if (req.user.empty() || req.user.size() > 64) return reject(RejectReason::Malformed, "the user name must be 1 to 64 characters");
+    if (auto no = users.admit(req.user, now)) return *no;
+    if (!current.known_disc(req.disc))
+      return reject(RejectReason::UnknownDisc, "disc " + std::to_string(req.disc) + " is unknown (the library has discs 0.." +
+                                                   std::to_string(cfg.discs - 1) + ")");
+    if (req.post < 0 || req.post >= cfg.posts)
+      return reject(RejectReason::UnknownPost, "post " + std::to_string(req.post) + " is unknown (posts 0.." +
+                                                   std::to_string(cfg.posts - 1) + ")");
+    if (auto u = by_user.find(req.user); u != by_user.end())
+      return reject(RejectReason::UserListening, "user " + req.user + " already has request " +
+                                                     std::to_string(u->second) + " (stop it first)");
+    if (RequestId other = by_post[ix(req.post)]; other != 0)
+      return reject(RejectReason::PostBusy, "post " + std::to_string(req.post) + " is in use by request " + std::to_string(other));
+    if (RequestId other = by_disc[ix(req.disc)]; other != 0) {
+      const RequestRecord& o = requests.at(other);
+      return reject(RejectReason::DiscBusy, "disc " + std::to_string(req.disc) + " is " +
+                                                (o.status.state == RequestState::Playing ? "playing" : "in transit") +
+                                                " for request " + std::to_string(other));
+    }
+    if (uncertain[ix(req.disc)])
+      return reject(RejectReason::DiscUnavailable, "disc " + std::to_string(req.disc) + "'s whereabouts are uncertain until an audit");
+    const Place w = predicted.where(req.disc);
+    if (w.kind == PlaceKind::Shelf && !in_service(linear_element(w.column)))
+      return reject(RejectReason::DiscUnavailable, "disc " + std::to_string(req.disc) + " is in column " +
+                                                       std::to_string(w.column) + ", whose linear element is out of service");
+    const RequestId id = next_request++;
+    RequestRecord& rec = requests[id];
+    rec.status.id = id;
+    rec.status.user = req.user;
+    rec.status.post = req.post;
+    rec.status.disc = req.disc;
+    rec.status.accepted_at = now;
+    by_user[req.user] = id;
+    by_post[ix(req.post)] = id;
+    by_disc[ix(req.disc)] = id;
+    users.on_accepted(req.user, now);
+    stats.record(req.disc, now);
+    popularity_at = -1;
+    std::fill(settled.begin(), settled.end(), false);
+    queue_deliver(rec, now);
+    publish(rec, RequestState::Queued, "", now);
+    explain_waits(now);
+    after_change(now);
+    return id;
+  }
+
+  // Cancel and abandon: the request ends now; if its disc is on the way, the
+  // delivery completes and is stopped at once, so nothing is left half-done.
+  Result<RequestId> withdraw(RequestId id, RequestState as, TimeUs now) {
+    auto it = requests.find(id);
+    if (it == requests.end())
+      return reject(RejectReason::UnknownRequest, "request " + std::to_string(id) + " is unknown or has ended");
+    RequestRecord& rec = it->second;
+    if (rec.status.state == RequestState::Playing)
+      return reject(RejectReason::NotCancellable, "request " + std::to_string(id) + " is playing: stop it instead");
+    const char* verb = as == RequestState::Abandoned ? "the user gave up waiting" : "cancelled";
+    if (rec.macro != 0) {
+      planner.remove(rec.macro);
+      rec.macro = 0;
+      end_request(it, as, verb, now);
+    } else if (nothing_sent(rec.task)) {
+      // Nothing moved yet: the plan is simply taken back.
+      const TaskId t = rec.task;
+      for (NodeId n : net.nodes_of(t)) {
+        const NetNode copy = *net.find(n);
+        net.remove(n);
+        node_gone(copy);
+      }
+      tasks.erase(t);
+      rec.task = 0;
+      recompute_predicted();
+      end_request(it, as, verb, now);
+    } else {
+      rec.withdrawn = true;
+      end_request(it, as, verb, now);
+    }
+    after_change(now);
+    return id;
+  }
+
+  bool nothing_sent(TaskId t) const {
+    for (NodeId n : net.nodes_of(t))
+      if (net.find(n)->state == NodeState::Sent) return false;
+    return true;
+  }
+
+  Result<RequestId> stop(const UserId& user, TimeUs now) {
+    auto u = by_user.find(user);
+    if (u == by_user.end()) return reject(RejectReason::NothingToStop, "user " + user + " has no request to stop");
+    auto it = requests.find(u->second);
+    const RequestId id = u->second;
+    if (it->second.status.state != RequestState::Playing) return withdraw(id, RequestState::Cancelled, now);
+    RequestRecord& rec = it->second;
+    stop_playing(rec.status.disc, rec.status.player, rec.status.post, now);
+    rec.task = 0;
+    end_request(it, RequestState::Done, "stopped by the user", now);
+    after_change(now);
+    return id;
+  }
+
+  Result<double> set_priority(const UserId& user, double f, TimeUs now) {
+    auto r = users.set_priority(user, f);
+    if (std::holds_alternative<Rejection>(r)) return r;
+    if (auto u = by_user.find(user); u != by_user.end()) {
+      const RequestRecord& rec = requests.at(u->second);
+      if (rec.macro != 0)
+        if (MacroAction* m = planner.find(rec.macro)) m->priority = f;
+    }
+    after_change(now);
+    return r;
+  }
+};
+
+// ------------------------------------------------------------------ Manager
+Manager::Manager(const PlantConfig& cfg, ManagerOutputs& out, TimeUs now)
+    : Manager(cfg, out, now, PlantState::initial(cfg)) {}
+
+Manager::Manager(const PlantConfig& cfg, ManagerOutputs& out, TimeUs now, PlantState initial)
+    : impl_(std::make_unique<Impl>(cfg, out, now, std::move(initial))) {}
+
+Manager::~Manager() = default;
+
+Result<RequestId> Manager::play(const PlayRequest& r, TimeUs now) { return impl_->play(r, now); }
+Result<RequestId> Manager::stop(const UserId& u, TimeUs now) { return impl_->stop(u, now); }
+Result<RequestId> Manager::cancel(RequestId id, TimeUs now) {
+  return impl_->withdraw(id, RequestState::Cancelled, now);
+}
+Result<RequestId> Manager::abandon(RequestId id, TimeUs now) {
+  return impl_->withdraw(id, RequestState::Abandoned, now);
+}
+Result<double> Manager::set_priority(const UserId& u, double f, TimeUs now) {
+  return impl_->set_priority(u, f, now);
+}
+
+void Manager::on_report(const ActionReport& r, TimeUs now) { impl_->on_report(r, now); }
+
+void Manager::on_agent_alive(AgentId a, bool alive, TimeUs now) {
+  if (alive) {
+    impl_->bring_in(a, "dead", now);
+  } else {
+    impl_->take_out(a, "dead", "its process is gone (liveliness lost)", now);
+    // Its action in flight will never be reported: a fault of unknown outcome.
+    std::vector<NetNode> lost;
+    for (const auto& [id, n] : impl_->net.nodes())
+      if (n.state == NodeState::Sent && n.action.agent == a) lost.push_back(n);
+    for (const NetNode& n : lost) {
+      impl_->busy.erase(a);
+      impl_->fault(n, "agent died during the action", true, now);
+    }
+  }
+  impl_->after_change(now);
+}
+
+void Manager::set_in_service(AgentId a, bool in, TimeUs now) {
+  if (in) impl_->bring_in(a, "operator", now);
+  else impl_->take_out(a, "operator", "taken out for maintenance", now);
+  impl_->after_change(now);
+}
+
+void Manager::tick(TimeUs now) {
+  impl_->check_timeouts(now);
+  impl_->after_change(now);
+}
+
+TimeUs Manager::next_wakeup() const {
+  TimeUs due = impl_->housekeeping_due();
+  for (const auto& [id, n] : impl_->net.nodes())
+    if (n.state == NodeState::Sent) due = std::min(due, n.deadline);
+  return due;
+}
+
+const PlantConfig& Manager::config() const { return impl_->cfg; }
+const PlantState& Manager::current_state() const { return impl_->current; }
+PlantState Manager::virtual_state() const { return impl_->virtual_view(); }
+const PlantState& Manager::predicted_state() const { return impl_->predicted; }
+
+const RequestStatus* Manager::request(RequestId id) const {
+  if (auto it = impl_->requests.find(id); it != impl_->requests.end()) return &it->second.status;
+  for (const auto& s : impl_->finals)
+    if (s.id == id) return &s;
+  return nullptr;
+}
+
+std::vector<RequestStatus> Manager::requests() const {
+  std::vector<RequestStatus> out;
+  for (const auto& [id, r] : impl_->requests)
+    if (!is_final(r.status.state)) out.push_back(r.status);
+  return out;
+}
+
+ManagerSnapshot Manager::snapshot() const {
+  ManagerSnapshot s;
+  for (const auto& [id, r] : impl_->requests) {
+    if (r.status.state == RequestState::Playing) ++s.playing;
+    else if (!is_final(r.status.state)) ++s.queued;
+  }
+  s.served = impl_->served;
+  s.ended = impl_->ended;
+  s.wait_mean_s = impl_->served == 0 ? 0.0 : impl_->wait_sum_s / static_cast<double>(impl_->served);
+  s.net_actions = impl_->net.size();
+  s.in_flight = impl_->net.in_flight();
+  return s;
+}
+
+std::vector<double> Manager::popularity(TimeUs now) const { return impl_->stats.weights(now); }
+
+bool Manager::agent_in_service(AgentId a) const { return impl_->in_service(a); }
+
+}  // namespace mhm::core
