@@ -10,6 +10,7 @@
 #include <exception>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <optional>
 #include <set>
 #include <sstream>
@@ -300,7 +301,17 @@ Failure Validator::check_size() const {
   if (auto f = at_least("columns", cfg_.columns, 1)) return f;
   if (auto f = at_least("column.shelves", cfg_.column.shelves, 1)) return f;
   if (auto f = at_least("carousel.slots", cfg_.carousel.slots, 1)) return f;
-  return at_least("posts", cfg_.posts, 1);
+  if (auto f = at_least("posts", cfg_.posts, 1)) return f;
+  // PlantConfig::shelves() and players() count in int; refuse a plant whose
+  // totals would overflow instead of letting them wrap.
+  constexpr std::int64_t kMaxTotal = std::numeric_limits<int>::max();
+  const std::int64_t shelves = std::int64_t{cfg_.columns} * cfg_.column.shelves;
+  const std::int64_t players = std::int64_t{cfg_.columns} * std::ssize(cfg_.column.player_levels);
+  if (shelves > kMaxTotal || players > kMaxTotal) {
+    return fail("columns", "the plant is too large (" + std::to_string(shelves) + " shelves, " +
+                               std::to_string(players) + " players)");
+  }
+  return std::nullopt;
 }
 
 Failure Validator::check_levels() const {

@@ -151,6 +151,12 @@ const std::vector<Refusal> kRefusals{
     set("ZeroPosts", "", "posts", N{0}, {"at least 1"}),
     set("NegativeDiscs", "", "discs", N{-1}, {"at least 0", "-1"}),
     set("MoreDiscsThanShelves", "", "discs", N{501}, {"501", "500"}),
+    {"PlantTooLargeToCount",
+     [](N& p) {
+       p["columns"] = 100000;
+       p["column"]["shelves"] = 100000;
+     },
+     "columns", {"too large", "10000000000 shelves"}},
     // levels
     set("PlayerLevelOnAShelf", "column", "player_levels", levels({100, 42}),
         {"level 42", "collides with a shelf", "0..99"}),
