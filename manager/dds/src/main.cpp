@@ -1,0 +1,71 @@
+// mhm_manager: the Motion and Housekeeping Manager as a DDS process.
+//   mhm_manager --config FILE [--domain N] [--transport udp|shm|default]
+//               [--time-scale X] [--db FILE]
+
+#include <csignal>
+#include <thread>
+
+#include <spdlog/spdlog.h>
+
+#include "mhm/manager_dds/manager_node.hpp"
+#include "mhm/manager_dds/manager_service.hpp"
+#include "mhm/wire/cli.hpp"
+
+namespace {
+
+// Signals are blocked in every thread (Fast DDS's included) and taken here,
+// so a Ctrl-C becomes an ordinary Shutdown event on the manager's queue.
+sigset_t shutdown_signals() {
+  sigset_t set;
+  sigemptyset(&set);
+  sigaddset(&set, SIGINT);
+  sigaddset(&set, SIGTERM);
+  return set;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"mhm_manager: the Motion and Housekeeping Manager over DDS"};
+  mhm::wire::CommonOptions common;
+  mhm::wire::add_common_options(app, common);
+  std::string db;
+  app.add_option("--db", db, "SQLite store (disc locations, requests, users)");
+  CLI11_PARSE(app, argc, argv);
+
+  auto loaded = mhm::wire::load_config(common);
+  if (const auto* err = std::get_if<std::string>(&loaded)) {
+    spdlog::error("{}", *err);
+    return 2;
+  }
+  const auto& cfg = std::get<mhm::core::PlantConfig>(loaded);
+  if (!db.empty()) spdlog::warn("--db {}: the store is not part of this build yet; state is not persisted", db);
+
+  const sigset_t signals = shutdown_signals();
+  pthread_sigmask(SIG_BLOCK, &signals, nullptr);
+
+  auto made = mhm::manager_dds::ManagerNode::create(mhm::wire::node_options(common, "mhm_manager"), cfg);
+  if (const auto* err = std::get_if<mhm::wire::NodeError>(&made)) {
+    spdlog::error("{}", err->message);
+    return 3;
+  }
+  auto& node = *std::get<std::unique_ptr<mhm::manager_dds::ManagerNode>>(made);
+  mhm::manager_dds::ServiceOptions options;
+  options.time_scale = common.time_scale;
+  mhm::manager_dds::ManagerService service(cfg, node, options);
+  node.listen([&service](mhm::manager_dds::ManagerEvent e) { service.post(std::move(e)); });
+
+  std::thread signal_waiter([&] {
+    int sig = 0;
+    sigwait(&signals, &sig);
+    spdlog::info("signal {}: stopping", sig);
+    service.post(mhm::manager_dds::Shutdown{});
+  });
+  spdlog::info("mhm_manager: {} columns, {} discs, domain {}, transport {}, time scale {}", cfg.columns, cfg.discs,
+               common.domain, common.transport, common.time_scale);
+  service.run();
+  // The waiter may still be blocked if the loop ended otherwise; wake it.
+  pthread_kill(signal_waiter.native_handle(), SIGTERM);
+  signal_waiter.join();
+  return 0;
+}

@@ -1,0 +1,152 @@
+#include "mhm/manager_dds/manager_node.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include "mhm/wire/convert.hpp"
+#include "mhm/wire/topics.hpp"
+
+namespace mhm::manager_dds {
+
+using eprosima::fastrtps::types::ReturnCode_t;
+
+bool AgentDirectory::saw(const dds::InstanceHandle_t& writer, core::AgentId agent) {
+  std::lock_guard lock(mutex_);
+  by_writer_[writer] = agent;
+  bool& alive = alive_[agent];
+  const bool was_alive = alive;
+  alive = true;
+  return !was_alive;
+}
+
+std::vector<core::AgentId> AgentDirectory::lost(const dds::InstanceHandle_t& writer) {
+  std::lock_guard lock(mutex_);
+  std::vector<core::AgentId> gone;
+  const auto it = by_writer_.find(writer);
+  if (it == by_writer_.end()) return gone;
+  bool& alive = alive_[it->second];
+  if (alive) gone.push_back(it->second);
+  alive = false;
+  return gone;
+}
+
+// Commands' reports and user requests: take every sample and post it.
+class ManagerNode::StreamListener final : public dds::DataReaderListener {
+ public:
+  explicit StreamListener(PostEvent post) : post_(std::move(post)) {}
+  void on_data_available(dds::DataReader* reader) override {
+    if (reader->get_topicdescription()->get_name() == wire::topics::kReport) {
+      take<wire::Report>(reader);
+    } else {
+      take<wire::UserRequest>(reader);
+    }
+  }
+
+ private:
+  template <class T>
+  void take(dds::DataReader* reader) {
+    for (T& sample : wire::Reader<T>(reader).take()) post_(std::move(sample));
+  }
+  PostEvent post_;
+};
+
+// Agent status: a sample says the agent is there; a lost liveliness or a
+// writer gone says it is not.
+class ManagerNode::StatusListener final : public dds::DataReaderListener {
+ public:
+  StatusListener(PostEvent post, const core::PlantConfig& cfg, AgentDirectory& agents)
+      : post_(std::move(post)), config_(cfg), agents_(agents) {}
+
+  void on_data_available(dds::DataReader* reader) override {
+    wire::AgentStatus sample;
+    dds::SampleInfo info;
+    while (reader->take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK) {
+      if (info.valid_data) {
+        seen(sample, info);
+      } else {
+        writer_gone(info.publication_handle);
+      }
+    }
+  }
+  void on_liveliness_changed(dds::DataReader*, const dds::LivelinessChangedStatus& status) override {
+    if (status.not_alive_count_change > 0) writer_gone(status.last_publication_handle);
+  }
+  void on_subscription_matched(dds::DataReader*, const dds::SubscriptionMatchedStatus& status) override {
+    if (status.current_count_change < 0) writer_gone(status.last_publication_handle);
+  }
+
+ private:
+  void seen(const wire::AgentStatus& s, const dds::SampleInfo& info) {
+    wire::AgentRef ref;
+    ref.kind(s.kind());
+    ref.index(s.index());
+    const auto agent = wire::from_wire(ref, config_);
+    if (const auto* id = wire::value(agent)) {
+      if (agents_.saw(info.publication_handle, *id)) post_(AgentLiveliness{*id, true});
+    } else {
+      spdlog::warn("ignored a malformed agent status: {}", wire::error(agent));
+    }
+  }
+  void writer_gone(const dds::InstanceHandle_t& writer) {
+    for (const core::AgentId a : agents_.lost(writer)) post_(AgentLiveliness{a, false});
+  }
+
+  PostEvent post_;
+  const core::PlantConfig& config_;
+  AgentDirectory& agents_;
+};
+
+std::variant<std::unique_ptr<ManagerNode>, wire::NodeError> ManagerNode::create(const wire::NodeOptions& options,
+                                                                               const core::PlantConfig& cfg) {
+  auto made = wire::Node::create(options);
+  if (auto* err = std::get_if<wire::NodeError>(&made)) return *err;
+  return std::unique_ptr<ManagerNode>(new ManagerNode(std::get<std::unique_ptr<wire::Node>>(std::move(made)), cfg));
+}
+
+ManagerNode::ManagerNode(std::unique_ptr<wire::Node> node, const core::PlantConfig& cfg)
+    : node_(std::move(node)), config_(cfg), limits_(wire::limits_for(cfg)) {
+  commands_ = node_->writer<wire::Command>(wire::topics::kCommand, wire::qos::stream_writer());
+  statuses_ = node_->writer<wire::RequestStatus>(wire::topics::kRequestStatus,
+                                                 wire::qos::request_status_writer(limits_));
+  replies_ = node_->writer<wire::UserReply>(wire::topics::kUserReply, wire::qos::user_reply_writer(limits_));
+  snapshots_ = node_->writer<wire::PlantSnapshot>(wire::topics::kPlantState, wire::qos::snapshot_writer());
+}
+
+// The Node deletes the readers; the listeners must outlive them.
+ManagerNode::~ManagerNode() { node_.reset(); }
+
+void ManagerNode::listen(PostEvent post) {
+  auto streams = std::make_unique<StreamListener>(post);
+  node_->reader<wire::Report>(wire::topics::kReport, wire::qos::stream_reader(), streams.get());
+  node_->reader<wire::UserRequest>(wire::topics::kUserRequest, wire::qos::stream_reader(), streams.get());
+  auto status = std::make_unique<StatusListener>(post, config_, agents_);
+  node_->reader<wire::AgentStatus>(wire::topics::kAgentStatus, wire::qos::agent_status_reader(limits_),
+                                   status.get());
+  listeners_.push_back(std::move(streams));
+  listeners_.push_back(std::move(status));
+}
+
+void ManagerNode::command(const wire::Command& c) {
+  if (!commands_.write(c)) spdlog::error("command {} could not be written", c.action_id());
+}
+
+void ManagerNode::request_status(const wire::RequestStatus& s) {
+  if (!statuses_.write(s)) spdlog::error("status of request {} could not be written", s.id());
+}
+
+void ManagerNode::forget_request(const wire::RequestStatus& s) { statuses_.unregister(s); }
+
+void ManagerNode::reply(const wire::UserReply& r) {
+  if (!replies_.write(r)) spdlog::error("reply to {}#{} could not be written", r.client().to_string(), r.seq());
+  // Replies are keyed (client, seq): free the oldest long before the limit.
+  recent_replies_.push_back(r);
+  if (recent_replies_.size() > static_cast<std::size_t>(limits_.replies / 2)) {
+    replies_.unregister(recent_replies_.front());
+    recent_replies_.pop_front();
+  }
+}
+
+void ManagerNode::snapshot(const wire::PlantSnapshot& s) {
+  if (!snapshots_.write(s)) spdlog::warn("plant snapshot could not be written");
+}
+
+}  // namespace mhm::manager_dds

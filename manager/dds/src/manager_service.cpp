@@ -1,0 +1,130 @@
+#include "mhm/manager_dds/manager_service.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "mhm/manager_dds/request_handler.hpp"
+#include "mhm/manager_dds/snapshot.hpp"
+#include "mhm/wire/convert.hpp"
+
+namespace mhm::manager_dds {
+
+ManagerService::ManagerService(const core::PlantConfig& cfg, WireSink& sink, ServiceOptions options)
+    : options_(options), sink_(sink), start_(EventQueue<ManagerEvent>::Clock::now()) {
+  if (!(options_.time_scale > 0.0)) throw std::invalid_argument("time_scale must be positive");
+  manager_ = std::make_unique<core::Manager>(cfg, static_cast<core::ManagerOutputs&>(*this), core_time(0));
+}
+
+ManagerService::~ManagerService() = default;
+
+TimeUs ManagerService::core_time(TimeUs wall_now) const {
+  return static_cast<TimeUs>(static_cast<double>(wall_now) * options_.time_scale);
+}
+
+TimeUs ManagerService::wall_time(TimeUs core_now) const {
+  if (core_now == core::kNever) return core::kNever;
+  return static_cast<TimeUs>(std::ceil(static_cast<double>(core_now) / options_.time_scale));
+}
+
+TimeUs ManagerService::wall_clock() const {
+  return std::chrono::duration_cast<std::chrono::microseconds>(EventQueue<ManagerEvent>::Clock::now() - start_)
+      .count();
+}
+
+void ManagerService::run() {
+  for (;;) {
+    const TimeUs deadline = next_deadline(wall_clock());
+    const auto until = deadline == core::kNever ? start_ + std::chrono::hours(24 * 365)
+                                                : start_ + std::chrono::microseconds(deadline);
+    if (auto event = queue_.pop_until(until)) {
+      if (!handle(*event, wall_clock())) return;
+      // Drain what arrived meanwhile before planning timers, so a burst of
+      // reports is handled in order without a tick between each.
+      while (auto more = queue_.try_pop()) {
+        if (!handle(*more, wall_clock())) return;
+      }
+    }
+    on_time(wall_clock());
+  }
+}
+
+bool ManagerService::handle(const ManagerEvent& event, TimeUs wall_now) {
+  now_wall_ = wall_now;
+  changed_ = true;
+  const TimeUs now = core_time(wall_now);
+  if (std::holds_alternative<Shutdown>(event)) return false;
+  if (const auto* request = std::get_if<wire::UserRequest>(&event)) {
+    sink_.reply(handle_request(*manager_, *request, now));
+  } else if (const auto* report = std::get_if<wire::Report>(&event)) {
+    on_report(*report);
+  } else if (const auto* alive = std::get_if<AgentLiveliness>(&event)) {
+    spdlog::info("{} is {}", core::to_string(alive->agent), alive->alive ? "alive" : "gone");
+    manager_->on_agent_alive(alive->agent, alive->alive, now);
+  }
+  return true;
+}
+
+void ManagerService::on_report(const wire::Report& report) {
+  const auto converted = wire::from_wire(report, manager_->config());
+  const auto* received = wire::value(converted);
+  if (!received) {
+    spdlog::warn("ignored a malformed report: {}", wire::error(converted));
+    return;
+  }
+  manager_->on_report(received->report, core_time(now_wall_));
+}
+
+void ManagerService::on_time(TimeUs wall_now) {
+  now_wall_ = wall_now;
+  const TimeUs now = core_time(wall_now);
+  if (manager_->next_wakeup() <= now) manager_->tick(now);
+  forget_old(wall_now);
+  const bool due_on_change = changed_ && wall_now - last_snapshot_wall_ >= options_.snapshot_min_interval_us;
+  const bool due_periodic = last_snapshot_wall_ < 0 || wall_now - last_snapshot_wall_ >= options_.snapshot_period_us;
+  if (due_on_change || due_periodic) publish_snapshot(wall_now);
+}
+
+TimeUs ManagerService::next_deadline(TimeUs wall_now) const {
+  TimeUs deadline = wall_time(manager_->next_wakeup());
+  const TimeUs snapshot_due = last_snapshot_wall_ < 0 ? wall_now
+                              : last_snapshot_wall_ + (changed_ ? options_.snapshot_min_interval_us
+                                                                : options_.snapshot_period_us);
+  deadline = std::min(deadline, snapshot_due);
+  if (!finished_.empty()) deadline = std::min(deadline, finished_.front().at_wall + options_.forget_after_us);
+  return deadline;
+}
+
+void ManagerService::send(const core::Action& command) {
+  changed_ = true;
+  sink_.command(wire::to_wire(command));
+}
+
+void ManagerService::publish(const core::RequestStatus& status) {
+  changed_ = true;
+  const wire::RequestStatus sample = wire::to_wire(status);
+  sink_.request_status(sample);
+  if (core::is_final(status.state)) finished_.push_back({now_wall_, sample});
+}
+
+void ManagerService::note(TimeUs now, const std::string& text) {
+  spdlog::info("[{:.3f}] {}", core::to_seconds(now), text);
+}
+
+void ManagerService::publish_snapshot(TimeUs wall_now) {
+  sink_.snapshot(make_snapshot(*manager_, core_time(wall_now)));
+  last_snapshot_wall_ = wall_now;
+  changed_ = false;
+}
+
+void ManagerService::forget_old(TimeUs wall_now) {
+  const auto too_old = [&] { return wall_now - finished_.front().at_wall >= options_.forget_after_us; };
+  while (!finished_.empty() && (finished_.size() > options_.max_remembered || too_old())) {
+    sink_.forget_request(finished_.front().status);
+    finished_.pop_front();
+  }
+}
+
+}  // namespace mhm::manager_dds

@@ -1,0 +1,115 @@
+#include "mhm/manager_dds/request_handler.hpp"
+
+#include <cmath>
+#include <type_traits>
+
+namespace mhm::manager_dds {
+namespace {
+
+constexpr std::size_t kMaxKind = static_cast<std::size_t>(RequestKind::Audit);
+
+bool needs_user(RequestKind k) {
+  return k == RequestKind::Play || k == RequestKind::Stop || k == RequestKind::Priority;
+}
+
+std::optional<std::string> malformed_play(const wire::UserRequest& r) {
+  // An id past the plant's end is a valid question with a clear answer from
+  // the core (unknown disc, unknown post); a negative one is garbage.
+  if (r.disc() < 0) return "disc " + std::to_string(r.disc()) + " is not a disc number";
+  if (r.post() < 0) return "post " + std::to_string(r.post()) + " is not a post number";
+  return std::nullopt;
+}
+
+std::optional<std::string> malformed_service(const wire::UserRequest& r, const core::PlantConfig& cfg) {
+  core::AgentId agent;
+  if (!core::parse_agent(r.agent().to_string(), agent)) return "'" + r.agent().to_string() + "' names no agent";
+  const bool in_plant = [&] {
+    switch (agent.kind) {
+      case core::AgentKind::LinearElement: return agent.index >= 0 && agent.index < cfg.columns;
+      case core::AgentKind::Player: return agent.index >= 0 && agent.index < cfg.players();
+      default: return agent.index == 0;
+    }
+  }();
+  if (!in_plant) return "the plant has no agent " + r.agent().to_string();
+  return std::nullopt;
+}
+
+wire::UserReply reply_to(const wire::UserRequest& r) {
+  wire::UserReply reply;
+  reply.client(r.client());
+  reply.seq(r.seq());
+  return reply;
+}
+
+void reject(wire::UserReply& reply, core::RejectReason code, const std::string& reason) {
+  reply.ok(false);
+  reply.code(static_cast<std::uint8_t>(code));
+  reply.reason(reason);
+}
+
+// Fills the reply from a core Result: the value on success, the rejection otherwise.
+template <class T>
+void fill(wire::UserReply& reply, const core::Result<T>& result) {
+  if (const auto* rejection = std::get_if<core::Rejection>(&result)) {
+    reject(reply, rejection->code, rejection->reason);
+    return;
+  }
+  reply.ok(true);
+  const T& value = std::get<T>(result);
+  if constexpr (std::is_same_v<T, core::RequestId>) {
+    reply.request_id(value);
+  } else {
+    reply.text(std::to_string(value));
+  }
+}
+
+void dispatch(core::Manager& m, const wire::UserRequest& r, core::TimeUs now, wire::UserReply& reply) {
+  switch (static_cast<RequestKind>(r.kind())) {
+    case RequestKind::Play:
+      fill(reply, m.play(core::PlayRequest{r.user().to_string(), r.post(), r.disc()}, now));
+      return;
+    case RequestKind::Stop: fill(reply, m.stop(r.user().to_string(), now)); return;
+    case RequestKind::Cancel: fill(reply, m.cancel(r.request_id(), now)); return;
+    case RequestKind::Priority: fill(reply, m.set_priority(r.user().to_string(), r.factor(), now)); return;
+    case RequestKind::Service: {
+      core::AgentId agent;
+      core::parse_agent(r.agent().to_string(), agent);
+      m.set_in_service(agent, r.in_service(), now);
+      reply.ok(true);
+      reply.text(r.agent().to_string() + (r.in_service() ? " in service" : " out of service"));
+      return;
+    }
+    case RequestKind::Audit:
+      // The audit belongs to the store and reconciliation work (issue 5).
+      reject(reply, core::RejectReason::Malformed, "audit is not available in this manager");
+      return;
+  }
+}
+
+}  // namespace
+
+std::optional<std::string> malformed(const wire::UserRequest& r, const core::PlantConfig& cfg) {
+  if (r.kind() > kMaxKind) return "unknown request kind " + std::to_string(r.kind());
+  const auto kind = static_cast<RequestKind>(r.kind());
+  if (needs_user(kind) && r.user().size() == 0) return "the request names no user";
+  switch (kind) {
+    case RequestKind::Play: return malformed_play(r);
+    case RequestKind::Priority:
+      if (!std::isfinite(r.factor())) return "priority factor is not a number";
+      return std::nullopt;
+    case RequestKind::Service: return malformed_service(r, cfg);
+    default: return std::nullopt;
+  }
+}
+
+wire::UserReply handle_request(core::Manager& manager, const wire::UserRequest& request, core::TimeUs now) {
+  wire::UserReply reply = reply_to(request);
+  if (const auto why = malformed(request, manager.config())) {
+    reject(reply, core::RejectReason::Malformed, *why);
+    return reply;
+  }
+  dispatch(manager, request, now, reply);
+  return reply;
+}
+
+}  // namespace mhm::manager_dds
