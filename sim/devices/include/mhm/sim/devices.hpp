@@ -38,6 +38,8 @@ struct PhysicalPlant {
   // Grippers currently engaged with the carousel (a pick or place at its port):
   // the carousel refuses to rotate while any is.
   std::vector<bool> engaged_with_carousel = std::vector<bool>(static_cast<std::size_t>(config.columns), false);
+  // The carousel is turning: no gripper may pick from or place into a slot.
+  bool carousel_rotating{false};
 };
 
 enum class Fault : std::uint8_t {

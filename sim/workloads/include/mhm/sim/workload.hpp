@@ -1,0 +1,112 @@
+#pragma once
+// Workloads: who comes to the library, when, for which disc, for how long,
+// and how patient they are (DESIGN.md section 6). A workload file is YAML
+// (sim/workloads/*.yaml, explained in docs/WORKLOADS.md), validated on load
+// like the plant file: the file, the key and the problem, never a silent
+// default.
+
+#include <cstdint>
+#include <optional>
+#include <random>
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "mhm/core/types.hpp"
+
+namespace mhm::sim {
+
+using core::DiscId;
+using core::TimeUs;
+using core::UserId;
+
+// One generator type everywhere; samples are drawn with our own transforms
+// (not std:: distributions), so a seed gives the same trace on any library.
+using Rng = std::mt19937_64;
+double uniform01(Rng& rng);  // in [0, 1)
+
+struct Distribution {
+  enum class Kind : std::uint8_t { Constant, Exponential, Uniform, LogNormal, Never };
+  Kind kind{Kind::Constant};
+  double value_s{0.0};  // Constant
+  double mean_s{0.0};   // Exponential, LogNormal
+  double min_s{0.0};    // Uniform
+  double max_s{0.0};    // Uniform
+  double sigma{0.0};    // LogNormal: sigma of the underlying normal
+  // Never: infinitely long (a user who never gives up).
+  TimeUs sample(Rng& rng) const;
+  double mean() const;  // seconds; infinity for Never
+};
+
+struct PriorityClass {
+  double factor{1.0};  // the user's priority factor (lower is served sooner)
+  double share{1.0};   // fraction of users in this class
+};
+
+struct Workload {
+  std::string source{"<code>"};
+  std::string name;
+  std::string description;
+  double rate_per_min{1.0};      // Poisson arrivals, overridable by --rate
+  double zipf_exponent{0.8};     // popularity of the rank-r disc ~ 1 / r^exponent
+  double drift_period_h{0.0};    // every period the favourites change (0: never)
+  int drift_ranks{0};            // ... by rotating the ranking this many places
+  Distribution listening{Distribution::Kind::Constant, 60.0};
+  Distribution patience{Distribution::Kind::Never};
+  std::vector<PriorityClass> priorities{PriorityClass{}};
+  double over_requesting_share{0.0};  // share of arrivals that come from ...
+  int over_requesting_users{0};       // ... this many over-requesting users
+  std::optional<int> posts;           // overrides the plant's listening posts
+  // A user who picks a disc in use picks again (a kiosk that greys out discs
+  // in use) instead of being refused.
+  bool resample_busy_discs{false};
+};
+
+struct WorkloadError {
+  std::string file;
+  std::string key;
+  std::string problem;
+  std::string message() const { return file + ": " + key + ": " + problem; }
+};
+
+std::variant<Workload, WorkloadError> load_workload(const std::string& path);
+std::variant<Workload, WorkloadError> parse_workload(const std::string& yaml_text,
+                                                     const std::string& source_name);
+// Checks a workload built in code; the same rules as the loader.
+std::optional<WorkloadError> validate(const Workload& w);
+
+// Disc popularity: Zipf over a seeded random ranking of the discs, the
+// ranking rotating by drift_ranks every drift_period_h.
+class Popularity {
+ public:
+  Popularity(const Workload& w, int discs, std::uint64_t seed);
+  DiscId draw(Rng& rng, TimeUs now) const;
+  // Probability that a request at `now` is for disc d.
+  double probability(DiscId d, TimeUs now) const;
+  int discs() const { return static_cast<int>(ranking_.size()); }
+
+ private:
+  int shift(TimeUs now) const;
+  std::vector<DiscId> ranking_;  // rank -> disc, before drift
+  std::vector<int> rank_of_;     // disc -> rank, before drift
+  std::vector<double> cdf_;      // over ranks
+  TimeUs period_;
+  int drift_ranks_;
+};
+
+struct Arrival {
+  TimeUs at{0};
+  UserId user;
+  DiscId disc{core::kNoDisc};
+  TimeUs listening{0};
+  TimeUs patience{core::kNever};
+  double priority{1.0};
+  bool over_requesting{false};
+};
+
+// The arrivals of [0, horizon): the same (workload, discs, rate, seed) give
+// the same trace, whatever policy then serves it.
+std::vector<Arrival> generate_arrivals(const Workload& w, const Popularity& popularity,
+                                       double rate_per_min, TimeUs horizon, std::uint64_t seed);
+
+}  // namespace mhm::sim

@@ -1,0 +1,162 @@
+#include "mhm/sim/workload.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <map>
+
+namespace mhm::sim {
+namespace {
+
+const char* kMinimal = R"(
+name: t
+rate_per_min: 6
+listening: {distribution: constant, value_s: 30}
+patience: {distribution: never}
+)";
+
+Workload parsed(const std::string& text) {
+  auto r = parse_workload(text, "t.yaml");
+  if (auto* e = std::get_if<WorkloadError>(&r)) ADD_FAILURE() << e->message();
+  return std::get<Workload>(r);
+}
+
+WorkloadError refused(const std::string& text) {
+  auto r = parse_workload(text, "t.yaml");
+  EXPECT_TRUE(std::holds_alternative<WorkloadError>(r)) << "accepted:\n" << text;
+  return std::holds_alternative<WorkloadError>(r) ? std::get<WorkloadError>(r) : WorkloadError{};
+}
+
+TEST(Workload, ShippedWorkloadsLoad) {
+  for (const char* name : {"kiosk", "library"}) {
+    auto r = load_workload(std::string(MHM_WORKLOADS_DIR) + "/" + name + ".yaml");
+    ASSERT_TRUE(std::holds_alternative<Workload>(r)) << std::get<WorkloadError>(r).message();
+    const auto& w = std::get<Workload>(r);
+    EXPECT_EQ(w.name, name);
+    EXPECT_EQ(validate(w), std::nullopt);
+  }
+}
+
+TEST(Workload, MinimalFileTakesDocumentedDefaults) {
+  const Workload w = parsed(kMinimal);
+  EXPECT_DOUBLE_EQ(w.zipf_exponent, 0.8);
+  EXPECT_EQ(w.patience.kind, Distribution::Kind::Never);
+  ASSERT_EQ(w.priorities.size(), 1u);
+  EXPECT_FALSE(w.posts.has_value());
+}
+
+TEST(Workload, RefusalsNameFileKeyAndProblem) {
+  struct Case {
+    std::string text, key, problem;
+  };
+  const std::string base = "name: t\nlistening: {distribution: constant, value_s: 30}\npatience: {distribution: never}\n";
+  const std::vector<Case> cases = {
+      {base + "rate_per_min: 6\nbogus: 1\n", "bogus", "unknown key"},
+      {base, "rate_per_min", "missing"},
+      {base + "rate_per_min: -2\n", "rate_per_min", "must be positive"},
+      {base + "rate_per_min: fast\n", "rate_per_min", "must be a number"},
+      {"name: t\nrate_per_min: 1\npatience: {distribution: never}\n", "listening", "missing"},
+      {"name: t\nrate_per_min: 1\nlistening: {distribution: never}\npatience: {distribution: never}\n",
+       "listening.distribution", "unknown distribution"},
+      {"name: t\nrate_per_min: 1\nlistening: {distribution: uniform, min_s: 5, max_s: 2}\n"
+       "patience: {distribution: never}\n",
+       "listening.max_s", "below min_s"},
+      {base + "rate_per_min: 1\npriorities: [{factor: 1, share: 0.5}]\n", "priorities", "add up"},
+      {base + "rate_per_min: 1\npopularity: {zipf_exponent: 1, drift_ranks: 3}\n", "popularity", "go together"},
+      {base + "rate_per_min: 1\nover_requesting: {share: 0.1, users: 0}\n", "over_requesting.users", "at least 1"},
+      {base + "rate_per_min: 1\nposts: 0\n", "posts", "at least 1"},
+      {base + "rate_per_min: [1\n", "<yaml>", ""},
+  };
+  for (const auto& c : cases) {
+    const WorkloadError e = refused(c.text);
+    EXPECT_EQ(e.file, "t.yaml");
+    EXPECT_EQ(e.key, c.key) << c.text;
+    EXPECT_NE(e.problem.find(c.problem), std::string::npos) << e.message();
+  }
+  const auto missing = load_workload("/nonexistent/w.yaml");
+  ASSERT_TRUE(std::holds_alternative<WorkloadError>(missing));
+  EXPECT_EQ(std::get<WorkloadError>(missing).key, "<file>");
+}
+
+TEST(Distribution, SampleMeansMatch) {
+  Rng rng(7);
+  const std::vector<Distribution> ds = {
+      {Distribution::Kind::Exponential, 0, 20.0},
+      {Distribution::Kind::Uniform, 0, 0, 10.0, 20.0},
+      {Distribution::Kind::LogNormal, 0, 100.0, 0, 0, 0.5},
+  };
+  for (const auto& d : ds) {
+    double sum = 0;
+    const int n = 200000;
+    for (int i = 0; i < n; ++i) sum += core::to_seconds(d.sample(rng));
+    EXPECT_NEAR(sum / n, d.mean(), 0.01 * d.mean());
+  }
+  EXPECT_EQ(Distribution{Distribution::Kind::Never}.sample(rng), core::kNever);
+}
+
+TEST(Popularity, IsZipfAndSumsToOne) {
+  Workload w = parsed(kMinimal);
+  Popularity pop(w, 480, 1);
+  double total = 0.0;
+  for (int d = 0; d < 480; ++d) total += pop.probability(d, 0);
+  EXPECT_NEAR(total, 1.0, 1e-9);
+  // Draws follow probability(): the favourite's empirical share.
+  DiscId favourite = 0;
+  for (int d = 0; d < 480; ++d)
+    if (pop.probability(d, 0) > pop.probability(favourite, 0)) favourite = d;
+  Rng rng(3);
+  int hits = 0;
+  const int n = 100000;
+  for (int i = 0; i < n; ++i) hits += pop.draw(rng, 0) == favourite;
+  EXPECT_NEAR(static_cast<double>(hits) / n, pop.probability(favourite, 0), 0.004);
+  // Zipf: rank 1 against rank 2 is 2^0.8.
+  std::vector<double> p;
+  for (int d = 0; d < 480; ++d) p.push_back(pop.probability(d, 0));
+  std::sort(p.rbegin(), p.rend());
+  EXPECT_NEAR(p[0] / p[1], std::pow(2.0, 0.8), 1e-9);
+}
+
+TEST(Popularity, DriftChangesTheFavourites) {
+  Workload w = parsed(kMinimal);
+  w.drift_period_h = 1.0;
+  w.drift_ranks = 10;
+  Popularity pop(w, 480, 1);
+  const auto favourite = [&](TimeUs t) {
+    DiscId best = 0;
+    for (int d = 0; d < 480; ++d)
+      if (pop.probability(d, t) > pop.probability(best, t)) best = d;
+    return best;
+  };
+  const TimeUs hour = 3600 * core::kUsPerSecond;
+  EXPECT_EQ(favourite(0), favourite(hour - 1));
+  EXPECT_NE(favourite(0), favourite(hour));
+}
+
+TEST(Arrivals, PoissonAtTheRateAndReproducible) {
+  Workload w = parsed(kMinimal);
+  w.over_requesting_share = 0.1;
+  w.over_requesting_users = 2;
+  Popularity pop(w, 480, 5);
+  const TimeUs horizon = 100 * 3600 * core::kUsPerSecond;
+  const auto a = generate_arrivals(w, pop, 6.0, horizon, 42);
+  const auto b = generate_arrivals(w, pop, 6.0, horizon, 42);
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a[i].at, b[i].at);
+    EXPECT_EQ(a[i].disc, b[i].disc);
+    EXPECT_EQ(a[i].user, b[i].user);
+  }
+  const double expected = 6.0 * 60 * 100;  // 36000, sd 190
+  EXPECT_NEAR(static_cast<double>(a.size()), expected, 4 * std::sqrt(expected));
+  // Exponential gaps: the share of gaps above the mean is exp(-1).
+  int long_gaps = 0;
+  std::map<std::string, int> per_user;
+  for (std::size_t i = 1; i < a.size(); ++i) long_gaps += (a[i].at - a[i - 1].at) > 10 * core::kUsPerSecond;
+  for (const auto& x : a) per_user[x.user] += x.over_requesting;
+  EXPECT_NEAR(static_cast<double>(long_gaps) / static_cast<double>(a.size()), std::exp(-1.0), 0.01);
+  EXPECT_NEAR(per_user["greedy0"] + per_user["greedy1"], 0.1 * expected, 0.01 * expected);
+  EXPECT_NE(generate_arrivals(w, pop, 6.0, horizon, 43)[0].at, a[0].at);
+}
+
+}  // namespace
+}  // namespace mhm::sim
