@@ -56,6 +56,31 @@ std::string describe(const YAML::Node& node) {
   return "nothing";
 }
 
+// What a scalar key expects, in the words of the refusal.
+template <class T>
+constexpr const char* kExpected = "a value";
+template <>
+constexpr const char* kExpected<int> = "an integer";
+template <>
+constexpr const char* kExpected<double> = "a number";
+template <>
+constexpr const char* kExpected<bool> = "true or false";
+template <>
+constexpr const char* kExpected<std::string> = "a name";
+
+template <class T>
+bool decode(const YAML::Node& scalar, T& out) {
+  return YAML::convert<T>::decode(scalar, out);
+}
+// A NaN or infinite speed would pass every "> 0" check or poison the timing.
+bool decode(const YAML::Node& scalar, double& out) {
+  return YAML::convert<double>::decode(scalar, out) && std::isfinite(out);
+}
+bool decode(const YAML::Node& scalar, std::string& out) {
+  out = scalar.Scalar();
+  return true;
+}
+
 class Reader {
  public:
   explicit Reader(std::string file) : file_(std::move(file)) {}
@@ -73,10 +98,8 @@ class Reader {
   Failure read_section(const YAML::Node& root, const Section& section) const;
   Failure read_value(const YAML::Node& node, const std::string& key, const Target& target) const;
 
-  Failure read_scalar(const YAML::Node& node, const std::string& key, int& out) const;
-  Failure read_scalar(const YAML::Node& node, const std::string& key, double& out) const;
-  Failure read_scalar(const YAML::Node& node, const std::string& key, bool& out) const;
-  Failure read_scalar(const YAML::Node& node, const std::string& key, std::string& out) const;
+  template <class T>
+  Failure read_scalar(const YAML::Node& node, const std::string& key, T& out) const;
   Failure read_list(const YAML::Node& node, const std::string& key, std::vector<int>& out) const;
 
   std::string file_;
@@ -138,37 +161,13 @@ Failure Reader::read_value(const YAML::Node& node, const std::string& key,
       target);
 }
 
-Failure Reader::read_scalar(const YAML::Node& node, const std::string& key, int& out) const {
-  int value = 0;
-  if (!node.IsScalar() || !YAML::convert<int>::decode(node, value)) {
-    return fail(key, "expected an integer, got " + describe(node));
+template <class T>
+Failure Reader::read_scalar(const YAML::Node& node, const std::string& key, T& out) const {
+  T value{};
+  if (!node.IsScalar() || !decode(node, value)) {
+    return fail(key, std::string{"expected "} + kExpected<T> + ", got " + describe(node));
   }
-  out = value;
-  return std::nullopt;
-}
-
-Failure Reader::read_scalar(const YAML::Node& node, const std::string& key, double& out) const {
-  double value = 0.0;
-  if (!node.IsScalar() || !YAML::convert<double>::decode(node, value) || !std::isfinite(value)) {
-    return fail(key, "expected a number, got " + describe(node));
-  }
-  out = value;
-  return std::nullopt;
-}
-
-Failure Reader::read_scalar(const YAML::Node& node, const std::string& key, bool& out) const {
-  bool value = false;
-  if (!node.IsScalar() || !YAML::convert<bool>::decode(node, value)) {
-    return fail(key, "expected true or false, got " + describe(node));
-  }
-  out = value;
-  return std::nullopt;
-}
-
-Failure Reader::read_scalar(const YAML::Node& node, const std::string& key,
-                            std::string& out) const {
-  if (!node.IsScalar()) return fail(key, "expected a name, got " + describe(node));
-  out = node.Scalar();
+  out = std::move(value);
   return std::nullopt;
 }
 
@@ -178,7 +177,7 @@ Failure Reader::read_list(const YAML::Node& node, const std::string& key,
   std::vector<int> values;
   for (const auto& item : node) {
     int value = 0;
-    if (!item.IsScalar() || !YAML::convert<int>::decode(item, value)) {
+    if (!item.IsScalar() || !decode(item, value)) {
       return fail(key, "item " + std::to_string(values.size()) + ": expected an integer, got " +
                            describe(item));
     }
