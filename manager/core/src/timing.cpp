@@ -4,15 +4,25 @@
 #include <cstdlib>
 
 namespace mhm::core {
+namespace {
+
+// A valid but absurd plant (a kilometre pitch, a crawling axis) must not
+// overflow the integer clock: such a move simply never ends.
+TimeUs duration_us(double seconds) {
+  constexpr double kLongest = static_cast<double>(kNever / kUsPerSecond);
+  return seconds < kLongest ? from_seconds(seconds) : kNever;
+}
+
+}  // namespace
 
 TimingModel::TimingModel(const PlantConfig& cfg)
     : gripper_(cfg.gripper),
       carousel_(cfg.carousel),
-      pick_(from_seconds(cfg.gripper.pick_s)),
-      place_(from_seconds(cfg.gripper.place_s)),
-      load_(from_seconds(cfg.player.load_s)),
-      eject_(from_seconds(cfg.player.eject_s)),
-      connect_(from_seconds(cfg.matrix.connect_s)) {}
+      pick_(duration_us(cfg.gripper.pick_s)),
+      place_(duration_us(cfg.gripper.place_s)),
+      load_(duration_us(cfg.player.load_s)),
+      eject_(duration_us(cfg.player.eject_s)),
+      connect_(duration_us(cfg.matrix.connect_s)) {}
 
 double TimingModel::trapezoid_s(double distance, double v_max, double a_max) {
   if (distance <= 0.0) return 0.0;
@@ -24,12 +34,12 @@ double TimingModel::trapezoid_s(double distance, double v_max, double a_max) {
 
 TimeUs TimingModel::move(int from_level, int to_level) const {
   const double distance = std::abs(to_level - from_level) * gripper_.shelf_pitch_m;
-  return from_seconds(trapezoid_s(distance, gripper_.v_max_m_s, gripper_.a_max_m_s2));
+  return duration_us(trapezoid_s(distance, gripper_.v_max_m_s, gripper_.a_max_m_s2));
 }
 
 TimeUs TimingModel::rotate(double from_deg, double to_deg) const {
   const double distance = std::abs(angle_delta(from_deg, to_deg));
-  return from_seconds(trapezoid_s(distance, carousel_.v_max_deg_s, carousel_.a_max_deg_s2));
+  return duration_us(trapezoid_s(distance, carousel_.v_max_deg_s, carousel_.a_max_deg_s2));
 }
 
 double TimingModel::angle_delta(double from_deg, double to_deg) {

@@ -6,6 +6,7 @@
 
 #include "mhm/core/config.hpp"
 #include "mhm/core/high_level_planner.hpp"
+#include "mhm/core/timing.hpp"
 
 namespace mhm::core {
 namespace {
@@ -82,6 +83,12 @@ TEST(PlantConfigLoad, EightColumnsOfTwoHundredShelvesLoad) {
   EXPECT_DOUBLE_EQ(cfg.planner.timeout_factor, PlannerSpec{}.timeout_factor);
   EXPECT_EQ(cfg.users.max_active_requests, UsersSpec{}.max_active_requests);
   EXPECT_DOUBLE_EQ(cfg.housekeeper.half_life_h, HousekeeperSpec{}.half_life_h);
+  // Its timing follows its geometry: carousel level -1 to the top player at
+  // 201 is 202 levels = 5.05 m, so 5.05/1 + 1/2 = 5.55 s; 45 degrees between
+  // neighbouring columns is exactly v^2/a, so 2*sqrt(45/180) = 1 s.
+  const TimingModel timing{cfg};
+  EXPECT_EQ(timing.move(cfg.column.carousel_level, cfg.player_level(15)), 5'550'000);
+  EXPECT_EQ(timing.rotate(cfg.column_angle_deg(7), cfg.column_angle_deg(0)), 1'000'000);
 }
 
 TEST(PlantConfigLoad, ParsedTextKeepsItsSourceName) {

@@ -46,6 +46,16 @@ TEST(TimingMove, UsesTheConfiguredAxis) {
   EXPECT_EQ(model.move(0, 5), 2'828'427);
 }
 
+TEST(TimingMove, AnAbsurdButValidAxisNeverEndsInsteadOfOverflowing) {
+  PlantConfig cfg;
+  cfg.gripper.shelf_pitch_m = 1e300;
+  cfg.gripper.pick_s = 1e300;
+  const TimingModel model{cfg};
+  EXPECT_EQ(model.move(0, 100), kNever);
+  EXPECT_EQ(model.pick(), kNever);
+  EXPECT_EQ(model.move(0, 0), 0);
+}
+
 TEST(TimingRotate, LongTurnReachesTopSpeed) {
   // 90 deg: 90/90 + 90/180 = 1.5 s; 180 deg: 2 + 0.5 = 2.5 s
   EXPECT_EQ(kModel.rotate(0, 90), 1'500'000);
