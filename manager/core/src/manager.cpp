@@ -1090,6 +1090,7 @@ ManagerSnapshot Manager::snapshot() const {
   s.ended = impl_->ended;
   s.wait_mean_s = impl_->served == 0 ? 0.0 : impl_->wait_sum_s / static_cast<double>(impl_->served);
   s.net_actions = impl_->net.size();
+  s.pending_macros = impl_->planner.size();
   s.in_flight = impl_->net.in_flight();
   return s;
 }

@@ -35,6 +35,7 @@ struct ManagerSnapshot {
   std::uint64_t ended{0};
   double wait_mean_s{0.0};
   std::size_t net_actions{0};     // actions in the procedural net
+  std::size_t pending_macros{0};  // macro actions waiting in the planner's lists
   std::size_t in_flight{0};
 };
 

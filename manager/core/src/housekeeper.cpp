@@ -1,0 +1,205 @@
+#include "mhm/core/housekeeper.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <limits>
+#include <numeric>
+#include <stdexcept>
+#include <string>
+
+namespace mhm::core {
+
+namespace {
+constexpr double kEps = 1e-9;
+std::size_t ix(int i) { return static_cast<std::size_t>(i); }
+double sane_weight(double w) { return w > 0.0 && std::isfinite(w) ? w : 0.0; }
+}  // namespace
+
+Housekeeper::Housekeeper(const PlantConfig& cfg, const TimingModel& timing)
+    : timing_(timing),
+      shelves_(cfg.column.shelves),
+      handling_s_(to_seconds(timing.pick() + timing.place())),
+      hysteresis_(cfg.housekeeper.hysteresis) {
+  if (cfg.column.player_levels.empty())
+    throw std::invalid_argument("Housekeeper: a column needs at least one player");
+  for (int l = 0; l < shelves_; ++l) {
+    double best = std::numeric_limits<double>::infinity();
+    for (int p : cfg.column.player_levels) best = std::min(best, move_s(l, p));
+    delivery_.push_back(best);
+  }
+  by_delivery_.resize(ix(shelves_));
+  std::iota(by_delivery_.begin(), by_delivery_.end(), 0);
+  std::stable_sort(by_delivery_.begin(), by_delivery_.end(),
+                   [&](int a, int b) { return delivery_[ix(a)] < delivery_[ix(b)]; });
+}
+
+double Housekeeper::move_s(int from, int to) const { return to_seconds(timing_.move(from, to)); }
+
+double Housekeeper::delivery_s(int level) const {
+  if (level < 0 || level >= shelves_) return std::numeric_limits<double>::infinity();
+  return delivery_[ix(level)];
+}
+
+double Housekeeper::ideal_delivery_s(std::size_t rank) const {
+  return delivery_[ix(by_delivery_[std::min(rank, by_delivery_.size() - 1)])];
+}
+
+Housekeeper::ColumnDiscs Housekeeper::column_discs(int column, const PlantState& s,
+                                                   const std::vector<double>& popularity,
+                                                   DiscId except) const {
+  if (popularity.size() < ix(s.discs()))
+    throw std::invalid_argument("Housekeeper: popularity has " + std::to_string(popularity.size()) +
+                                " entries for " + std::to_string(s.discs()) + " discs");
+  ColumnDiscs cd;
+  for (int l = 0; l < shelves_; ++l) {
+    const DiscId d = s.shelf(column, l);
+    if (d == kNoDisc || d == except) continue;
+    cd.disc.push_back(d);
+    cd.level.push_back(l);
+    cd.weight.push_back(sane_weight(popularity[ix(d)]));
+    cd.popularity_sum += cd.weight.back();
+  }
+  // Without any recorded request every disc of the column is equally likely.
+  const double n = static_cast<double>(cd.weight.size());
+  for (double w : cd.weight) cd.share.push_back(cd.popularity_sum > 0.0 ? w / cd.popularity_sum : 1.0 / n);
+  return cd;
+}
+
+std::vector<std::size_t> Housekeeper::ranks(const ColumnDiscs& cd) {
+  std::vector<std::size_t> order(cd.disc.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    if (cd.weight[a] != cd.weight[b]) return cd.weight[a] > cd.weight[b];
+    return cd.disc[a] < cd.disc[b];
+  });
+  std::vector<std::size_t> rank(order.size());
+  for (std::size_t k = 0; k < order.size(); ++k) rank[order[k]] = k;
+  return rank;
+}
+
+double Housekeeper::expected_service_s(int column, int level, const PlantState& s,
+                                       const std::vector<double>& popularity) const {
+  const ColumnDiscs cd = column_discs(column, s, popularity);
+  double expected = 0.0;
+  for (std::size_t i = 0; i < cd.disc.size(); ++i)
+    expected += cd.share[i] * (move_s(level, cd.level[i]) + handling_s_ + delivery_[ix(cd.level[i])]);
+  return expected;
+}
+
+int Housekeeper::park_level(int column, const PlantState& s,
+                            const std::vector<double>& popularity) const {
+  const ColumnDiscs cd = column_discs(column, s, popularity);
+  if (cd.disc.empty()) return s.gripper_level(column);
+  // Only the access move depends on where the gripper waits.
+  int best = -1;
+  double best_cost = std::numeric_limits<double>::infinity();
+  for (int level : by_delivery_) {
+    double cost = 0.0;
+    for (std::size_t i = 0; i < cd.disc.size(); ++i) cost += cd.share[i] * move_s(level, cd.level[i]);
+    if (cost < best_cost - kEps) {
+      best = level;
+      best_cost = cost;
+    }
+  }
+  return best;
+}
+
+std::vector<int> Housekeeper::free_shelves(int column, const PlantState& s) const {
+  std::vector<int> free;
+  for (int level : by_delivery_)
+    if (s.shelf(column, level) == kNoDisc) free.push_back(level);
+  return free;
+}
+
+bool Housekeeper::worth(double gain_s, double cost_s) const {
+  return gain_s > kMinGainS && gain_s > hysteresis_ * cost_s;
+}
+
+std::optional<Housekeeper::Offer> Housekeeper::owner(const ColumnDiscs& cd,
+                                                     const std::vector<std::size_t>& rank,
+                                                     int level, std::size_t except) const {
+  const double d_to = delivery_[ix(level)];
+  std::optional<Offer> best;
+  for (std::size_t k = 0; k < cd.disc.size(); ++k) {
+    const double d_k = delivery_[ix(cd.level[k])];
+    const double gain = cd.share[k] * (d_k - d_to);
+    if (k == except || d_k <= d_to || !worth(gain, cd.share[k] * d_k)) continue;
+    if (!best || rank[k] < rank[best->disc]) best = Offer{k, gain};
+  }
+  return best;
+}
+
+std::optional<HousekeepingMove> Housekeeper::relocation(int column, const PlantState& s,
+                                                        const ColumnDiscs& cd) const {
+  const std::vector<int> free = free_shelves(column, s);
+  if (free.empty() || cd.popularity_sum <= 0.0) return std::nullopt;
+  const std::vector<std::size_t> rank = ranks(cd);
+  const auto delivery_of = [&](std::size_t i) { return delivery_[ix(cd.level[i])]; };
+  std::optional<HousekeepingMove> best;
+  const auto consider = [&](std::size_t i, int to, double gain) {
+    if (best && gain <= best->gain_s) return;
+    best = HousekeepingMove{HousekeepingMove::Kind::Relocate, column, -1, cd.disc[i], cd.level[i],
+                            to, gain};
+  };
+
+  // Promotion: each free shelf goes to the most popular disc it is markedly nearer for.
+  for (int to : free)
+    if (const auto offer = owner(cd, rank, to)) consider(offer->disc, to, offer->gain_s);
+  if (best) return best;
+
+  // Eviction: j leaves shelf a for the nearest free shelf beyond it, so that a's
+  // owner i (more popular) takes a next, and j comes back to i's old shelf if
+  // that is worth it; done only when the whole exchange passes the test.
+  for (std::size_t j = 0; j < cd.disc.size(); ++j) {
+    const double d_j = delivery_of(j);
+    const auto beyond = std::find_if(free.begin(), free.end(),
+                                     [&](int level) { return delivery_[ix(level)] > d_j; });
+    const auto offer = owner(cd, rank, cd.level[j], j);
+    if (beyond == free.end() || !offer || rank[offer->disc] > rank[j]) continue;
+    const std::size_t i = offer->disc;
+    const double d_i = delivery_of(i), d_to = delivery_[ix(*beyond)];
+    const bool comes_back = d_to > d_i && worth(cd.share[j] * (d_to - d_i), cd.share[j] * d_to);
+    const double d_back = comes_back ? d_i : d_to;
+    const double net = cd.share[i] * (d_i - d_j) - cd.share[j] * (d_back - d_j);
+    if (worth(net, cd.share[i] * d_i + cd.share[j] * d_j)) consider(j, *beyond, net);
+  }
+  return best;
+}
+
+std::optional<HousekeepingMove> Housekeeper::propose(int column, const PlantState& s,
+                                                     const std::vector<double>& popularity) const {
+  if (s.gripper(column) != kNoDisc) return std::nullopt;
+  const ColumnDiscs cd = column_discs(column, s, popularity);
+  if (cd.disc.empty()) return std::nullopt;
+  if (auto move = relocation(column, s, cd)) return move;
+  const int park = park_level(column, s, popularity);
+  const int at = s.gripper_level(column);
+  if (std::abs(at - park) <= 1) return std::nullopt;
+  const double gain = expected_service_s(column, at, s, popularity) -
+                      expected_service_s(column, park, s, popularity);
+  return HousekeepingMove{HousekeepingMove::Kind::Park, column, park, kNoDisc, -1, -1, gain};
+}
+
+int Housekeeper::return_shelf(int column, DiscId d, const PlantState& s,
+                              const std::vector<double>& popularity) const {
+  const ColumnDiscs cd = column_discs(column, s, popularity, d);
+  const double mine = s.known_disc(d) ? sane_weight(popularity[ix(d)]) : 0.0;
+  std::size_t rank = 0;
+  for (std::size_t i = 0; i < cd.disc.size(); ++i)
+    if (cd.weight[i] > mine || (cd.weight[i] == mine && cd.disc[i] < d)) ++rank;
+  const double ideal = ideal_delivery_s(rank);
+  int best = -1;
+  double best_miss = std::numeric_limits<double>::infinity();
+  for (int level : by_delivery_) {  // nearest the players first: ties go nearer
+    if (s.shelf(column, level) != kNoDisc) continue;
+    const double miss = std::abs(delivery_[ix(level)] - ideal);
+    if (miss < best_miss - kEps) {
+      best = level;
+      best_miss = miss;
+    }
+  }
+  return best;
+}
+
+}  // namespace mhm::core
