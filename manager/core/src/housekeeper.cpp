@@ -125,7 +125,43 @@ std::optional<Housekeeper::Offer> Housekeeper::owner(const ColumnDiscs& cd,
     const double d_k = delivery_[ix(cd.level[k])];
     const double gain = cd.share[k] * (d_k - d_to);
     if (k == except || d_k <= d_to || !worth(gain, cd.share[k] * d_k)) continue;
-    if (!best || rank[k] < rank[best->disc]) best = Offer{k, gain};
+    if (!best || rank[k] < rank[best->disc]) best = Offer{k, gain, level};
+  }
+  return best;
+}
+
+// Promotion: each free shelf goes to the most popular disc it is markedly nearer for.
+std::optional<Housekeeper::Offer> Housekeeper::promotion(const ColumnDiscs& cd,
+                                                         const std::vector<std::size_t>& rank,
+                                                         const std::vector<int>& free) const {
+  std::optional<Offer> best;
+  for (int to : free) {
+    const auto offer = owner(cd, rank, to);
+    if (offer && (!best || offer->gain_s > best->gain_s)) best = Offer{offer->disc, offer->gain_s, to};
+  }
+  return best;
+}
+
+// Eviction: j leaves its shelf for the nearest free shelf beyond it, so that the
+// shelf's owner i (more popular) takes it next, and j comes back to i's old
+// shelf if that is worth it; proposed only when the whole exchange is worth it.
+std::optional<Housekeeper::Offer> Housekeeper::eviction(const ColumnDiscs& cd,
+                                                        const std::vector<std::size_t>& rank,
+                                                        const std::vector<int>& free) const {
+  std::optional<Offer> best;
+  for (std::size_t j = 0; j < cd.disc.size(); ++j) {
+    const double d_j = delivery_[ix(cd.level[j])];
+    const auto beyond = std::find_if(free.begin(), free.end(),
+                                     [&](int level) { return delivery_[ix(level)] > d_j; });
+    const auto offer = owner(cd, rank, cd.level[j], j);
+    if (beyond == free.end() || !offer || rank[offer->disc] > rank[j]) continue;
+    const std::size_t i = offer->disc;
+    const double d_i = delivery_[ix(cd.level[i])], d_to = delivery_[ix(*beyond)];
+    const bool comes_back = d_to > d_i && worth(cd.share[j] * (d_to - d_i), cd.share[j] * d_to);
+    const double d_back = comes_back ? d_i : d_to;
+    const double net = cd.share[i] * (d_i - d_j) - cd.share[j] * (d_back - d_j);
+    if (worth(net, cd.share[i] * d_i + cd.share[j] * d_j) && (!best || net > best->gain_s))
+      best = Offer{j, net, *beyond};
   }
   return best;
 }
@@ -135,36 +171,15 @@ std::optional<HousekeepingMove> Housekeeper::relocation(int column, const PlantS
   const std::vector<int> free = free_shelves(column, s);
   if (free.empty() || cd.popularity_sum <= 0.0) return std::nullopt;
   const std::vector<std::size_t> rank = ranks(cd);
-  const auto delivery_of = [&](std::size_t i) { return delivery_[ix(cd.level[i])]; };
-  std::optional<HousekeepingMove> best;
-  const auto consider = [&](std::size_t i, int to, double gain) {
-    if (best && gain <= best->gain_s) return;
-    best = HousekeepingMove{HousekeepingMove::Kind::Relocate, column, -1, cd.disc[i], cd.level[i],
-                            to, gain};
-  };
-
-  // Promotion: each free shelf goes to the most popular disc it is markedly nearer for.
-  for (int to : free)
-    if (const auto offer = owner(cd, rank, to)) consider(offer->disc, to, offer->gain_s);
-  if (best) return best;
-
-  // Eviction: j leaves shelf a for the nearest free shelf beyond it, so that a's
-  // owner i (more popular) takes a next, and j comes back to i's old shelf if
-  // that is worth it; done only when the whole exchange passes the test.
-  for (std::size_t j = 0; j < cd.disc.size(); ++j) {
-    const double d_j = delivery_of(j);
-    const auto beyond = std::find_if(free.begin(), free.end(),
-                                     [&](int level) { return delivery_[ix(level)] > d_j; });
-    const auto offer = owner(cd, rank, cd.level[j], j);
-    if (beyond == free.end() || !offer || rank[offer->disc] > rank[j]) continue;
-    const std::size_t i = offer->disc;
-    const double d_i = delivery_of(i), d_to = delivery_[ix(*beyond)];
-    const bool comes_back = d_to > d_i && worth(cd.share[j] * (d_to - d_i), cd.share[j] * d_to);
-    const double d_back = comes_back ? d_i : d_to;
-    const double net = cd.share[i] * (d_i - d_j) - cd.share[j] * (d_back - d_j);
-    if (worth(net, cd.share[i] * d_i + cd.share[j] * d_j)) consider(j, *beyond, net);
-  }
-  return best;
+  auto offer = promotion(cd, rank, free);
+  if (!offer) offer = eviction(cd, rank, free);
+  if (!offer) return std::nullopt;
+  HousekeepingMove move{HousekeepingMove::Kind::Relocate, column};
+  move.disc = cd.disc[offer->disc];
+  move.from_level = cd.level[offer->disc];
+  move.to_level = offer->to_level;
+  move.gain_s = offer->gain_s;
+  return move;
 }
 
 std::optional<HousekeepingMove> Housekeeper::propose(int column, const PlantState& s,
@@ -178,7 +193,10 @@ std::optional<HousekeepingMove> Housekeeper::propose(int column, const PlantStat
   if (std::abs(at - park) <= 1) return std::nullopt;
   const double gain = expected_service_s(column, at, s, popularity) -
                       expected_service_s(column, park, s, popularity);
-  return HousekeepingMove{HousekeepingMove::Kind::Park, column, park, kNoDisc, -1, -1, gain};
+  HousekeepingMove move{HousekeepingMove::Kind::Park, column};
+  move.park_level = park;
+  move.gain_s = gain;
+  return move;
 }
 
 int Housekeeper::return_shelf(int column, DiscId d, const PlantState& s,

@@ -90,9 +90,11 @@ class Housekeeper {
   static std::vector<std::size_t> ranks(const ColumnDiscs& cd);
   std::optional<HousekeepingMove> relocation(int column, const PlantState& s,
                                              const ColumnDiscs& cd) const;
+  // A relocation candidate.
   struct Offer {
     std::size_t disc;  // index in ColumnDiscs
     double gain_s;
+    int to_level;
   };
   // The column's free shelf levels, nearest the players first.
   std::vector<int> free_shelves(int column, const PlantState& s) const;
@@ -100,6 +102,10 @@ class Housekeeper {
   // The most popular disc (but `except`) for which shelf `level` is worth a move.
   std::optional<Offer> owner(const ColumnDiscs& cd, const std::vector<std::size_t>& rank, int level,
                              std::size_t except = SIZE_MAX) const;
+  std::optional<Offer> promotion(const ColumnDiscs& cd, const std::vector<std::size_t>& rank,
+                                 const std::vector<int>& free) const;
+  std::optional<Offer> eviction(const ColumnDiscs& cd, const std::vector<std::size_t>& rank,
+                                const std::vector<int>& free) const;
 
   TimingModel timing_;
   int shelves_;

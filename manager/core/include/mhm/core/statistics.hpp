@@ -17,6 +17,7 @@ class RequestStatistics {
   // One request for d at now. O(1) amortised. Throws std::out_of_range for an unknown disc.
   void record(DiscId d, TimeUs now);
   // Decayed request count of d at now: each past request counts 2^(-age / half_life).
+  // 0 for an unknown disc (never requested).
   double weight(DiscId d, TimeUs now) const;
   std::vector<double> weights(TimeUs now) const;
   double total(TimeUs now) const;
