@@ -157,6 +157,14 @@ struct Manager::Impl {
 
   void note(TimeUs now, const std::string& text) { out.note(now, text); }
 
+  void user_touched(const UserId& u) {
+    for (const UserRecord& r : users.records())
+      if (r.user == u) return out.user_changed(r);
+    UserRecord gone;  // forgotten by the registry: nothing of it to keep
+    gone.user = u;
+    out.user_changed(gone);
+  }
+
   void publish(RequestRecord& r, RequestState s, std::string reason, TimeUs now) {
     r.status.state = s;
     r.status.reason = std::move(reason);
@@ -578,6 +586,9 @@ struct Manager::Impl {
       failures[n.action.agent] = 0;
       if (auto err = current.apply(n.action))
         note(now, "report of " + to_string(n.action.agent) + " contradicts the manager's state: " + *err);
+      else if (n.action.disc != kNoDisc &&
+               (n.action.kind == ActionKind::Pick || n.action.kind == ActionKind::Place))
+        out.disc_moved(n.action.disc, current.where(n.action.disc));
       net.complete(n.action.id);
       progress_task(n, now);
       node_gone(n);
@@ -686,39 +697,71 @@ struct Manager::Impl {
     }
   }
 
+  // Work that will bring the disc home or to its listener is already there.
   bool disc_has_work(DiscId d) const {
-    if (by_disc[ix(d)] != 0) return true;
+    if (RequestId r = by_disc[ix(d)]; r != 0) {
+      // A Deliver cannot take a disc out of a player: that needs a stop first.
+      if (predicted.where(d).kind != PlaceKind::Player) return true;
+      auto it = requests.find(r);
+      if (it != requests.end() && (it->second.task != 0 || it->second.status.state == RequestState::Playing))
+        return true;
+    }
     for (const auto& [id, n] : net.nodes())
       if (n.action.disc == d) return true;
     for (int c = 0; c < cfg.columns; ++c)
       for (const auto& m : planner.pending(c))
-        if (m.disc == d) return true;
+        if (m.disc == d && m.kind != MacroKind::Deliver) return true;
     return false;
   }
 
-  // A disc left where nobody will take it (in a gripper, a slot, on a tray)
-  // gets a macro action to bring it home.
+  bool player_has_work(int p) const {
+    if (net.last_on(player(p)) != 0) return true;
+    for (const auto& [id, n] : net.nodes())
+      if (n.action.player == p || n.action.place == player_place(cfg.column_of_player(p), p)) return true;
+    return false;
+  }
+
+  // A disc left where nobody will take it (in a gripper, a slot, a player)
+  // gets the work that brings it home; a post left connected to no listener
+  // is disconnected.
   void recover_orphans(TimeUs now) {
     for (DiscId d = 0; d < predicted.discs(); ++d) {
       const Place w = predicted.where(d);
       if (w.kind == PlaceKind::Shelf || w.kind == PlaceKind::None || uncertain[ix(d)]) continue;
       if (disc_has_work(d)) continue;
+      note(now, "recovering disc " + std::to_string(d) + " from " + to_string(w));
+      if (w.kind == PlaceKind::Player) {
+        if (player_has_work(w.index)) continue;
+        const PlayerMode mode = predicted.player_mode(w.index);
+        if (mode == PlayerMode::Loaded || mode == PlayerMode::Playing) {
+          const TaskId t = next_task++;
+          tasks[t].kind = TaskKind::Stop;
+          add_player_action(t, ActionKind::Eject, w.index, d, {}, now);
+        }
+        add_return(d, w.index, now);
+        continue;
+      }
       MacroAction m;
       m.id = next_macro++;
       m.disc = d;
       m.created = now;
-      if (w.kind == PlaceKind::Player) {
-        if (predicted.player_mode(w.index) != PlayerMode::Tray) continue;
-        m.kind = MacroKind::Return;
-        m.player = w.index;
-        m.column = cfg.column_of_player(w.index);
-      } else {
-        m.kind = MacroKind::Stow;
-        m.column = w.kind == PlaceKind::Gripper ? w.column : first_column_in_service();
-        if (m.column < 0) continue;
-      }
-      note(now, "recovering disc " + std::to_string(d) + " from " + to_string(w));
+      m.kind = MacroKind::Stow;
+      m.column = w.kind == PlaceKind::Gripper ? w.column : first_column_in_service();
+      if (m.column < 0) continue;
       planner.add(m);
+    }
+    for (PostId q = 0; q < predicted.posts(); ++q) {
+      const int p = predicted.post_player(q);
+      if (p < 0) continue;
+      RequestId r = by_post[ix(q)];
+      auto it = requests.find(r);
+      const bool listening = it != requests.end() && it->second.status.player == p &&
+                             it->second.status.state == RequestState::Playing;
+      if (listening || (it != requests.end() && it->second.task != 0)) continue;
+      if (matrix_post[ix(q)] != 0 && net.find(matrix_post[ix(q)]) != nullptr) continue;
+      const TaskId t = next_task++;
+      tasks[t].kind = TaskKind::Stop;
+      add_matrix(t, ActionKind::Disconnect, q, p, {}, now);
     }
   }
 
@@ -879,6 +922,7 @@ struct Manager::Impl {
     publish(rec, s, std::move(reason), now);
     ++ended;
     users.on_ended(rec.status.user);
+    user_touched(rec.status.user);
     auto u = by_user.find(rec.status.user);
     if (u != by_user.end() && u->second == rec.status.id) by_user.erase(u);
     if (by_disc[ix(rec.status.disc)] == rec.status.id) by_disc[ix(rec.status.disc)] = 0;
@@ -891,7 +935,10 @@ struct Manager::Impl {
 
   Result<RequestId> play(const PlayRequest& req, TimeUs now) {
     if (req.user.empty() || req.user.size() > 64) return reject(RejectReason::Malformed, "the user name must be 1 to 64 characters");
-    if (auto no = users.admit(req.user, now)) return *no;
+    if (auto no = users.admit(req.user, now)) {
+      user_touched(req.user);
+      return *no;
+    }
     if (!current.known_disc(req.disc))
       return reject(RejectReason::UnknownDisc, "disc " + std::to_string(req.disc) + " is unknown (the library has discs 0.." +
                                                    std::to_string(cfg.discs - 1) + ")");
@@ -926,6 +973,7 @@ struct Manager::Impl {
     by_post[ix(req.post)] = id;
     by_disc[ix(req.disc)] = id;
     users.on_accepted(req.user, now);
+    user_touched(req.user);
     stats.record(req.disc, now);
     popularity_at = -1;
     std::fill(settled.begin(), settled.end(), false);
@@ -993,6 +1041,7 @@ struct Manager::Impl {
   Result<double> set_priority(const UserId& user, double f, TimeUs now) {
     auto r = users.set_priority(user, f);
     if (std::holds_alternative<Rejection>(r)) return r;
+    user_touched(user);
     if (auto u = by_user.find(user); u != by_user.end()) {
       const RequestRecord& rec = requests.at(u->second);
       if (rec.macro != 0)
@@ -1000,6 +1049,119 @@ struct Manager::Impl {
     }
     after_change(now);
     return r;
+  }
+
+  // --------------------------------------------------- restart and audit
+  void restore(const PersistedState& stored, const PlantState& truth, TimeUs now) {
+    users.restore(stored.users);
+    if (!stored.statistics.empty()) stats.restore(stored.statistics, stored.statistics_reference);
+    next_request = std::max<RequestId>(stored.next_request, 1);
+    for (DiscId d : stored.uncertain)
+      if (current.known_disc(d)) uncertain[ix(d)] = true;
+    adopt_truth(truth, now);
+    for (RequestStatus st : stored.requests) {
+      if (is_final(st.state) || !current.known_disc(st.disc) || st.post < 0 || st.post >= cfg.posts) continue;
+      next_request = std::max(next_request, st.id + 1);
+      RequestRecord& rec = requests[st.id];
+      rec.status = st;
+      by_user[st.user] = st.id;
+      by_post[ix(st.post)] = st.id;
+      by_disc[ix(st.disc)] = st.id;
+      auto it = requests.find(st.id);
+      const int p = st.player;
+      const bool still_playing = st.state == RequestState::Playing && p >= 0 && p < cfg.players() &&
+                                 current.player_disc(p) == st.disc &&
+                                 current.player_mode(p) == PlayerMode::Playing &&
+                                 current.post_player(st.post) == p;
+      if (still_playing) {
+        publish(rec, RequestState::Playing, "still playing after a manager restart", now);
+      } else if (uncertain[ix(st.disc)]) {
+        end_request(it, RequestState::Failed, "disc " + std::to_string(st.disc) +
+                                                  "'s whereabouts are uncertain after a manager restart", now);
+      } else {
+        rec.status.player = -1;
+        rec.status.playing_at = -1;
+        queue_deliver(rec, now);
+        publish(rec, RequestState::Queued, "replanned after a manager restart", now);
+      }
+    }
+    recover_orphans(now);
+    after_change(now);
+  }
+
+  // Adopts the agents' truth wholesale (no action is in flight at a restart).
+  void adopt_truth(const PlantState& truth, TimeUs now) {
+    for (DiscId d = 0; d < current.discs(); ++d) {
+      const Place was = current.where(d);
+      const Place is = truth.where(d);
+      if (is.kind == PlaceKind::None) uncertain[ix(d)] = true;
+      else uncertain[ix(d)] = false;
+      if (was != is) {
+        note(now, "disc " + std::to_string(d) + " was at " + to_string(was) + ", agents say " + to_string(is));
+        out.disc_moved(d, is);
+      }
+    }
+    current = truth;
+    recompute_predicted();
+  }
+
+  std::set<DiscId> discs_in_flight() const {
+    std::set<DiscId> out_discs;
+    for (const auto& [id, n] : net.nodes()) {
+      if (n.state != NodeState::Sent) continue;
+      if (n.action.disc != kNoDisc) out_discs.insert(n.action.disc);
+      if (n.action.agent.kind == AgentKind::Player) {
+        const DiscId d = current.player_disc(n.action.agent.index);
+        if (d != kNoDisc) out_discs.insert(d);
+      }
+    }
+    return out_discs;
+  }
+
+  AuditReport audit(const PlantState& truth, bool repair, TimeUs now) {
+    AuditReport report;
+    const std::set<DiscId> moving = discs_in_flight();
+    for (DiscId d = 0; d < current.discs() && d < truth.discs(); ++d) {
+      if (moving.contains(d)) {
+        report.skipped.push_back(d);
+        continue;
+      }
+      const Place m = current.where(d);
+      const Place a = truth.where(d);
+      if (m != a || (uncertain[ix(d)] && a.kind == PlaceKind::None))
+        report.differences.push_back({d, m, a});
+      if (!repair) continue;
+      if (m != a) {
+        current.put(d, a);
+        out.disc_moved(d, a);
+      }
+      uncertain[ix(d)] = a.kind == PlaceKind::None;
+      if (a.kind == PlaceKind::Player && !player_has_work(a.index))
+        current.set_player_mode(a.index, truth.player_mode(a.index));
+    }
+    if (repair) {
+      report.repaired = true;
+      note(now, "audit repaired " + std::to_string(report.differences.size()) + " difference(s)");
+      recompute_predicted();
+      recover_orphans(now);
+      after_change(now);
+    }
+    return report;
+  }
+
+  PersistedState persisted(TimeUs now) const {
+    PersistedState p;
+    p.plant = current;
+    for (const auto& [id, r] : requests)
+      if (!is_final(r.status.state)) p.requests.push_back(r.status);
+    p.users = users.records();
+    p.statistics = stats.raw();
+    p.statistics_reference = stats.reference_time();
+    p.next_request = next_request;
+    for (DiscId d = 0; d < current.discs(); ++d)
+      if (uncertain[ix(d)]) p.uncertain.push_back(d);
+    (void)now;
+    return p;
   }
 };
 
@@ -1010,7 +1172,30 @@ Manager::Manager(const PlantConfig& cfg, ManagerOutputs& out, TimeUs now)
 Manager::Manager(const PlantConfig& cfg, ManagerOutputs& out, TimeUs now, PlantState initial)
     : impl_(std::make_unique<Impl>(cfg, out, now, std::move(initial))) {}
 
+Manager::Manager(const PlantConfig& cfg, ManagerOutputs& out, TimeUs now, const PersistedState& stored,
+                 const PlantState& agents_truth)
+    : Manager(cfg, out, now, stored.plant) {
+  impl_->restore(stored, agents_truth, now);
+}
+
 Manager::~Manager() = default;
+
+AuditReport Manager::audit(const PlantState& agents_truth, bool repair, TimeUs now) {
+  return impl_->audit(agents_truth, repair, now);
+}
+
+PersistedState Manager::persisted(TimeUs now) const { return impl_->persisted(now); }
+
+std::string AuditReport::text() const {
+  std::string t;
+  for (const AuditDifference& d : differences)
+    t += "disc " + std::to_string(d.disc) + ": manager says " + to_string(d.manager) + ", agents say " +
+         to_string(d.agents) + "\n";
+  if (differences.empty()) t = "no differences\n";
+  if (!skipped.empty()) t += std::to_string(skipped.size()) + " disc(s) in motion not compared\n";
+  if (repaired && !differences.empty()) t += "repaired from the agents' truth\n";
+  return t;
+}
 
 Result<RequestId> Manager::play(const PlayRequest& r, TimeUs now) { return impl_->play(r, now); }
 Result<RequestId> Manager::stop(const UserId& u, TimeUs now) { return impl_->stop(u, now); }

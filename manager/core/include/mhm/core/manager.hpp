@@ -12,6 +12,7 @@
 #include "mhm/core/plant_state.hpp"
 #include "mhm/core/requests.hpp"
 #include "mhm/core/types.hpp"
+#include "mhm/core/users.hpp"
 
 namespace mhm::core {
 
@@ -26,6 +27,35 @@ class ManagerOutputs {
   // Implementations must not call back into the Manager from these calls:
   // schedule the consequence (a report, a refusal) as a later event.
   virtual void note(TimeUs /*now*/, const std::string& /*text*/) {}
+  // For the store: a disc's place in the current state changed (a report,
+  // a reconciliation, an audit repair); a user's record changed.
+  virtual void disc_moved(DiscId /*disc*/, const Place& /*now_at*/) {}
+  virtual void user_changed(const UserRecord& /*record*/) {}
+};
+
+// What survives a manager restart (the store keeps it, DESIGN.md section 3).
+struct PersistedState {
+  PlantState plant;                     // disc locations as last stored
+  std::vector<RequestStatus> requests;  // accepted and not final
+  std::vector<UserRecord> users;
+  std::vector<double> statistics;       // RequestStatistics::raw()
+  TimeUs statistics_reference{0};
+  RequestId next_request{1};
+  std::vector<DiscId> uncertain;        // discs whose whereabouts are not known
+};
+
+// One disc whose place differs between the manager and the agents' truth.
+struct AuditDifference {
+  DiscId disc{kNoDisc};
+  Place manager;  // where the manager believed it was
+  Place agents;   // where the agents say it is (None: no agent has it)
+};
+
+struct AuditReport {
+  std::vector<AuditDifference> differences;
+  std::vector<DiscId> skipped;   // in the hands of an action in flight: not compared
+  bool repaired{false};
+  std::string text() const;      // one line per difference, for operators
 };
 
 struct ManagerSnapshot {
@@ -44,6 +74,12 @@ class Manager {
   Manager(const PlantConfig& cfg, ManagerOutputs& out, TimeUs now);
   // Starts from a known plant state (a restart, or a test's layout).
   Manager(const PlantConfig& cfg, ManagerOutputs& out, TimeUs now, PlantState initial);
+  // A restart: the stored state, reconciled with what the agents report
+  // (`agents_truth`, their transient-local status) before serving. Requests
+  // that were on their way are planned again from where their disc now is;
+  // a request whose disc is found playing at its post goes on playing.
+  Manager(const PlantConfig& cfg, ManagerOutputs& out, TimeUs now, const PersistedState& stored,
+          const PlantState& agents_truth);
   ~Manager();
   Manager(const Manager&) = delete;
   Manager& operator=(const Manager&) = delete;
@@ -59,6 +95,13 @@ class Manager {
   void on_report(const ActionReport& report, TimeUs now);
   void on_agent_alive(AgentId agent, bool alive, TimeUs now);
   void set_in_service(AgentId agent, bool in_service, TimeUs now);
+
+  // Compares the current state with the agents' truth (like a tape
+  // library's audit). With repair, the manager adopts the agents' truth,
+  // and discs found again are no longer uncertain.
+  AuditReport audit(const PlantState& agents_truth, bool repair, TimeUs now);
+  // Everything the store keeps, at `now`.
+  PersistedState persisted(TimeUs now) const;
 
   // Timeouts, housekeeping, deferred planning. Call at next_wakeup() or later.
   void tick(TimeUs now);
