@@ -189,6 +189,23 @@ TEST(Housekeeper, PromotesAPopularDiscToTheBestFreeShelf) {
   EXPECT_EQ(s.shelf(0, 97), 2);
 }
 
+TEST(Housekeeper, NearMeansNearThePlayersWhereverTheyAre) {
+  PlantConfig cfg = column_config(100, 2);
+  cfg.column.player_levels = {-3, -2, -1};  // players below the shelves
+  cfg.column.carousel_level = -4;
+  const Housekeeper hk(cfg, TimingModel(cfg));
+  EXPECT_LT(hk.delivery_s(0), hk.delivery_s(99));
+  PlantState s = layout(cfg, {99, 50});
+  const std::vector<double> pop{10.0, 1.0};
+  const auto m = hk.propose(0, s, pop);
+  ASSERT_TRUE(m);
+  EXPECT_EQ(m->disc, 0);
+  EXPECT_EQ(m->to_level, 0);
+  EXPECT_EQ(hk.return_shelf(0, 0, layout(cfg, {}), pop), 0);
+  EXPECT_LE(hk.park_level(0, s, pop), 99);
+  EXPECT_GE(hk.park_level(0, s, pop), 98);
+}
+
 TEST(Housekeeper, TheMostPopularDiscGetsTheNearShelfFirst) {
   const PlantConfig cfg = column_config(100, 2);
   const Housekeeper hk(cfg, TimingModel(cfg));
