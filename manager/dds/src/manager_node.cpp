@@ -2,6 +2,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include "mhm/manager_dds/protocol.hpp"
 #include "mhm/wire/convert.hpp"
 #include "mhm/wire/topics.hpp"
 
@@ -107,7 +108,7 @@ ManagerNode::ManagerNode(std::unique_ptr<wire::Node> node, const core::PlantConf
   commands_ = node_->writer<wire::Command>(wire::topics::kCommand, wire::qos::stream_writer());
   statuses_ = node_->writer<wire::RequestStatus>(wire::topics::kRequestStatus,
                                                  wire::qos::request_status_writer(limits_));
-  replies_ = node_->writer<wire::UserReply>(wire::topics::kUserReply, wire::qos::user_reply_writer(limits_));
+  replies_ = node_->writer<wire::UserReply>(wire::topics::kUserReply, reply_writer_qos(limits_));
   snapshots_ = node_->writer<wire::PlantSnapshot>(wire::topics::kPlantState, wire::qos::snapshot_writer());
 }
 

@@ -6,8 +6,6 @@
 namespace mhm::manager_dds {
 namespace {
 
-constexpr std::size_t kMaxKind = static_cast<std::size_t>(RequestKind::Audit);
-
 bool needs_user(RequestKind k) {
   return k == RequestKind::Play || k == RequestKind::Stop || k == RequestKind::Priority;
 }
@@ -89,7 +87,7 @@ void dispatch(core::Manager& m, const wire::UserRequest& r, core::TimeUs now, wi
 }  // namespace
 
 std::optional<std::string> malformed(const wire::UserRequest& r, const core::PlantConfig& cfg) {
-  if (r.kind() > kMaxKind) return "unknown request kind " + std::to_string(r.kind());
+  if (r.kind() > kLastRequestKind) return "unknown request kind " + std::to_string(r.kind());
   const auto kind = static_cast<RequestKind>(r.kind());
   if (needs_user(kind) && r.user().size() == 0) return "the request names no user";
   switch (kind) {

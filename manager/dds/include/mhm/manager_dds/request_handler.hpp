@@ -9,11 +9,9 @@
 
 #include "mhm/wire/types.hpp"
 #include "mhm/core/manager.hpp"
+#include "mhm/manager_dds/protocol.hpp"
 
 namespace mhm::manager_dds {
-
-// The numbering of UserRequest.kind on the wire (idl/mhm.idl).
-enum class RequestKind : std::uint8_t { Play, Stop, Cancel, Priority, Service, Audit };
 
 // Why `request` cannot be given to the core, or nullopt when it can.
 std::optional<std::string> malformed(const wire::UserRequest& request, const core::PlantConfig& cfg);

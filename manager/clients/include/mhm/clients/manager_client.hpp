@@ -1,0 +1,80 @@
+#pragma once
+// The user's side of the manager over DDS, shared by mhmctl, mhm_loadgen and
+// the integration tests: one request in, its reply out (matched by client
+// name and sequence number), request statuses as they change, and the
+// latest plant snapshot. Listener callbacks only store and notify.
+
+#include <chrono>
+#include <condition_variable>
+#include <functional>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <variant>
+
+#include "mhm/manager_dds/protocol.hpp"
+#include "mhm/wire/node.hpp"
+#include "mhm/wire/qos.hpp"
+
+namespace mhm::clients {
+
+namespace dds = eprosima::fastdds::dds;
+using Clock = std::chrono::steady_clock;
+
+wire::UserRequest play_request(const std::string& user, int post, int disc);
+wire::UserRequest stop_request(const std::string& user);
+wire::UserRequest cancel_request(std::uint64_t request_id);
+wire::UserRequest priority_request(const std::string& user, double factor);
+wire::UserRequest service_request(const std::string& agent, bool in_service);
+
+// No answer in time: the manager is not running, not on this domain, or busy.
+struct NoAnswer {
+  std::string what;
+};
+
+class ManagerClient {
+ public:
+  static std::variant<std::unique_ptr<ManagerClient>, wire::NodeError> create(const wire::NodeOptions& options);
+  ~ManagerClient();
+
+  // Sends one request and waits for its reply. Waits first (within the same
+  // deadline) for the manager's request reader and reply writer to match,
+  // so the reply of a volatile topic cannot be missed.
+  std::variant<wire::UserReply, NoAnswer> call(wire::UserRequest request, Clock::duration timeout);
+
+  // The newest snapshot, waiting for one if none came yet.
+  std::optional<wire::PlantSnapshot> snapshot(Clock::duration timeout);
+
+  // The latest status of a request, once `done(status)` holds or the deadline passes.
+  std::optional<wire::RequestStatus> wait_status(std::uint64_t id,
+                                                 const std::function<bool(const wire::RequestStatus&)>& done,
+                                                 Clock::time_point deadline);
+  std::optional<wire::RequestStatus> status(std::uint64_t id);
+  // Called (on a DDS thread) for every request status received.
+  void on_status(std::function<void(const wire::RequestStatus&)> callback);
+
+  const std::string& name() const { return name_; }
+
+ private:
+  class Listener;
+  explicit ManagerClient(std::unique_ptr<wire::Node> node);
+  bool wait_matched(Clock::time_point deadline);
+
+  std::string name_;
+  std::uint64_t next_seq_{1};
+  std::unique_ptr<wire::Node> node_;
+  std::unique_ptr<Listener> listener_;
+  wire::Writer<wire::UserRequest> requests_;
+  wire::Reader<wire::UserReply> replies_;
+
+  std::mutex mutex_;
+  std::condition_variable changed_;
+  std::map<std::uint64_t, wire::UserReply> reply_by_seq_;
+  std::map<std::uint64_t, wire::RequestStatus> status_by_id_;
+  std::optional<wire::PlantSnapshot> snapshot_;
+  std::function<void(const wire::RequestStatus&)> status_callback_;
+};
+
+}  // namespace mhm::clients
