@@ -5,3 +5,4 @@ mhm_gtest(housekeeper_test LABEL unit SOURCES housekeeper_test.cpp LIBS mhm_core
 mhm_gtest(planner_test LABEL unit SOURCES planner_test.cpp LIBS mhm_core)
 mhm_gtest(manager_test LABEL unit SOURCES manager_test.cpp LIBS mhm_core)
 mhm_gtest(net_test LABEL unit SOURCES net_test.cpp LIBS mhm_core)
+mhm_gtest(housekeeping_day_test LABEL unit SOURCES housekeeping_day_test.cpp LIBS mhm_core)
