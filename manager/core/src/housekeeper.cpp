@@ -28,13 +28,24 @@ Housekeeper::Housekeeper(const PlantConfig& cfg, const TimingModel& timing)
     for (int p : cfg.column.player_levels) best = std::min(best, move_s(l, p));
     delivery_.push_back(best);
   }
+  // park_level weighs every shelf against every disc: look the moves up.
+  if (shelves_ <= kMaxTableShelves) {
+    std::vector<double> table(ix(shelves_ * shelves_));
+    for (int a = 0; a < shelves_; ++a)
+      for (int b = 0; b < shelves_; ++b) table[ix(a * shelves_ + b)] = move_s(a, b);
+    shelf_move_s_ = std::move(table);
+  }
   by_delivery_.resize(ix(shelves_));
   std::iota(by_delivery_.begin(), by_delivery_.end(), 0);
   std::stable_sort(by_delivery_.begin(), by_delivery_.end(),
                    [&](int a, int b) { return delivery_[ix(a)] < delivery_[ix(b)]; });
 }
 
-double Housekeeper::move_s(int from, int to) const { return to_seconds(timing_.move(from, to)); }
+double Housekeeper::move_s(int from, int to) const {
+  if (!shelf_move_s_.empty() && from >= 0 && from < shelves_ && to >= 0 && to < shelves_)
+    return shelf_move_s_[ix(from * shelves_ + to)];
+  return to_seconds(timing_.move(from, to));
+}
 
 double Housekeeper::delivery_s(int level) const {
   if (level < 0 || level >= shelves_) return std::numeric_limits<double>::infinity();
@@ -66,16 +77,17 @@ Housekeeper::ColumnDiscs Housekeeper::column_discs(int column, const PlantState&
   return cd;
 }
 
-std::vector<std::size_t> Housekeeper::ranks(const ColumnDiscs& cd) {
-  std::vector<std::size_t> order(cd.disc.size());
-  std::iota(order.begin(), order.end(), 0);
-  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+Housekeeper::Ranking Housekeeper::ranking(const ColumnDiscs& cd) {
+  Ranking r;
+  r.order.resize(cd.disc.size());
+  std::iota(r.order.begin(), r.order.end(), 0);
+  std::sort(r.order.begin(), r.order.end(), [&](std::size_t a, std::size_t b) {
     if (cd.weight[a] != cd.weight[b]) return cd.weight[a] > cd.weight[b];
     return cd.disc[a] < cd.disc[b];
   });
-  std::vector<std::size_t> rank(order.size());
-  for (std::size_t k = 0; k < order.size(); ++k) rank[order[k]] = k;
-  return rank;
+  r.rank.resize(r.order.size());
+  for (std::size_t k = 0; k < r.order.size(); ++k) r.rank[r.order[k]] = k;
+  return r;
 }
 
 double Housekeeper::expected_service_s(int column, int level, const PlantState& s,
@@ -116,27 +128,25 @@ bool Housekeeper::worth(double gain_s, double cost_s) const {
   return gain_s > kMinGainS && gain_s > hysteresis_ * cost_s;
 }
 
-std::optional<Housekeeper::Offer> Housekeeper::owner(const ColumnDiscs& cd,
-                                                     const std::vector<std::size_t>& rank,
-                                                     int level, std::size_t except) const {
+std::optional<Housekeeper::Offer> Housekeeper::owner(const ColumnDiscs& cd, const Ranking& r,
+                                                     int level, std::size_t above_rank) const {
   const double d_to = delivery_[ix(level)];
-  std::optional<Offer> best;
-  for (std::size_t k = 0; k < cd.disc.size(); ++k) {
-    const double d_k = delivery_[ix(cd.level[k])];
-    const double gain = cd.share[k] * (d_k - d_to);
-    if (k == except || d_k <= d_to || !worth(gain, cd.share[k] * d_k)) continue;
-    if (!best || rank[k] < rank[best->disc]) best = Offer{k, gain, level};
+  for (std::size_t k = 0; k < std::min(above_rank, r.order.size()); ++k) {
+    const std::size_t i = r.order[k];
+    const double d_i = delivery_[ix(cd.level[i])];
+    const double gain = cd.share[i] * (d_i - d_to);
+    if (d_i > d_to && worth(gain, cd.share[i] * d_i)) return Offer{i, gain, level};
   }
-  return best;
+  return std::nullopt;
 }
 
 // Promotion: each free shelf goes to the most popular disc it is markedly nearer for.
 std::optional<Housekeeper::Offer> Housekeeper::promotion(const ColumnDiscs& cd,
-                                                         const std::vector<std::size_t>& rank,
+                                                         const Ranking& r,
                                                          const std::vector<int>& free) const {
   std::optional<Offer> best;
   for (int to : free) {
-    const auto offer = owner(cd, rank, to);
+    const auto offer = owner(cd, r, to);
     if (offer && (!best || offer->gain_s > best->gain_s)) best = Offer{offer->disc, offer->gain_s, to};
   }
   return best;
@@ -146,15 +156,16 @@ std::optional<Housekeeper::Offer> Housekeeper::promotion(const ColumnDiscs& cd,
 // shelf's owner i (more popular) takes it next, and j comes back to i's old
 // shelf if that is worth it; proposed only when the whole exchange is worth it.
 std::optional<Housekeeper::Offer> Housekeeper::eviction(const ColumnDiscs& cd,
-                                                        const std::vector<std::size_t>& rank,
+                                                        const Ranking& r,
                                                         const std::vector<int>& free) const {
   std::optional<Offer> best;
   for (std::size_t j = 0; j < cd.disc.size(); ++j) {
     const double d_j = delivery_[ix(cd.level[j])];
     const auto beyond = std::find_if(free.begin(), free.end(),
                                      [&](int level) { return delivery_[ix(level)] > d_j; });
-    const auto offer = owner(cd, rank, cd.level[j], j);
-    if (beyond == free.end() || !offer || rank[offer->disc] > rank[j]) continue;
+    if (beyond == free.end()) continue;
+    const auto offer = owner(cd, r, cd.level[j], r.rank[j]);  // more popular than j
+    if (!offer) continue;
     const std::size_t i = offer->disc;
     const double d_i = delivery_[ix(cd.level[i])], d_to = delivery_[ix(*beyond)];
     const bool comes_back = d_to > d_i && worth(cd.share[j] * (d_to - d_i), cd.share[j] * d_to);
@@ -170,9 +181,9 @@ std::optional<HousekeepingMove> Housekeeper::relocation(int column, const PlantS
                                                         const ColumnDiscs& cd) const {
   const std::vector<int> free = free_shelves(column, s);
   if (free.empty() || cd.popularity_sum <= 0.0) return std::nullopt;
-  const std::vector<std::size_t> rank = ranks(cd);
-  auto offer = promotion(cd, rank, free);
-  if (!offer) offer = eviction(cd, rank, free);
+  const Ranking r = ranking(cd);
+  auto offer = promotion(cd, r, free);
+  if (!offer) offer = eviction(cd, r, free);
   if (!offer) return std::nullopt;
   HousekeepingMove move{HousekeepingMove::Kind::Relocate, column};
   move.disc = cd.disc[offer->disc];

@@ -47,6 +47,8 @@ class Housekeeper {
  public:
   // A relocation must save at least this much per request of its column.
   static constexpr double kMinGainS = 0.002;
+  // Up to this many shelves per column, shelf-to-shelf moves are tabulated.
+  static constexpr int kMaxTableShelves = 1024;
 
   // Throws std::invalid_argument for a column without players.
   Housekeeper(const PlantConfig& cfg, const TimingModel& timing);
@@ -86,8 +88,12 @@ class Housekeeper {
   double move_s(int from, int to) const;
   // Delivery time of the shelf a disc of this popularity rank deserves.
   double ideal_delivery_s(std::size_t rank) const;
-  // Ranks (0 = most popular) of the column's discs; ties by disc id.
-  static std::vector<std::size_t> ranks(const ColumnDiscs& cd);
+  // The column's discs by popularity, most popular first (ties by disc id).
+  struct Ranking {
+    std::vector<std::size_t> order;  // indices in ColumnDiscs
+    std::vector<std::size_t> rank;   // rank[order[k]] == k
+  };
+  static Ranking ranking(const ColumnDiscs& cd);
   std::optional<HousekeepingMove> relocation(int column, const PlantState& s,
                                              const ColumnDiscs& cd) const;
   // A relocation candidate.
@@ -99,12 +105,13 @@ class Housekeeper {
   // The column's free shelf levels, nearest the players first.
   std::vector<int> free_shelves(int column, const PlantState& s) const;
   bool worth(double gain_s, double cost_s) const;
-  // The most popular disc (but `except`) for which shelf `level` is worth a move.
-  std::optional<Offer> owner(const ColumnDiscs& cd, const std::vector<std::size_t>& rank, int level,
-                             std::size_t except = SIZE_MAX) const;
-  std::optional<Offer> promotion(const ColumnDiscs& cd, const std::vector<std::size_t>& rank,
+  // The most popular disc, among the `above_rank` most popular, for which shelf
+  // `level` is worth a move.
+  std::optional<Offer> owner(const ColumnDiscs& cd, const Ranking& r, int level,
+                             std::size_t above_rank = SIZE_MAX) const;
+  std::optional<Offer> promotion(const ColumnDiscs& cd, const Ranking& r,
                                  const std::vector<int>& free) const;
-  std::optional<Offer> eviction(const ColumnDiscs& cd, const std::vector<std::size_t>& rank,
+  std::optional<Offer> eviction(const ColumnDiscs& cd, const Ranking& r,
                                 const std::vector<int>& free) const;
 
   TimingModel timing_;
@@ -113,6 +120,7 @@ class Housekeeper {
   double hysteresis_;
   std::vector<double> delivery_;    // by shelf level
   std::vector<int> by_delivery_;    // shelf levels, nearest the players first
+  std::vector<double> shelf_move_s_;  // move_s between shelves, when there are not too many
 };
 
 }  // namespace mhm::core
