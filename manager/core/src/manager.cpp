@@ -140,6 +140,16 @@ struct Manager::Impl {
   TimeUs start;
   TimeUs popularity_at{-1};
   std::vector<double> popularity_cache;
+  // Per column, what a transfer into it needs (a free player near the port,
+  // a spare shelf), valid while the predicted state is unchanged: the planner
+  // asks it for every pending macro action, and under overload there are many.
+  struct Intake {
+    int player{-1};
+    bool spare{false};
+  };
+  std::uint64_t predicted_version{0};
+  mutable std::uint64_t intake_version{~0ULL};
+  mutable std::vector<Intake> intake_cache;
 
   // ---------------------------------------------------------------- helpers
   bool in_service(AgentId a) const {
@@ -207,6 +217,17 @@ struct Manager::Impl {
     for (int i = 0; i < ppc; ++i)
       if (predicted.player_disc(column * ppc + i) != kNoDisc) ++out_discs;
     return free_shelves > out_discs;
+  }
+
+  const std::vector<Intake>& intake() const {
+    if (intake_version == predicted_version) return intake_cache;
+    intake_cache.assign(ix(cfg.columns), Intake{});
+    for (int b = 0; b < cfg.columns; ++b) {
+      if (!in_service(linear_element(b)) || predicted.gripper(b) != kNoDisc) continue;
+      intake_cache[ix(b)] = {nearest_free_player(b, cfg.column.carousel_level), has_spare_shelf(b)};
+    }
+    intake_version = predicted_version;
+    return intake_cache;
   }
 
   int empty_slot_nearest(int column) const {
@@ -306,10 +327,11 @@ struct Manager::Impl {
     const int slot = empty_slot_nearest(a);
     if (slot < 0) return std::nullopt;
     std::optional<Route> best;
+    const std::vector<Intake>& intakes = intake();
     for (int b = 0; b < cfg.columns; ++b) {
-      if (b == a || !in_service(linear_element(b)) || predicted.gripper(b) != kNoDisc) continue;
-      const int p = nearest_free_player(b, cfg.column.carousel_level);
-      if (p < 0 || !has_spare_shelf(b)) continue;
+      if (b == a) continue;
+      const int p = intakes[ix(b)].player;
+      if (p < 0 || !intakes[ix(b)].spare) continue;
       Route cand{.source = src, .column = a, .to_column = b, .player = p, .slot = slot};
       finish_estimate(cand, acquired, level);
       if (!best || cand.estimate_s < best->estimate_s) best = cand;
@@ -351,6 +373,7 @@ struct Manager::Impl {
                   TimeUs now) {
     const NodeId id = net.add(a, task, after, std::move(chains));
     a.id = id;
+    ++predicted_version;
     if (auto err = predicted.apply(a)) {
       // A planner bug: the predicted state refuses the plan. Say it loudly;
       // the device will refuse too and the fault path recovers.
@@ -486,16 +509,15 @@ struct Manager::Impl {
       progress = false;
       for (int c = 0; c < cfg.columns; ++c) {
         if (!can_commit(c) || planner.pending(c).empty()) continue;
-        std::map<MacroId, Route> routes;
         auto estimate = [&](const MacroAction& m) -> std::optional<double> {
           auto r = route(m, now);
           if (!r) return std::nullopt;
-          routes[m.id] = *r;
           return r->estimate_s;
         };
         const auto chosen = planner.select(c, estimate, now);
         if (!chosen) continue;
-        commit(*planner.take(*chosen), routes.at(*chosen), now);
+        const MacroAction m = *planner.take(*chosen);
+        commit(m, *route(m, now), now);  // the same route: nothing changed since select
         progress = true;
       }
     }
@@ -555,6 +577,7 @@ struct Manager::Impl {
   }
 
   void recompute_predicted() {
+    ++predicted_version;
     predicted = current;
     for (const auto& [id, n] : net.nodes()) (void)predicted.apply(n.action);
   }
@@ -774,6 +797,7 @@ struct Manager::Impl {
   void take_out(AgentId a, const char* kind, const std::string& why, TimeUs now) {
     Service& s = service[a];
     const bool was_in = s.in();
+    ++predicted_version;  // what can take work has changed
     if (std::string_view(kind) == "operator") s.operator_out = true;
     else if (std::string_view(kind) == "dead") s.dead = true;
     else s.faulted = true;
@@ -797,6 +821,7 @@ struct Manager::Impl {
     if (it == service.end()) return;
     Service& s = it->second;
     const bool was_in = s.in();
+    ++predicted_version;  // what can take work has changed
     if (std::string_view(kind) == "operator") s.operator_out = false;
     if (std::string_view(kind) == "dead") s.dead = false;
     // A restarted agent, or one an operator put back, is trusted again.
