@@ -21,8 +21,8 @@ Housekeeper::Housekeeper(const PlantConfig& cfg, const TimingModel& timing)
       shelves_(cfg.column.shelves),
       handling_s_(to_seconds(timing.pick() + timing.place())),
       hysteresis_(cfg.housekeeper.hysteresis) {
-  if (cfg.column.player_levels.empty())
-    throw std::invalid_argument("Housekeeper: a column needs at least one player");
+  if (cfg.column.player_levels.empty() || shelves_ <= 0)
+    throw std::invalid_argument("Housekeeper: a column needs shelves and at least one player");
   for (int l = 0; l < shelves_; ++l) {
     double best = std::numeric_limits<double>::infinity();
     for (int p : cfg.column.player_levels) best = std::min(best, move_s(l, p));

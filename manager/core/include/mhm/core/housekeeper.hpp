@@ -40,7 +40,8 @@ struct HousekeepingMove {
   int park_level{-1};                   // Park: where to wait
   DiscId disc{kNoDisc};                 // Relocate: which disc
   int from_level{-1}, to_level{-1};     // Relocate: shelf levels in the column
-  double gain_s{0};                     // expected saving (s per request) it brings
+  double gain_s{0};                     // expected saving (s per request of the column) it
+                                        // brings; for an eviction, that of the whole exchange
 };
 
 class Housekeeper {
@@ -50,7 +51,7 @@ class Housekeeper {
   // Up to this many shelves per column, shelf-to-shelf moves are tabulated.
   static constexpr int kMaxTableShelves = 1024;
 
-  // Throws std::invalid_argument for a column without players.
+  // Throws std::invalid_argument for a column without shelves or players.
   Housekeeper(const PlantConfig& cfg, const TimingModel& timing);
 
   // Expected time for this column's gripper, waiting at `level`, to serve the next request of
