@@ -15,12 +15,14 @@ listening:                  # how long a customer listens
   min_s: 10.0
   max_s: 20.0
 patience:                   # how long a customer waits before walking away
-  distribution: exponential
-  mean_s: 180.0
+  distribution: lognormal   # few leave in the first minute, some stay for ten
+  mean_s: 240.0
+  sigma: 0.6
 priorities:                 # priority factor (lower is served sooner) and share of users
   - {factor: 1.0, share: 0.9}
   - {factor: 0.5, share: 0.1}   # staff demonstrating a disc
 over_requesting:
   share: 0.02               # 2 % of the requests come from ...
   users: 3                  # ... three customers who keep pressing the button
+resample_busy_discs: true   # the kiosk greys out discs in use; the customer picks another
 posts: 200                  # headphones along the counter (the plant file's 30 would cap the queue)

@@ -14,12 +14,14 @@ listening:
   mean_s: 2400.0            # 40 min on average, a long tail of whole operas
   sigma: 0.5
 patience:
-  distribution: exponential
-  mean_s: 900.0             # a quarter of an hour
+  distribution: lognormal
+  mean_s: 1200.0            # twenty minutes on average
+  sigma: 0.6
 priorities:
   - {factor: 1.0, share: 0.95}
   - {factor: 0.5, share: 0.05}  # researchers with a reservation
 over_requesting:
   share: 0.01
   users: 2
+resample_busy_discs: true   # the catalogue shows discs in use; the user picks another
 posts: 60                   # listening posts (more than the plant file's 30, so a queue can form)

@@ -1,0 +1,53 @@
+#pragma once
+// A lower bound on the mean waiting time that no policy can beat on the same
+// arrivals, even knowing the future (docs/RESULTS.md explains why it holds).
+//
+// Gripper relaxation: each request needs at least its unavoidable gripper
+// work (pick, the least travel to any player that can reach it, place), and
+// only then its load. Any schedule of C grippers can be emulated by one
+// machine C times as fast (processor sharing), and on one machine preemptive
+// SRPT minimises the sum of completion times for any release dates. So
+// sum(wait) >= SRPT flow on the fast machine + sum(load).
+//
+// Player relaxation: from load start to eject end a player is busy at least
+// load + listening + eject. The real load start times form a feasible
+// schedule of those jobs on P players; the same emulation argument bounds
+// the sum of their completions by SRPT on one machine P times as fast, and
+// wait_i >= completion_i - occupancy_i + load.
+//
+// The larger of the two sums is the bound.
+
+#include <string>
+#include <vector>
+
+#include "mhm/core/types.hpp"
+
+namespace mhm::sim {
+
+struct BoundJob {
+  core::TimeUs release{0};
+  double work_s{0.0};
+};
+
+// Sum over jobs of (completion - release), seconds, under preemptive SRPT on
+// one machine of the given speed: the least possible sum for these jobs.
+double srpt_total_flow_s(std::vector<BoundJob> jobs, double speed);
+
+// One request that reached playing, as the bound needs it.
+struct BoundRequest {
+  core::TimeUs arrival{0};
+  double gripper_work_s{0.0};  // unavoidable gripper work before it can be loaded
+  double load_s{0.0};          // 0 when its disc was already loaded
+  double occupancy_s{0.0};     // least time it holds a player: load + listening + eject
+};
+
+struct WaitBound {
+  double mean_s{0.0};
+  double gripper_mean_s{0.0};
+  double player_mean_s{0.0};
+  std::string binding;  // "gripper" or "player"
+};
+
+WaitBound wait_lower_bound(const std::vector<BoundRequest>& requests, int grippers, int players);
+
+}  // namespace mhm::sim

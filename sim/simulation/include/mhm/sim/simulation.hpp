@@ -1,0 +1,136 @@
+#pragma once
+// The manager core run against the simulated plant in virtual time. It wires
+// engine, devices and core::Manager through the ManagerOutputs seam exactly
+// as the DDS adapter does: Manager::send -> Device::begin -> an event at its
+// end -> Manager::on_report; a refusal becomes a failed report; the manager
+// is ticked at next_wakeup(). Simulated users arrive from the workload's
+// trace, stop after their listening time and give up after their patience.
+
+#include <cstdint>
+#include <map>
+#include <set>
+#include <memory>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+#include "mhm/core/config.hpp"
+#include "mhm/core/high_level_planner.hpp"
+#include "mhm/core/manager.hpp"
+#include "mhm/sim/devices.hpp"
+#include "mhm/sim/engine.hpp"
+#include "mhm/sim/lower_bound.hpp"
+#include "mhm/sim/workload.hpp"
+
+namespace mhm::sim {
+
+struct SimSetup {
+  core::PlantConfig plant;  // validated; planner.policy is replaced by `policy`
+  Workload workload;
+  std::string policy{"spt"};
+  double rate_per_min{1.0};
+  double hours{1.0};
+  std::uint64_t seed{1};
+  // After the last arrival, how long requests still waiting may take to be
+  // served or to give up before the run ends (counted as unfinished).
+  double drain_hours{2.0};
+};
+
+struct WaitStats {
+  double mean_s{0}, p50_s{0}, p95_s{0}, p99_s{0}, max_s{0};
+};
+
+struct SimResult {
+  std::string policy;
+  std::string workload;
+  double rate_per_min{0};
+  std::uint64_t seed{0};
+  std::uint64_t requests{0};   // arrivals
+  std::uint64_t accepted{0};
+  std::uint64_t served{0};     // reached playing
+  std::uint64_t abandoned{0};
+  std::uint64_t rejected{0};   // refused by the manager
+  std::uint64_t no_post{0};    // found every listening post taken
+  std::uint64_t failed{0};
+  std::uint64_t unfinished{0}; // still waiting when the run ended
+  std::map<std::string, std::uint64_t> rejections;  // by reason code
+  WaitStats wait;
+  std::vector<double> gripper_utilization;  // per column, busy share of the run
+  std::vector<double> offered_load;         // per column, least gripper work per second
+  std::uint64_t carousel_transfers{0};
+  std::uint64_t actions{0};
+  std::uint64_t device_refusals{0};  // physically impossible commands: planner bugs
+  std::uint64_t events{0};
+  double sim_hours{0};
+  double wall_s{0};
+  WaitBound bound;
+};
+
+class Simulation final : private core::ManagerOutputs {
+ public:
+  explicit Simulation(SimSetup setup);
+  ~Simulation() override;
+  Simulation(const Simulation&) = delete;
+  Simulation& operator=(const Simulation&) = delete;
+
+  SimResult run();
+
+  // For tests.
+  const PhysicalPlant& plant() const { return plant_; }
+  const core::Manager& manager() const { return *manager_; }
+  Device& device(AgentId id);
+
+ private:
+  struct Listener;
+
+  void send(const core::Action& command) override;
+  void publish(const core::RequestStatus& status) override;
+
+  void schedule(TimeUs at, EventPriority p, std::function<void()> fn);
+  void sync_wakeup();
+  void arrive(const Arrival& a);
+  DiscId choose_disc(const Arrival& a);
+  UserId user_for(const Arrival& a);
+  std::pair<core::Result<core::RequestId>, int> play_at_a_free_post(const UserId& user, DiscId disc, TimeUs now);
+  BoundRequest bound_inputs(DiscId disc) const;
+  void give_up(core::RequestId id);
+  void started_playing(Listener& l);
+  void ended(Listener& l, core::RequestState s);
+  void action_ended(const core::Action& a);
+  void report(const core::Action& a, bool ok, std::string reason);
+  bool anyone_waiting() const;
+  SimResult collect(double wall_s) const;
+
+  SimSetup setup_;
+  PhysicalPlant plant_;
+  std::vector<std::unique_ptr<Device>> devices_;
+  Engine engine_;
+  AsFastAsPossible pacing_;
+  Popularity popularity_;
+  Rng rng_;
+  std::unique_ptr<core::Manager> manager_;
+
+  std::vector<int> free_posts_;  // a stack, lowest on top
+  std::vector<int> disc_users_;  // listeners per disc (for resampling)
+  std::set<UserId> active_users_;    // regulars with a request under way
+  std::set<UserId> known_regulars_;  // regulars whose priority was set
+  std::unordered_map<core::RequestId, std::unique_ptr<Listener>> listeners_;
+  std::size_t waiting_{0};
+  EventId wakeup_event_{0};
+  TimeUs wakeup_at_{core::kNever};
+  TimeUs last_tick_{-1};
+
+  SimResult counts_;
+  std::vector<double> waits_s_;
+  std::vector<BoundRequest> served_bounds_;
+  std::vector<TimeUs> gripper_busy_;
+  std::vector<double> offered_work_s_;
+};
+
+// Applies the workload's overrides to the plant, sets the policy and checks
+// everything; the error text names the file, the key and the problem.
+std::variant<SimSetup, std::string> make_setup(const core::PlantConfig& plant, const Workload& w,
+                                               const std::string& policy, double rate_per_min,
+                                               double hours, std::uint64_t seed);
+
+}  // namespace mhm::sim
