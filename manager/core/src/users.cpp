@@ -51,7 +51,9 @@ const UserRegistry::User* UserRegistry::find(const UserId& u) const {
 
 // Attempts at t count while now - t < window.
 void UserRegistry::expire(User& user, TimeUs now) const {
-  while (!user.attempts.empty() && now - user.attempts.front() >= window_) user.attempts.pop_front();
+  const auto first_in = std::find_if(user.attempts.begin(), user.attempts.end(),
+                                     [&](TimeUs t) { return now - t < window_; });
+  user.attempts.erase(user.attempts.begin(), first_in);
   if (user.disqualified_until != 0 && user.disqualified_until <= now) {
     user.disqualified_until = 0;
     user.disqualified_because.clear();
@@ -147,7 +149,7 @@ std::vector<UserRecord> UserRegistry::records() const {
   out.reserve(users_.size());
   for (const auto& [id, user] : users_)
     out.push_back({id, user.active, user.priority, user.disqualified_until,
-                   user.disqualified_because, {user.attempts.begin(), user.attempts.end()}});
+                   user.disqualified_because, user.attempts});
   std::sort(out.begin(), out.end(),
             [](const UserRecord& a, const UserRecord& b) { return a.user < b.user; });
   return out;
@@ -161,7 +163,7 @@ void UserRegistry::restore(const std::vector<UserRecord>& records) {
     user.priority = r.priority;
     user.disqualified_until = r.disqualified_until;
     user.disqualified_because = r.disqualified_because;
-    user.attempts.assign(r.attempts.begin(), r.attempts.end());
+    user.attempts = r.attempts;
     std::sort(user.attempts.begin(), user.attempts.end());
   }
   sweep_at_size_ = std::max(kMinSweepSize, 2 * users_.size());

@@ -5,7 +5,6 @@
 // while, and every refusal says which limit, the numbers, and until when.
 
 #include <cstddef>
-#include <deque>
 #include <optional>
 #include <string>
 #include <unordered_map>
@@ -63,7 +62,9 @@ class UserRegistry {
     std::optional<double> priority;
     TimeUs disqualified_until{0};
     std::string disqualified_because;
-    std::deque<TimeUs> attempts;  // oldest first
+    // Oldest first; at most max_requests_per_window + 1 long (cleared on disqualification),
+    // so a small vector beats a deque (which allocates a 512-byte block per user).
+    std::vector<TimeUs> attempts;
   };
 
   const User* find(const UserId& u) const;
