@@ -34,6 +34,8 @@ find_package(Threads REQUIRED)
 enable_testing()
 
 add_subdirectory(manager/core)
+find_package(SQLite3 REQUIRED)
+add_subdirectory(manager/store)
 add_subdirectory(sim)
 if(MHM_WITH_DDS)
   find_package(fastcdr REQUIRED)

@@ -1,7 +1,7 @@
 include(GoogleTest)
 include(MhmTests)
 # One folder per area; each owns its CMakeLists.
-foreach(dir unit/config unit/core unit/sim unit/wire sim)
+foreach(dir unit/config unit/core unit/sim unit/wire unit/store sim)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

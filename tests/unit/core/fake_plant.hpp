@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include <functional>
 #include <map>
 #include <queue>
 #include <set>
@@ -27,6 +28,12 @@ class FakePlant : public ManagerOutputs {
       : cfg_(cfg), timing_(cfg), truth_(PlantState::initial(cfg)) {}
 
   void attach(Manager& m) { manager_ = &m; }
+  // The manager is gone (killed): actions in flight still end in the truth,
+  // their reports are lost.
+  void detach() { manager_ = nullptr; }
+  // Every call into the manager (a report, a tick) runs inside `wrap`, e.g.
+  // one store transaction per call.
+  void wrap_calls(std::function<void(const std::function<void()>&)> wrap) { wrap_ = std::move(wrap); }
 
   // ManagerOutputs
   void send(const Action& a) override {
@@ -50,7 +57,7 @@ class FakePlant : public ManagerOutputs {
   // Runs events (and manager ticks) until `until` or until nothing is left.
   void run_until(TimeUs until) {
     while (true) {
-      const TimeUs wake = manager_->next_wakeup();
+      const TimeUs wake = manager_ ? manager_->next_wakeup() : kNever;
       const TimeUs next_event = events_.empty() ? kNever : events_.top().at;
       const TimeUs t = std::min(wake, next_event);
       if (t == kNever || t > until) break;
@@ -60,7 +67,7 @@ class FakePlant : public ManagerOutputs {
         events_.pop();
         finish(e.action);
       } else {
-        manager_->tick(now_);
+        call([&] { manager_->tick(now_); });
       }
     }
     now_ = std::max(now_, until == kNever ? now_ : until);
@@ -109,13 +116,19 @@ class FakePlant : public ManagerOutputs {
       r.ok = false;
       r.reason = *err;
     }
-    manager_->on_report(r, now_);
+    if (manager_) call([&] { manager_->on_report(r, now_); });
+  }
+
+  void call(const std::function<void()>& f) {
+    if (wrap_) wrap_(f);
+    else f();
   }
 
   PlantConfig cfg_;
   TimingModel timing_;
   PlantState truth_;
   Manager* manager_{nullptr};
+  std::function<void(const std::function<void()>&)> wrap_;
   TimeUs now_{0};
   std::uint64_t seq_{0};
   std::priority_queue<Event, std::vector<Event>, std::greater<>> events_;

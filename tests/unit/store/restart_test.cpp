@@ -1,0 +1,241 @@
+// The manager killed at random instants of a loaded run (the Manager and its
+// Store destroyed without stopping, sometimes in the middle of a call) and
+// restarted from the store file and the agents' truth: every accepted request
+// ends done or failed with a reason, none is served twice, and the discs are
+// where the truth says, in the manager and in the file.
+
+#include <gtest/gtest.h>
+
+#include <iostream>
+#include <map>
+#include <random>
+
+#include "library.hpp"
+#include "temp_dir.hpp"
+
+namespace mhm::test {
+namespace {
+
+constexpr int kUsers = 20;
+constexpr TimeUs kStep = 500'000;
+const std::string kStillPlaying = "still playing after a manager restart";
+
+struct Listener {
+  UserId user;
+  PostId post;
+  RequestId request{0};
+};
+
+class Workload {
+ public:
+  Workload(Library& lib, unsigned seed) : lib_(lib), rng_(seed) {
+    for (int u = 0; u < kUsers; ++u) users_.push_back({"user" + std::to_string(u), u});
+  }
+
+  // Users who have nothing going ask for a disc; those who have listened
+  // long enough stop.
+  void act(bool new_requests) {
+    const TimeUs now = lib_.plant().now();
+    for (Listener& l : users_) {
+      const RequestStatus* s = l.request ? lib_.plant().last(l.request) : nullptr;
+      if (s && !is_final(s->state)) {
+        if (s->state == RequestState::Playing && s->playing_at >= 0 && now - s->playing_at > from_seconds(30))
+          lib_.call([&](Manager& m) { return m.stop(l.user, now); });
+        continue;
+      }
+      if (!new_requests || std::uniform_real_distribution<>(0, 1)(rng_) > 0.2) continue;
+      const DiscId d = std::uniform_int_distribution<DiscId>(0, lib_.manager().config().discs - 1)(rng_);
+      auto r = lib_.call([&](Manager& m) { return m.play({l.user, l.post, d}, now); });
+      if (const auto* id = std::get_if<RequestId>(&r)) l.request = *id;
+    }
+  }
+
+  std::mt19937& rng() { return rng_; }
+
+ private:
+  Library& lib_;
+  std::mt19937 rng_;
+  std::vector<Listener> users_;
+};
+
+RequestStatus last(Library& lib, RequestId id) {
+  if (const RequestStatus* s = lib.plant().last(id)) return *s;
+  ADD_FAILURE() << "request " << id << " has no status";
+  return {};
+}
+
+bool all_final(FakePlant& plant) {
+  std::map<RequestId, const RequestStatus*> last;
+  for (const RequestStatus& s : plant.statuses()) last[s.id] = &s;
+  for (const auto& [id, s] : last)
+    if (!is_final(s->state)) return false;
+  return true;
+}
+
+void expect_every_request_ended_properly(const FakePlant& plant) {
+  std::map<RequestId, const RequestStatus*> last;
+  std::map<RequestId, int> served;
+  for (const RequestStatus& s : plant.statuses()) {
+    last[s.id] = &s;
+    if (s.state == RequestState::Playing && s.reason != kStillPlaying) ++served[s.id];
+  }
+  int done = 0;
+  for (const auto& [id, s] : last) {
+    EXPECT_TRUE(s->state == RequestState::Done || s->state == RequestState::Failed)
+        << "request " << id << " ended " << to_string(s->state) << ": " << s->reason;
+    EXPECT_FALSE(s->reason.empty()) << "request " << id;
+    EXPECT_LE(served[id], 1) << "request " << id << " served twice";
+    done += s->state == RequestState::Done;
+  }
+  EXPECT_GT(done, 10) << "the run served too little to mean anything";
+  std::cout << "[ figures  ] " << last.size() << " requests accepted, " << done << " done, " << last.size() - done
+            << " failed, 0 lost\n";
+}
+
+void expect_discs_where_the_truth_says(Library& lib) {
+  const PlantState& truth = lib.plant().truth();
+  const std::vector<Place> stored = lib.store().disc_locations();
+  for (DiscId d = 0; d < truth.discs(); ++d) {
+    EXPECT_EQ(lib.manager().current_state().where(d), truth.where(d)) << "disc " << d << " (manager)";
+    EXPECT_EQ(stored[static_cast<std::size_t>(d)], truth.where(d)) << "disc " << d << " (store)";
+  }
+}
+
+class KilledFiveTimes : public ::testing::TestWithParam<unsigned> {};
+
+TEST_P(KilledFiveTimes, EveryAcceptedRequestEndsProperlyAndNoDiscIsLost) {
+  TempDir dir;
+  PlantConfig cfg = small_config();
+  cfg.housekeeper.enabled = GetParam() % 2 == 0;  // housekeeping moves discs too
+  Library lib(cfg, dir.file("mhm.db"));
+  lib.start();
+  Workload load(lib, GetParam());
+  std::vector<TimeUs> kills;
+  for (int k = 0; k < 5; ++k) kills.push_back(std::uniform_int_distribution<TimeUs>(10, 1200)(load.rng()) * kUsPerSecond);
+  std::sort(kills.begin(), kills.end());
+
+  std::size_t next_kill = 0;
+  for (TimeUs t = 0; t < from_seconds(1300); t += kStep) {
+    lib.plant().run_until(t);
+    load.act(true);
+    if (next_kill < kills.size() && t >= kills[next_kill]) {
+      ++next_kill;
+      // Half the kills land inside a Manager call, whose work is then lost.
+      if (next_kill % 2 == 0) lib.kill_during([&](Manager& m) { m.tick(lib.plant().now()); });
+      else lib.kill();
+      lib.down_for(from_seconds(3));
+      lib.start();
+    }
+  }
+  // Drain: nobody asks any more; listeners stop; everything in motion ends.
+  for (TimeUs t = lib.plant().now(); t < from_seconds(1300 + 3600) && !all_final(lib.plant()); t += kStep) {
+    lib.plant().run_until(t);
+    load.act(false);
+  }
+  lib.plant().run_all();
+  EXPECT_EQ(lib.starts(), 6);
+  EXPECT_TRUE(lib.plant().violations().empty()) << lib.plant().violations().front();
+  expect_every_request_ended_properly(lib.plant());
+  expect_discs_where_the_truth_says(lib);
+}
+
+INSTANTIATE_TEST_SUITE_P(Seeds, KilledFiveTimes, ::testing::Values(1u, 2u, 3u, 4u));
+
+TEST(Restart, ARequestPlayingAtTheCrashGoesOnPlaying) {
+  TempDir dir;
+  Library lib(small_config(), dir.file("mhm.db"));
+  lib.start();
+  const RequestId id = accepted(lib.call([&](Manager& m) { return m.play({"ann", 3, 42}, lib.plant().now()); }));
+  lib.plant().advance(from_seconds(60));
+  ASSERT_EQ(last(lib, id).state, RequestState::Playing);
+  const std::size_t sent_before = lib.plant().sent().size();
+  lib.kill();
+  lib.down_for(from_seconds(2));
+  lib.start();
+  EXPECT_EQ(last(lib, id).state, RequestState::Playing);
+  EXPECT_EQ(last(lib, id).reason, kStillPlaying);
+  EXPECT_EQ(lib.plant().sent().size(), sent_before) << "nothing to redo for a playing disc";
+  accepted(lib.call([&](Manager& m) { return m.stop("ann", lib.plant().now()); }));
+  lib.plant().run_all();
+  EXPECT_EQ(last(lib, id).state, RequestState::Done);
+  expect_discs_where_the_truth_says(lib);
+}
+
+TEST(Restart, ARequestAcceptedInACallLostToTheCrashWasNeverAnnounced) {
+  TempDir dir;
+  Library lib(small_config(), dir.file("mhm.db"));
+  lib.start();
+  lib.kill_during([&](Manager& m) { (void)m.play({"bob", 1, 7}, lib.plant().now()); });
+  EXPECT_TRUE(lib.plant().statuses().empty()) << "a status escaped before its commit";
+  EXPECT_TRUE(lib.plant().sent().empty()) << "a command escaped before its commit";
+  lib.start();
+  EXPECT_TRUE(lib.manager().requests().empty());
+  const RequestId id = accepted(lib.call([&](Manager& m) { return m.play({"bob", 1, 7}, lib.plant().now()); }));
+  lib.plant().advance(from_seconds(60));
+  EXPECT_EQ(last(lib, id).state, RequestState::Playing);
+}
+
+TEST(Restart, ADiscInTheGripperAtTheCrashIsDeliveredFromThere) {
+  TempDir dir;
+  Library lib(small_config(), dir.file("mhm.db"));
+  lib.start();
+  const RequestId id = accepted(lib.call([&](Manager& m) { return m.play({"cy", 2, 13}, lib.plant().now()); }));
+  // Until the pick has ended: the disc is then in column 3's gripper.
+  while (lib.plant().truth().where(13).kind != PlaceKind::Gripper) lib.plant().advance(100'000);
+  lib.kill();
+  lib.down_for(from_seconds(1));
+  lib.start();
+  EXPECT_EQ(lib.manager().current_state().where(13).kind, PlaceKind::Gripper);
+  lib.plant().advance(from_seconds(60));
+  EXPECT_EQ(last(lib, id).state, RequestState::Playing);
+  EXPECT_TRUE(lib.plant().violations().empty());
+}
+
+TEST(Audit, ListsAndRepairsADiscMovedByHand) {
+  TempDir dir;
+  Library lib(small_config(), dir.file("mhm.db"));
+  lib.start();
+  PlantState truth = lib.plant().truth();
+  const Place free_shelf = shelf_place(0, truth.shelves_per_column() - 1);
+  ASSERT_EQ(truth.shelf(0, truth.shelves_per_column() - 1), kNoDisc);
+  truth.put(5, free_shelf);  // an operator moved disc 5
+  const AuditReport look = lib.call([&](Manager& m) { return m.audit(truth, false, lib.plant().now()); });
+  ASSERT_EQ(look.differences.size(), 1u);
+  EXPECT_EQ(look.differences[0].disc, 5);
+  EXPECT_EQ(look.differences[0].agents, free_shelf);
+  EXPECT_NE(look.text().find("disc 5"), std::string::npos) << look.text();
+  EXPECT_NE(lib.manager().current_state().where(5), free_shelf) << "a look must not repair";
+
+  const AuditReport fix = lib.call([&](Manager& m) { return m.audit(truth, true, lib.plant().now()); });
+  EXPECT_TRUE(fix.repaired);
+  EXPECT_EQ(lib.manager().current_state().where(5), free_shelf);
+  EXPECT_EQ(lib.store().disc_locations()[5], free_shelf) << "the repair reaches the store";
+  EXPECT_TRUE(lib.call([&](Manager& m) { return m.audit(truth, false, lib.plant().now()); }).differences.empty());
+}
+
+TEST(Audit, ADiscMadeUncertainByAHangIsPromisedToNobodyUntilFound) {
+  TempDir dir;
+  Library lib(small_config(), dir.file("mhm.db"));
+  lib.start();
+  constexpr DiscId kDisc = 11;  // column 1, level 2: served by players 3 to 5
+  lib.plant().hang_next(player(3));
+  const RequestId id = accepted(lib.call([&](Manager& m) { return m.play({"dee", 0, kDisc}, lib.plant().now()); }));
+  lib.plant().advance(from_seconds(300));
+  ASSERT_EQ(last(lib, id).state, RequestState::Failed) << last(lib, id).reason;
+  ASSERT_EQ(lib.manager().persisted(lib.plant().now()).uncertain, std::vector<DiscId>{kDisc});
+  auto again = lib.call([&](Manager& m) { return m.play({"eve", 4, kDisc}, lib.plant().now()); });
+  ASSERT_TRUE(std::holds_alternative<Rejection>(again));
+  EXPECT_EQ(std::get<Rejection>(again).code, RejectReason::DiscUnavailable);
+  // The doubt is in the file, for a restart (which adopts the agents' truth).
+  auto file = std::get<std::unique_ptr<store::Store>>(store::Store::open(lib.store().path(), small_config()));
+  EXPECT_EQ(std::get<PersistedState>(file->load()).uncertain, std::vector<DiscId>{kDisc});
+  const AuditReport fix = lib.call([&](Manager& m) { return m.audit(lib.plant().truth(), true, lib.plant().now()); });
+  EXPECT_TRUE(fix.repaired);
+  EXPECT_TRUE(lib.manager().persisted(lib.plant().now()).uncertain.empty());
+  const RequestId found = accepted(lib.call([&](Manager& m) { return m.play({"eve", 4, kDisc}, lib.plant().now()); }));
+  lib.plant().advance(from_seconds(120));
+  EXPECT_EQ(last(lib, found).state, RequestState::Playing) << last(lib, found).reason;
+}
+
+}  // namespace
+}  // namespace mhm::test
