@@ -1,1 +1,11 @@
-# owned by its area; filled in as it lands
+# The agent processes: one skeleton (agents/common) and a tiny main per kind.
+add_library(mhm_agent STATIC common/src/agent.cpp common/src/agent_main.cpp)
+target_include_directories(mhm_agent PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/common/include)
+target_link_libraries(mhm_agent PUBLIC mhm_wire mhm_sim_devices Threads::Threads)
+mhm_target(mhm_agent)
+
+foreach(kind linear_element carousel player switching_matrix)
+  add_executable(mhm_${kind} ${kind}/main.cpp)
+  target_link_libraries(mhm_${kind} PRIVATE mhm_agent)
+  mhm_target(mhm_${kind})
+endforeach()

@@ -36,10 +36,14 @@ void keyed_last(Qos& q, int instances, int depth) {
   q.resource_limits().allocated_samples = std::min(n * depth, 64);
 }
 
+// Data sharing (on by default in 2.9 for bounded types on one host) keeps
+// segments in /dev/shm that a killed process leaves behind: off, so a crash
+// leaves nothing, whatever the transport.
 template <class Qos>
 void reliable(Qos& q, dds::DurabilityQosPolicyKind durability) {
   q.reliability().kind = dds::RELIABLE_RELIABILITY_QOS;
   q.durability().kind = durability;
+  q.data_sharing().off();
 }
 
 template <class Qos>

@@ -10,7 +10,12 @@
 #include <variant>
 #include <vector>
 
+// CLI11's inlined string code trips g++ 12's -Wnull-dereference (a false
+// positive in CLI::detail::split); the warning stays on for our own code.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wnull-dereference"
 #include <CLI/CLI.hpp>
+#pragma GCC diagnostic pop
 
 #include "mhm/core/config.hpp"
 #include "mhm/wire/node.hpp"

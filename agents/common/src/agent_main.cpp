@@ -1,0 +1,83 @@
+#include <csignal>
+#include <iostream>
+
+#include "mhm/agents/agent.hpp"
+#include "mhm/wire/cli.hpp"
+
+namespace mhm::agents {
+
+namespace {
+
+AgentSignals* g_signals = nullptr;  // for the handlers: lock-free atomics only
+
+extern "C" void on_signal(int sig) {
+  if (!g_signals) return;
+  if (sig == SIGUSR1) g_signals->arm.store(static_cast<int>(sim::Fault::FailNext));
+  else if (sig == SIGUSR2) g_signals->arm.store(static_cast<int>(sim::Fault::HangNext));
+  else g_signals->stop.store(true);
+}
+
+void install_handlers(AgentSignals& signals) {
+  g_signals = &signals;
+  struct sigaction sa {};
+  sa.sa_handler = on_signal;
+  sigemptyset(&sa.sa_mask);
+  for (int sig : {SIGINT, SIGTERM, SIGUSR1, SIGUSR2}) sigaction(sig, &sa, nullptr);
+}
+
+sim::Fault parse_fault(const std::string& text) {
+  if (text == "fail-next") return sim::Fault::FailNext;
+  if (text == "hang-next") return sim::Fault::HangNext;
+  if (text == "jam") return sim::Fault::Jam;
+  return sim::Fault::None;
+}
+
+bool needs_id(core::AgentKind kind) {
+  return kind == core::AgentKind::LinearElement || kind == core::AgentKind::Player;
+}
+
+}  // namespace
+
+int agent_main(int argc, char** argv, core::AgentKind kind) {
+  core::AgentId id{kind, 0};
+  CLI::App app("mhm agent " + core::to_string(id) +
+               ": executes the commands addressed to it on a simulated device.\n"
+               "SIGUSR1 arms fail-next, SIGUSR2 hang-next; SIGINT/SIGTERM stop it.");
+  wire::CommonOptions common;
+  wire::add_common_options(app, common);
+  if (needs_id(kind)) app.add_option("--id", id.index, "column (linear element) or player number")->required();
+  std::string inject = "none";
+  app.add_option("--inject", inject, "fault armed at start")
+      ->check(CLI::IsMember({"none", "fail-next", "hang-next", "jam"}))
+      ->capture_default_str();
+  int lease_ms = 1000;
+  app.add_option("--lease-ms", lease_ms, "liveliness lease of the status")->check(CLI::Range(50, 60000))->capture_default_str();
+  CLI11_PARSE(app, argc, argv);
+
+  auto cfg = wire::load_config(common);
+  if (auto* err = std::get_if<std::string>(&cfg)) {
+    std::cerr << "config refused: " << *err << "\n";
+    return 2;
+  }
+  const auto& plant = std::get<core::PlantConfig>(cfg);
+  wire::AgentRef ref = wire::to_wire(id);
+  if (auto checked = wire::from_wire(ref, plant); !wire::value(checked)) {
+    std::cerr << "no such agent in " << common.config << ": " << wire::error(checked) << "\n";
+    return 2;
+  }
+  auto node = wire::Node::create(wire::node_options(common, core::to_string(id)));
+  if (auto* err = std::get_if<wire::NodeError>(&node)) {
+    std::cerr << err->message << "\n";
+    return 3;
+  }
+  AgentOptions options;
+  options.time_scale = common.time_scale;
+  options.lease = std::chrono::milliseconds(lease_ms);
+  options.inject = parse_fault(inject);
+  AgentSignals signals;
+  install_handlers(signals);
+  Agent agent(id, plant, options, std::move(std::get<std::unique_ptr<wire::Node>>(node)));
+  return agent.run(signals);
+}
+
+}  // namespace mhm::agents
