@@ -38,7 +38,10 @@ int main(int argc, char** argv) {
     spdlog::error("{}", *err);
     return 2;
   }
-  const auto& cfg = std::get<mhm::core::PlantConfig>(loaded);
+  auto& cfg = std::get<mhm::core::PlantConfig>(loaded);
+  // The timeout margin absorbs transport and scheduling delays, which happen
+  // in wall time: with a scaled plant it must stay that long in wall time.
+  cfg.planner.timeout_margin_s *= common.time_scale;
   if (!db.empty()) spdlog::warn("--db {}: the store is not part of this build yet; state is not persisted", db);
 
   const sigset_t signals = shutdown_signals();

@@ -1,0 +1,21 @@
+# Integration tests: real processes over loopback DDS, each test on its own
+# domain. support/ starts and always stops them (ProcessGroup) and stands up
+# the whole plant (Plant).
+if(TARGET mhm_manager AND TARGET mhm_linear_element)
+  add_library(mhm_it_support STATIC support/process_group.cpp support/plant_fixture.cpp)
+  target_include_directories(mhm_it_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
+  target_link_libraries(mhm_it_support PUBLIC mhm_client mhm_wire yaml-cpp)
+  target_compile_definitions(mhm_it_support PUBLIC
+    MHM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    MHM_MANAGER_BIN="$<TARGET_FILE:mhm_manager>"
+    MHM_MHMCTL_BIN="$<TARGET_FILE:mhmctl>"
+    MHM_LINEAR_ELEMENT_BIN="$<TARGET_FILE:mhm_linear_element>"
+    MHM_PLAYER_BIN="$<TARGET_FILE:mhm_player>"
+    MHM_CAROUSEL_BIN="$<TARGET_FILE:mhm_carousel>"
+    MHM_SWITCHING_MATRIX_BIN="$<TARGET_FILE:mhm_switching_matrix>")
+  mhm_target(mhm_it_support)
+  set(MHM_PLANT_BINARIES mhm_manager mhmctl mhm_linear_element mhm_player mhm_carousel mhm_switching_matrix)
+
+  mhm_gtest(plant_test LABEL integration SOURCES plant_test.cpp LIBS mhm_it_support TIMEOUT 180)
+  add_dependencies(plant_test ${MHM_PLANT_BINARIES})
+endif()

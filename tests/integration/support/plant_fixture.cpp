@@ -1,0 +1,226 @@
+#include "plant_fixture.hpp"
+
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <mutex>
+#include <sstream>
+#include <thread>
+
+#include "mhm/wire/agent_status.hpp"
+#include "mhm/wire/convert.hpp"
+#include "mhm/wire/topics.hpp"
+
+namespace mhm::testing {
+
+namespace fs = std::filesystem;
+namespace dds = eprosima::fastdds::dds;
+using namespace std::chrono_literals;
+
+// Keeps the newest status of every agent (listener: store only).
+class Plant::TruthReader final : public dds::DataReaderListener {
+ public:
+  TruthReader(const wire::NodeOptions& options, const core::PlantConfig& cfg) {
+    auto made = wire::Node::create(options);
+    if (auto* err = std::get_if<wire::NodeError>(&made)) throw std::runtime_error(err->message);
+    node_ = std::get<std::unique_ptr<wire::Node>>(std::move(made));
+    node_->reader<wire::AgentStatus>(wire::topics::kAgentStatus,
+                                     wire::qos::agent_status_reader(wire::limits_for(cfg)), this);
+  }
+  ~TruthReader() override { node_.reset(); }
+  void on_data_available(dds::DataReader* reader) override {
+    for (auto& s : wire::Reader<wire::AgentStatus>(reader).take()) {
+      std::lock_guard lock(mutex_);
+      latest_[{static_cast<int>(s.kind()), static_cast<int>(s.index())}] = s;
+    }
+  }
+  std::map<std::pair<int, int>, wire::AgentStatus> latest() {
+    std::lock_guard lock(mutex_);
+    return latest_;
+  }
+
+ private:
+  std::unique_ptr<wire::Node> node_;
+  std::mutex mutex_;
+  std::map<std::pair<int, int>, wire::AgentStatus> latest_;
+};
+
+namespace {
+
+std::string make_dir(int domain) {
+  const std::string dir = (fs::temp_directory_path() / ("mhm-it-" + std::to_string(::getpid()) + "-" +
+                                                        std::to_string(domain))).string();
+  fs::create_directories(dir);
+  return dir;
+}
+
+std::string write_config(const std::string& dir, const PlantOptions& o) {
+  YAML::Node plant = YAML::LoadFile(MHM_SOURCE_DIR "/launch/plant.yaml");
+  if (o.edit_config) o.edit_config(plant);
+  const std::string path = dir + "/plant.yaml";
+  std::ofstream(path) << plant << "\n";
+  return path;
+}
+
+core::PlantConfig load(const std::string& path) {
+  auto loaded = core::load_plant_config(path);
+  if (auto* err = std::get_if<core::ConfigError>(&loaded)) throw std::runtime_error(err->message());
+  return std::get<core::PlantConfig>(loaded);
+}
+
+wire::NodeOptions node_options(int domain, const std::string& name) {
+  wire::NodeOptions n;
+  n.name = name;
+  n.domain = domain;
+  n.transport = wire::Transport::Udp;
+  return n;
+}
+
+// The agent processes of a plant: name, binary, extra arguments.
+struct AgentProcess {
+  std::string name;
+  std::string binary;
+  std::vector<std::string> args;
+};
+
+std::vector<AgentProcess> agent_processes(const core::PlantConfig& cfg) {
+  std::vector<AgentProcess> agents;
+  for (int c = 0; c < cfg.columns; ++c) {
+    agents.push_back({"linear_element_" + std::to_string(c), MHM_LINEAR_ELEMENT_BIN, {"--id", std::to_string(c)}});
+  }
+  for (int p = 0; p < cfg.players(); ++p) {
+    agents.push_back({"player_" + std::to_string(p), MHM_PLAYER_BIN, {"--id", std::to_string(p)}});
+  }
+  agents.push_back({"carousel", MHM_CAROUSEL_BIN, {}});
+  agents.push_back({"switching_matrix", MHM_SWITCHING_MATRIX_BIN, {}});
+  return agents;
+}
+
+std::string to_text(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
+}  // namespace
+
+Plant::Plant(const std::string& test_name, PlantOptions options)
+    : options_(std::move(options)),
+      domain_(domain_for(test_name)),
+      dir_(make_dir(domain_)),
+      config_path_(write_config(dir_, options_)),
+      config_(load(config_path_)),
+      processes_(dir_) {}
+
+Plant::~Plant() {
+  client_.reset();
+  truth_.reset();
+  processes_.stop_all();
+  if (!std::getenv("MHM_KEEP_LOGS")) fs::remove_all(dir_);
+}
+
+std::string Plant::start(std::chrono::seconds timeout) {
+  const auto started = Clock::now();
+  const std::vector<std::string> common{"--config", config_path_, "--domain", std::to_string(domain_),
+                                        "--transport", "udp", "--time-scale", to_text(options_.time_scale)};
+  for (const auto& a : agent_processes(config_)) {
+    auto args = a.args;
+    args.insert(args.end(), common.begin(), common.end());
+    processes_.start(a.name, a.binary, args);
+  }
+  processes_.start("manager", MHM_MANAGER_BIN, common);
+  truth_ = std::make_unique<TruthReader>(node_options(domain_, "it_truth"), config_);
+  auto made = clients::ManagerClient::create(node_options(domain_, "it_client"));
+  if (auto* err = std::get_if<wire::NodeError>(&made)) return err->message;
+  client_ = std::get<std::unique_ptr<clients::ManagerClient>>(std::move(made));
+
+  const auto deadline = started + timeout;
+  const std::size_t agents = static_cast<std::size_t>(wire::agent_count(config_));
+  while (Clock::now() < deadline) {
+    if (!processes_.running("manager")) return "mhm_manager exited; see " + processes_.log_path("manager");
+    if (agents_seen() == agents && client_->snapshot(0ms)) {
+      discovery_s_ = std::chrono::duration<double>(Clock::now() - started).count();
+      return {};
+    }
+    std::this_thread::sleep_for(10ms);
+  }
+  return "the plant was not up within the timeout: " + std::to_string(agents_seen()) + " of " +
+         std::to_string(agents) + " agents seen, logs in " + dir_;
+}
+
+std::size_t Plant::agents_seen() { return truth_ ? truth_->latest().size() : 0; }
+
+std::variant<std::uint64_t, core::Rejection> Plant::result_of(const wire::UserRequest& r) {
+  auto answer = client_->call(r, 10s);
+  if (auto* n = std::get_if<clients::NoAnswer>(&answer)) return core::Rejection{core::RejectReason::Malformed, n->what};
+  const auto& reply = std::get<wire::UserReply>(answer);
+  if (!reply.ok()) return core::Rejection{static_cast<core::RejectReason>(reply.code()), reply.reason().to_string()};
+  return reply.request_id();
+}
+
+std::variant<std::uint64_t, core::Rejection> Plant::play(const std::string& user, int post, int disc) {
+  return result_of(clients::play_request(user, post, disc));
+}
+
+std::variant<std::uint64_t, core::Rejection> Plant::stop(const std::string& user) {
+  return result_of(clients::stop_request(user));
+}
+
+std::optional<wire::RequestStatus> Plant::wait_for(std::uint64_t id, core::RequestState state,
+                                                   std::chrono::seconds timeout) {
+  const auto reached = [state](const wire::RequestStatus& s) {
+    const auto now = static_cast<core::RequestState>(s.state());
+    return now == state || core::is_final(now);
+  };
+  auto s = client_->wait_status(id, reached, Clock::now() + timeout);
+  if (!s || !reached(*s)) return std::nullopt;
+  return s;
+}
+
+CommandResult Plant::mhmctl(const std::vector<std::string>& args) {
+  std::vector<std::string> all{"--domain", std::to_string(domain_), "--transport", "udp", "--timeout", "10"};
+  all.insert(all.end(), args.begin(), args.end());
+  return run_command(MHM_MHMCTL_BIN, all, dir_);
+}
+
+std::optional<wire::PlantSnapshot> Plant::fresh_snapshot(std::chrono::seconds timeout) {
+  const auto before = client_->snapshot(0ms);
+  const auto deadline = Clock::now() + timeout;
+  while (Clock::now() < deadline) {
+    auto s = client_->snapshot(0ms);
+    if (s && (!before || s->time_us() > before->time_us())) return s;
+    std::this_thread::sleep_for(20ms);
+  }
+  return std::nullopt;
+}
+
+core::PlantState Plant::agents_truth() {
+  core::PlantState truth = core::PlantState::empty(config_);
+  for (const auto& [key, status] : truth_->latest()) {
+    if (auto err = wire::adopt_status(status, config_, truth)) throw std::runtime_error(*err);
+  }
+  return truth;
+}
+
+core::PlantState believed_state(const wire::PlantSnapshot& s, const core::PlantConfig& cfg) {
+  core::PlantState state = core::PlantState::empty(cfg);
+  for (std::size_t d = 0; d < s.disc_place().size(); ++d) {
+    auto place = wire::from_wire(s.disc_place()[d], cfg);
+    if (const auto* p = wire::value(place)) state.put(static_cast<core::DiscId>(d), *p);
+  }
+  return state;
+}
+
+std::string disc_differences(const core::PlantState& believed, const core::PlantState& truth) {
+  std::string out;
+  for (core::DiscId d = 0; d < believed.discs(); ++d) {
+    const core::Place b = believed.where(d);
+    const core::Place t = d < truth.discs() ? truth.where(d) : core::Place{};
+    if (b != t) out += "disc " + std::to_string(d) + ": manager " + core::to_string(b) + ", agents " + core::to_string(t) + "\n";
+  }
+  return out;
+}
+
+}  // namespace mhm::testing

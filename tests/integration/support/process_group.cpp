@@ -1,0 +1,130 @@
+#include "process_group.hpp"
+
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/prctl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <fstream>
+#include <functional>
+#include <sstream>
+#include <stdexcept>
+#include <thread>
+
+namespace mhm::testing {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// In the child: die with the parent, join the group, redirect, exec.
+[[noreturn]] void exec_child(pid_t parent, pid_t group, const std::string& out_path, const std::string& err_path,
+                             const std::string& binary, const std::vector<std::string>& args) {
+  ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+  if (::getppid() != parent) ::_exit(126);  // the parent died before prctl
+  ::setpgid(0, group);
+  const int out = ::open(out_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  const int err = err_path == out_path ? out : ::open(err_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  if (out >= 0) ::dup2(out, 1);
+  if (err >= 0) ::dup2(err, 2);
+  std::vector<std::string> owned{binary};
+  owned.insert(owned.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (auto& a : owned) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  ::execv(binary.c_str(), argv.data());
+  ::_exit(127);
+}
+
+pid_t spawn(pid_t group, const std::string& out_path, const std::string& err_path, const std::string& binary,
+            const std::vector<std::string>& args) {
+  const pid_t parent = ::getpid();
+  const pid_t pid = ::fork();
+  if (pid < 0) throw std::runtime_error("fork failed");
+  if (pid == 0) exec_child(parent, group, out_path, err_path, binary, args);
+  ::setpgid(pid, group == 0 ? pid : group);  // also in the parent: no race with kill
+  return pid;
+}
+
+std::string slurp(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+}  // namespace
+
+pid_t ProcessGroup::start(const std::string& name, const std::string& binary, const std::vector<std::string>& args) {
+  const pid_t pid = spawn(group_, log_path(name), log_path(name), binary, args);
+  if (group_ == 0) group_ = pid;
+  children_.push_back({name, pid, false});
+  return pid;
+}
+
+ProcessGroup::Child* ProcessGroup::find(const std::string& name) {
+  for (auto& c : children_) {
+    if (c.name == name) return &c;
+  }
+  return nullptr;
+}
+
+bool ProcessGroup::reap(Child& c, bool block) {
+  if (c.reaped) return true;
+  int status = 0;
+  if (::waitpid(c.pid, &status, block ? 0 : WNOHANG) == c.pid) c.reaped = true;
+  return c.reaped;
+}
+
+bool ProcessGroup::running(const std::string& name) {
+  Child* c = find(name);
+  return c != nullptr && !reap(*c, false);
+}
+
+void ProcessGroup::signal(const std::string& name, int sig) {
+  if (Child* c = find(name); c != nullptr && !c->reaped) ::kill(c->pid, sig);
+}
+
+void ProcessGroup::stop_all(std::chrono::milliseconds grace) {
+  if (group_ == 0) return;
+  ::kill(-group_, SIGTERM);
+  const auto deadline = Clock::now() + grace;
+  const auto all_reaped = [&] {
+    bool all = true;
+    for (auto& c : children_) all = reap(c, false) && all;
+    return all;
+  };
+  while (!all_reaped() && Clock::now() < deadline) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  ::kill(-group_, SIGKILL);
+  for (auto& c : children_) reap(c, true);
+  group_ = 0;
+}
+
+CommandResult run_command(const std::string& binary, const std::vector<std::string>& args,
+                          const std::string& scratch_dir, std::chrono::seconds timeout) {
+  static int counter = 0;
+  const std::string stem = scratch_dir + "/cmd" + std::to_string(++counter);
+  const pid_t pid = spawn(0, stem + ".out", stem + ".err", binary, args);
+  const auto deadline = Clock::now() + timeout;
+  int status = 0;
+  while (::waitpid(pid, &status, WNOHANG) != pid) {
+    if (Clock::now() > deadline) {
+      ::kill(pid, SIGKILL);
+      ::waitpid(pid, &status, 0);
+      break;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  CommandResult r;
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.out = slurp(stem + ".out");
+  r.err = slurp(stem + ".err");
+  return r;
+}
+
+int domain_for(const std::string& test_name) {
+  const std::size_t h = std::hash<std::string>{}(test_name) ^ (static_cast<std::size_t>(::getpid()) * 2654435761u);
+  return 1 + static_cast<int>(h % 232);
+}
+
+}  // namespace mhm::testing
