@@ -42,15 +42,18 @@ WaitBound wait_lower_bound(const std::vector<BoundRequest>& requests, int grippe
   WaitBound b;
   if (requests.empty()) return b;
   std::vector<BoundJob> gripper_jobs, player_jobs;
-  double loads = 0.0, occupancy = 0.0;
+  double loads = 0.0, occupancy = 0.0, alone = 0.0;
   for (const auto& r : requests) {
     gripper_jobs.push_back({r.arrival, r.gripper_work_s});
+    alone += r.gripper_work_s;
     player_jobs.push_back({r.arrival, r.occupancy_s});
     loads += r.load_s;
     occupancy += r.occupancy_s;
   }
   const double n = static_cast<double>(requests.size());
-  b.gripper_mean_s = (srpt_total_flow_s(gripper_jobs, grippers) + loads) / n;
+  // Its steps run one after another, so no request is done faster than its
+  // own work, whatever the fast machine could do.
+  b.gripper_mean_s = (std::max(alone, srpt_total_flow_s(gripper_jobs, grippers)) + loads) / n;
   b.player_mean_s =
       std::max(loads, srpt_total_flow_s(player_jobs, players) - occupancy + loads) / n;
   b.binding = b.gripper_mean_s >= b.player_mean_s ? "gripper" : "player";

@@ -15,6 +15,7 @@ namespace {
 // instead of spinning at one instant.
 constexpr TimeUs kRetickUs = 1000;
 constexpr int kResampleTries = 1000;
+constexpr int kPostTries = 3;
 std::size_t ix(int i) { return static_cast<std::size_t>(i); }
 }  // namespace
 
@@ -253,12 +254,18 @@ UserId Simulation::user_for(const Arrival& a) {
   }
 }
 
-// The user sits at the lowest free post. The manager may still hold a post
-// the last listener has left (its disconnect is under way): then the next.
+// The user sits at the lowest free post whose headphones are disconnected
+// (the last listener gone and the matrix done with it). The manager may still
+// hold such a post for a delivery that is being called off: then the next
+// one, a few times at most (each try counts against the user's limits).
 std::pair<core::Result<core::RequestId>, int> Simulation::play_at_a_free_post(const UserId& user, DiscId disc,
                                                                                TimeUs now) {
-  core::Result<core::RequestId> result = core::Rejection{};
-  for (auto it = free_posts_.rbegin(); it != free_posts_.rend(); ++it) {
+  core::Result<core::RequestId> result =
+      core::Rejection{core::RejectReason::PostBusy, "every free post is still connected"};
+  int tries = 0;
+  for (auto it = free_posts_.rbegin(); it != free_posts_.rend() && tries < kPostTries; ++it) {
+    if (plant_.truth.post_player(*it) != -1) continue;
+    ++tries;
     result = manager_->play(core::PlayRequest{user, *it, disc}, now);
     const auto* r = std::get_if<core::Rejection>(&result);
     if (!r || r->code != core::RejectReason::PostBusy) return {result, *it};

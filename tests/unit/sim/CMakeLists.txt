@@ -4,3 +4,6 @@ mhm_gtest(sim_devices_test LABEL unit SOURCES devices_test.cpp LIBS mhm_sim_devi
 mhm_gtest(sim_workload_test LABEL unit SOURCES workload_test.cpp LIBS mhm_sim_workloads TIMEOUT 30)
 target_compile_definitions(sim_workload_test PRIVATE
   MHM_WORKLOADS_DIR="${PROJECT_SOURCE_DIR}/sim/workloads")
+if(TARGET mhm_sim_simulation)
+  mhm_gtest(sim_lower_bound_test LABEL unit SOURCES lower_bound_test.cpp LIBS mhm_sim_simulation TIMEOUT 30)
+endif()

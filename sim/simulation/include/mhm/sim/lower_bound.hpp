@@ -7,7 +7,9 @@
 // only then its load. Any schedule of C grippers can be emulated by one
 // machine C times as fast (processor sharing), and on one machine preemptive
 // SRPT minimises the sum of completion times for any release dates. So
-// sum(wait) >= SRPT flow on the fast machine + sum(load).
+// sum(wait) >= SRPT flow on the fast machine + sum(load). A request's steps
+// also run one after another (pick, travel, place; a carousel hand-off is a
+// chain too), so sum(wait) >= sum(gripper work) + sum(load) as well.
 //
 // Player relaxation: from load start to eject end a player is busy at least
 // load + listening + eject. The real load start times form a feasible

@@ -1,0 +1,60 @@
+#include "mhm/sim/lower_bound.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <numeric>
+
+namespace mhm::sim {
+namespace {
+
+constexpr core::TimeUs kS = core::kUsPerSecond;
+
+TEST(Srpt, SingleJobTakesItsWorkOverTheSpeed) {
+  EXPECT_DOUBLE_EQ(srpt_total_flow_s({{0, 6.0}}, 1.0), 6.0);
+  EXPECT_DOUBLE_EQ(srpt_total_flow_s({{5 * kS, 6.0}}, 3.0), 2.0);
+}
+
+TEST(Srpt, ShortJobPreemptsTheLongOne) {
+  // Long job (10) at 0, short (1) at 2: short runs 2..3, long ends at 11.
+  EXPECT_DOUBLE_EQ(srpt_total_flow_s({{0, 10.0}, {2 * kS, 1.0}}, 1.0), 11.0 + 1.0);
+}
+
+TEST(Srpt, IsNoWorseThanAnyOrderOnSimultaneousJobs) {
+  // All released at 0: SRPT is SPT, the best of all orders.
+  std::vector<double> w = {4, 1, 3, 2};
+  std::vector<BoundJob> jobs;
+  for (double x : w) jobs.push_back({0, x});
+  const double srpt = srpt_total_flow_s(jobs, 1.0);
+  std::sort(w.begin(), w.end());
+  double best = 1e18;
+  do {
+    double t = 0, sum = 0;
+    for (double x : w) sum += (t += x);
+    best = std::min(best, sum);
+  } while (std::next_permutation(w.begin(), w.end()));
+  EXPECT_DOUBLE_EQ(srpt, best);
+}
+
+TEST(WaitBound, TakesTheLargerRelaxation) {
+  // Two requests at once, 3 s of gripper work each, one gripper: the second
+  // waits for the first. Players are plenty.
+  std::vector<BoundRequest> rs(2);
+  for (auto& r : rs) {
+    r.gripper_work_s = 3.0;
+    r.load_s = 2.0;
+    r.occupancy_s = 2.0 + 60.0 + 2.0;
+  }
+  const WaitBound b = wait_lower_bound(rs, 1, 10);
+  EXPECT_DOUBLE_EQ(b.gripper_mean_s, (3.0 + 6.0 + 4.0) / 2);
+  EXPECT_EQ(b.binding, "gripper");
+  // One player for two long listeners released together: the second cannot
+  // load before the first has finished its whole occupancy.
+  const WaitBound p = wait_lower_bound(rs, 10, 1);
+  EXPECT_EQ(p.binding, "player");
+  EXPECT_DOUBLE_EQ(p.player_mean_s, (64.0 + 128.0 - 128.0 + 4.0) / 2);
+  EXPECT_DOUBLE_EQ(p.mean_s, std::max(p.gripper_mean_s, p.player_mean_s));
+}
+
+}  // namespace
+}  // namespace mhm::sim
