@@ -24,5 +24,6 @@ priorities:                 # priority factor (lower is served sooner) and share
 over_requesting:
   share: 0.02               # 2 % of the requests come from ...
   users: 3                  # ... three customers who keep pressing the button
+population: 400             # regular customers: a visit is by one of them who is not already at the counter
 resample_busy_discs: true   # the kiosk greys out discs in use; the customer picks another
 posts: 200                  # headphones along the counter (the plant file's 30 would cap the queue)

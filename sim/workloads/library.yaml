@@ -23,5 +23,6 @@ priorities:
 over_requesting:
   share: 0.01
   users: 2
+population: 600             # library members: a visit is by one of them who is not already here
 resample_busy_discs: true   # the catalogue shows discs in use; the user picks another
 posts: 60                   # listening posts (more than the plant file's 30, so a queue can form)

@@ -221,7 +221,7 @@ void Simulation::arrive(const Arrival& a) {
   l->id = std::get<core::RequestId>(result);
   l->arrival = a;
   l->arrival.user = user;
-  if (a.priority != setup_.plant.users.default_priority) active_users_.insert(user);
+  active_users_.insert(user);
   l->disc = disc;
   l->post = post;
   bound.arrival = now;
@@ -244,7 +244,8 @@ void Simulation::arrive(const Arrival& a) {
 // researchers) whose factor an operator set once: a person, not a fresh name
 // per visit, so the manager's registry stays the size of the real population.
 UserId Simulation::user_for(const Arrival& a) {
-  if (a.priority == setup_.plant.users.default_priority || a.over_requesting) return a.user;
+  if (a.over_requesting) return a.user;
+  if (a.priority == setup_.plant.users.default_priority) return visitor(a);
   const std::string cls = "regular" + std::to_string(static_cast<int>(std::lround(a.priority * 100))) + "-";
   for (int k = 0;; ++k) {
     UserId u = cls + std::to_string(k);
@@ -252,6 +253,20 @@ UserId Simulation::user_for(const Arrival& a) {
     if (known_regulars_.insert(u).second) (void)manager_->set_priority(u, a.priority, engine_.now());
     return u;
   }
+}
+
+// Someone of the clientele who is not already here; with no clientele set,
+// the arrival's own new name.
+UserId Simulation::visitor(const Arrival& a) {
+  const auto& pop = setup_.workload.population;
+  if (!pop) return a.user;
+  const auto n = static_cast<std::uint64_t>(*pop);
+  const std::uint64_t start = std::stoull(a.user.substr(1)) % n;
+  for (std::uint64_t k = 0; k < n; ++k) {
+    UserId u = "u" + std::to_string((start + k) % n);
+    if (!active_users_.count(u)) return u;
+  }
+  return a.user;  // everyone is here already: a stranger
 }
 
 // The user sits at the lowest free post whose headphones are disconnected

@@ -147,7 +147,7 @@ void read_over_requesting(const Reader& r, const YAML::Node& n, Workload& w) {
 
 Workload read(const Reader& r, const YAML::Node& root, const std::string& source) {
   r.only_keys(root, "", {"name", "description", "rate_per_min", "popularity", "listening", "patience", "priorities",
-                         "over_requesting", "posts", "resample_busy_discs"});
+                         "over_requesting", "posts", "resample_busy_discs", "population"});
   Workload w;
   w.source = source;
   w.name = r.get<std::string>(root, "", "name");
@@ -163,6 +163,10 @@ Workload read(const Reader& r, const YAML::Node& root, const std::string& source
     if (*w.posts < 1) r.fail("posts", "must be at least 1");
   }
   w.resample_busy_discs = r.get<bool>(root, "", "resample_busy_discs", false);
+  if (root["population"]) {
+    w.population = r.get<int>(root, "", "population");
+    if (*w.population < 1) r.fail("population", "must be at least 1");
+  }
   return w;
 }
 
@@ -199,6 +203,7 @@ std::optional<WorkloadError> validate(const Workload& w) {
   if (w.over_requesting_share < 0.0 || w.over_requesting_share >= 1.0) return bad("over_requesting.share", "must be in [0, 1)");
   if (w.over_requesting_share > 0.0 && w.over_requesting_users < 1) return bad("over_requesting.users", "must be at least 1");
   if (w.posts && *w.posts < 1) return bad("posts", "must be at least 1");
+  if (w.population && *w.population < 1) return bad("population", "must be at least 1");
   return std::nullopt;
 }
 

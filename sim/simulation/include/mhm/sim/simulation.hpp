@@ -91,6 +91,7 @@ class Simulation final : private core::ManagerOutputs {
   void arrive(const Arrival& a);
   DiscId choose_disc(const Arrival& a);
   UserId user_for(const Arrival& a);
+  UserId visitor(const Arrival& a);
   std::pair<core::Result<core::RequestId>, int> play_at_a_free_post(const UserId& user, DiscId disc, TimeUs now);
   BoundRequest bound_inputs(DiscId disc) const;
   void give_up(core::RequestId id);
@@ -112,7 +113,7 @@ class Simulation final : private core::ManagerOutputs {
 
   std::vector<int> free_posts_;  // a stack, lowest on top
   std::vector<int> disc_users_;  // listeners per disc (for resampling)
-  std::set<UserId> active_users_;    // regulars with a request under way
+  std::set<UserId> active_users_;    // people with a request under way
   std::set<UserId> known_regulars_;  // regulars whose priority was set
   std::unordered_map<core::RequestId, std::unique_ptr<Listener>> listeners_;
   std::size_t waiting_{0};

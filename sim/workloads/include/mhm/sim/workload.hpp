@@ -60,6 +60,10 @@ struct Workload {
   // A user who picks a disc in use picks again (a kiosk that greys out discs
   // in use) instead of being refused.
   bool resample_busy_discs{false};
+  // The clientele: arrivals come from this many people (u0 .. uN-1, a new
+  // visit by someone not already waiting or listening). Unset: every arrival
+  // is a new person.
+  std::optional<int> population;
 };
 
 struct WorkloadError {
