@@ -168,8 +168,7 @@ struct Manager::Impl {
   void note(TimeUs now, const std::string& text) { out.note(now, text); }
 
   void user_touched(const UserId& u) {
-    for (const UserRecord& r : users.records())
-      if (r.user == u) return out.user_changed(r);
+    if (auto r = users.record(u)) return out.user_changed(*r);
     UserRecord gone;  // forgotten by the registry: nothing of it to keep
     gone.user = u;
     out.user_changed(gone);
@@ -1001,7 +1000,9 @@ struct Manager::Impl {
     user_touched(req.user);
     stats.record(req.disc, now);
     popularity_at = -1;
-    std::fill(settled.begin(), settled.end(), false);
+    // Popularity is weighed within a column, and decay scales every disc
+    // alike: only this disc's column may now want a different arrangement.
+    if (w.kind == PlaceKind::Shelf) settled[ix(w.column)] = false;
     queue_deliver(rec, now);
     publish(rec, RequestState::Queued, "", now);
     explain_waits(now);

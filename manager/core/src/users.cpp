@@ -144,6 +144,13 @@ TimeUs UserRegistry::disqualified_until(const UserId& u) const {
   return user == nullptr ? 0 : user->disqualified_until;
 }
 
+std::optional<UserRecord> UserRegistry::record(const UserId& u) const {
+  const User* user = find(u);
+  if (user == nullptr) return std::nullopt;
+  return UserRecord{u, user->active, user->priority, user->disqualified_until,
+                    user->disqualified_because, user->attempts};
+}
+
 std::vector<UserRecord> UserRegistry::records() const {
   std::vector<UserRecord> out;
   out.reserve(users_.size());

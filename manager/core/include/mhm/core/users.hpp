@@ -54,6 +54,7 @@ class UserRegistry {
 
   // For the store.
   std::vector<UserRecord> records() const;
+  std::optional<UserRecord> record(const UserId& u) const;  // nullopt: not (or no longer) known
   void restore(const std::vector<UserRecord>& records);
 
  private:
