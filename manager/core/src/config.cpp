@@ -148,6 +148,18 @@ Failure Reader::read_section(const YAML::Node& root, const Section& section) con
   return read_keys(node, path, section.keys, section.required);
 }
 
+// Defined before its use in read_value: clang does not instantiate a member
+// template of an internal class defined later in the file (the fuzz build).
+template <class T>
+Failure Reader::read_scalar(const YAML::Node& node, const std::string& key, T& out) const {
+  T value{};
+  if (!node.IsScalar() || !decode(node, value)) {
+    return fail(key, std::string{"expected "} + kExpected<T> + ", got " + describe(node));
+  }
+  out = std::move(value);
+  return std::nullopt;
+}
+
 Failure Reader::read_value(const YAML::Node& node, const std::string& key,
                            const Target& target) const {
   return std::visit(
@@ -159,16 +171,6 @@ Failure Reader::read_value(const YAML::Node& node, const std::string& key,
         }
       },
       target);
-}
-
-template <class T>
-Failure Reader::read_scalar(const YAML::Node& node, const std::string& key, T& out) const {
-  T value{};
-  if (!node.IsScalar() || !decode(node, value)) {
-    return fail(key, std::string{"expected "} + kExpected<T> + ", got " + describe(node));
-  }
-  out = std::move(value);
-  return std::nullopt;
 }
 
 Failure Reader::read_list(const YAML::Node& node, const std::string& key,
