@@ -10,25 +10,65 @@ namespace mhm::manager_dds {
 
 using eprosima::fastrtps::types::ReturnCode_t;
 
-bool AgentDirectory::saw(const dds::InstanceHandle_t& writer, core::AgentId agent) {
+namespace {
+eprosima::fastrtps::rtps::GuidPrefix_t participant_of(const dds::InstanceHandle_t& endpoint) {
+  return eprosima::fastrtps::rtps::iHandle2GUID(endpoint).guidPrefix;
+}
+}  // namespace
+
+std::vector<AgentLiveliness> AgentDirectory::saw_status(const dds::InstanceHandle_t& writer, core::AgentId agent) {
   std::lock_guard lock(mutex_);
-  by_writer_[writer] = agent;
-  bool& alive = alive_[agent];
-  const bool was_alive = alive;
-  alive = true;
-  return !was_alive;
+  const Participant p = participant_of(writer);
+  if (const auto old = participant_of_.find(agent); old != participant_of_.end() && old->second != p) {
+    agent_of_.erase(old->second);  // the agent restarted as a new participant
+  }
+  agent_of_[p] = agent;
+  participant_of_[agent] = p;
+  status_alive_[agent] = true;
+  return changes();
 }
 
-std::vector<core::AgentId> AgentDirectory::lost(const dds::InstanceHandle_t& writer) {
+std::vector<AgentLiveliness> AgentDirectory::status_lost(const dds::InstanceHandle_t& writer) {
   std::lock_guard lock(mutex_);
-  std::vector<core::AgentId> gone;
-  const auto it = by_writer_.find(writer);
-  if (it == by_writer_.end()) return gone;
-  bool& alive = alive_[it->second];
-  if (alive) gone.push_back(it->second);
-  alive = false;
-  return gone;
+  if (const auto it = agent_of_.find(participant_of(writer)); it != agent_of_.end()) status_alive_[it->second] = false;
+  return changes();
 }
+
+std::vector<AgentLiveliness> AgentDirectory::command_reader(const dds::InstanceHandle_t& reader, bool matched) {
+  std::lock_guard lock(mutex_);
+  if (matched) {
+    command_readers_.insert(participant_of(reader));
+  } else {
+    command_readers_.erase(participant_of(reader));
+  }
+  return changes();
+}
+
+std::vector<AgentLiveliness> AgentDirectory::changes() {
+  std::vector<AgentLiveliness> changed;
+  for (const auto& [agent, alive] : status_alive_) {
+    const bool ready = alive && command_readers_.count(participant_of_.at(agent)) > 0;
+    bool& was = ready_[agent];
+    if (ready != was) changed.push_back({agent, ready});
+    was = ready;
+  }
+  return changed;
+}
+
+// The command writer's matches: which agents can hear commands.
+class ManagerNode::CommandMatchListener final : public dds::DataWriterListener {
+ public:
+  CommandMatchListener(PostEvent post, AgentDirectory& agents) : post_(std::move(post)), agents_(agents) {}
+  void on_publication_matched(dds::DataWriter*, const dds::PublicationMatchedStatus& status) override {
+    for (const auto& change : agents_.command_reader(status.last_subscription_handle, status.current_count_change > 0)) {
+      post_(change);
+    }
+  }
+
+ private:
+  PostEvent post_;
+  AgentDirectory& agents_;
+};
 
 // Commands' reports and user requests: take every sample and post it.
 class ManagerNode::StreamListener final : public dds::DataReaderListener {
@@ -82,13 +122,13 @@ class ManagerNode::StatusListener final : public dds::DataReaderListener {
     ref.index(s.index());
     const auto agent = wire::from_wire(ref, config_);
     if (const auto* id = wire::value(agent)) {
-      if (agents_.saw(info.publication_handle, *id)) post_(AgentLiveliness{*id, true});
+      for (const auto& change : agents_.saw_status(info.publication_handle, *id)) post_(change);
     } else {
       spdlog::warn("ignored a malformed agent status: {}", wire::error(agent));
     }
   }
   void writer_gone(const dds::InstanceHandle_t& writer) {
-    for (const core::AgentId a : agents_.lost(writer)) post_(AgentLiveliness{a, false});
+    for (const auto& change : agents_.status_lost(writer)) post_(change);
   }
 
   PostEvent post_;
@@ -105,7 +145,6 @@ std::variant<std::unique_ptr<ManagerNode>, wire::NodeError> ManagerNode::create(
 
 ManagerNode::ManagerNode(std::unique_ptr<wire::Node> node, const core::PlantConfig& cfg)
     : node_(std::move(node)), config_(cfg), limits_(wire::limits_for(cfg)) {
-  commands_ = node_->writer<wire::Command>(wire::topics::kCommand, wire::qos::stream_writer());
   statuses_ = node_->writer<wire::RequestStatus>(wire::topics::kRequestStatus,
                                                  wire::qos::request_status_writer(limits_));
   replies_ = node_->writer<wire::UserReply>(wire::topics::kUserReply, reply_writer_qos(limits_));
@@ -116,6 +155,8 @@ ManagerNode::ManagerNode(std::unique_ptr<wire::Node> node, const core::PlantConf
 ManagerNode::~ManagerNode() { node_.reset(); }
 
 void ManagerNode::listen(PostEvent post) {
+  command_matches_ = std::make_unique<CommandMatchListener>(post, agents_);
+  commands_ = node_->writer<wire::Command>(wire::topics::kCommand, wire::qos::stream_writer(), command_matches_.get());
   auto streams = std::make_unique<StreamListener>(post);
   node_->reader<wire::Report>(wire::topics::kReport, wire::qos::stream_reader(), streams.get());
   node_->reader<wire::UserRequest>(wire::topics::kUserRequest, wire::qos::stream_reader(), streams.get());
@@ -127,7 +168,7 @@ void ManagerNode::listen(PostEvent post) {
 }
 
 void ManagerNode::command(const wire::Command& c) {
-  if (!commands_.write(c)) spdlog::error("command {} could not be written", c.action_id());
+  if (commands_.raw() == nullptr || !commands_.write(c)) spdlog::error("command {} could not be written", c.action_id());
 }
 
 void ManagerNode::request_status(const wire::RequestStatus& s) {

@@ -16,6 +16,9 @@ ManagerService::ManagerService(const core::PlantConfig& cfg, WireSink& sink, Ser
     : options_(options), sink_(sink), start_(EventQueue<ManagerEvent>::Clock::now()) {
   if (!(options_.time_scale > 0.0)) throw std::invalid_argument("time_scale must be positive");
   manager_ = std::make_unique<core::Manager>(cfg, static_cast<core::ManagerOutputs&>(*this), core_time(0));
+  if (options_.agents_start_unknown) {
+    for (const core::AgentId a : all_agents(cfg)) manager_->on_agent_alive(a, false, core_time(0));
+  }
 }
 
 ManagerService::~ManagerService() = default;

@@ -3,9 +3,6 @@
 #include "mhm/wire/convert.hpp"
 
 namespace mhm::manager_dds {
-namespace {
-
-// Every agent of the plant, in the order agents are numbered.
 std::vector<core::AgentId> all_agents(const core::PlantConfig& cfg) {
   std::vector<core::AgentId> agents;
   for (int c = 0; c < cfg.columns; ++c) agents.push_back(core::linear_element(c));
@@ -14,8 +11,6 @@ std::vector<core::AgentId> all_agents(const core::PlantConfig& cfg) {
   agents.push_back(core::switching_matrix());
   return agents;
 }
-
-}  // namespace
 
 wire::PlantSnapshot make_snapshot(const core::Manager& manager, core::TimeUs now) {
   const core::ManagerSnapshot counts = manager.snapshot();

@@ -140,7 +140,8 @@ std::string Plant::start(std::chrono::seconds timeout) {
   const std::size_t agents = static_cast<std::size_t>(wire::agent_count(config_));
   while (Clock::now() < deadline) {
     if (!processes_.running("manager")) return "mhm_manager exited; see " + processes_.log_path("manager");
-    if (agents_seen() == agents && client_->snapshot(0ms)) {
+    const auto s = client_->snapshot(0ms);
+    if (agents_seen() == agents && s && s->out_of_service().empty()) {
       discovery_s_ = std::chrono::duration<double>(Clock::now() - started).count();
       return {};
     }

@@ -35,8 +35,8 @@ class Plant {
   Plant(const std::string& test_name, PlantOptions options = {});
   ~Plant();
 
-  // Starts every process and waits until the manager answers and every
-  // agent's status is in. Empty on success, else what went wrong.
+  // Starts every process and waits until every agent's status is in and
+  // the manager has every agent in service (its snapshot says so). Empty on success, else what went wrong.
   std::string start(std::chrono::seconds timeout = std::chrono::seconds(20));
   double discovery_s() const { return discovery_s_; }
 

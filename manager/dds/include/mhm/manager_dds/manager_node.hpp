@@ -8,6 +8,7 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <set>
 #include <variant>
 
 #include <fastdds/dds/common/InstanceHandle.hpp>
@@ -22,20 +23,28 @@ namespace mhm::manager_dds {
 namespace dds = eprosima::fastdds::dds;
 using PostEvent = std::function<void(ManagerEvent)>;
 
-// Which agent a status writer or instance belongs to, learnt from its
-// samples, so a liveliness change (which names only the writer) can be
-// turned into an agent.
+// Which agents are ready for commands. An agent is ready when its status
+// is alive and its participant's command reader has matched the manager's
+// command writer (a reliable volatile command written before that match is
+// lost). Status writers and command readers are tied to their agent by
+// their participant (GUID prefix). Each update returns the agents whose
+// readiness changed.
 class AgentDirectory {
  public:
-  // Returns true when the agent was not known alive before.
-  bool saw(const dds::InstanceHandle_t& writer, core::AgentId agent);
-  // The agents of a writer that lost liveliness; they are no longer alive.
-  std::vector<core::AgentId> lost(const dds::InstanceHandle_t& writer);
+  std::vector<AgentLiveliness> saw_status(const dds::InstanceHandle_t& writer, core::AgentId agent);
+  std::vector<AgentLiveliness> status_lost(const dds::InstanceHandle_t& writer);
+  std::vector<AgentLiveliness> command_reader(const dds::InstanceHandle_t& reader, bool matched);
 
  private:
+  using Participant = eprosima::fastrtps::rtps::GuidPrefix_t;
+  std::vector<AgentLiveliness> changes();
+
   std::mutex mutex_;
-  std::map<dds::InstanceHandle_t, core::AgentId> by_writer_;
-  std::map<core::AgentId, bool> alive_;
+  std::map<Participant, core::AgentId> agent_of_;
+  std::map<core::AgentId, Participant> participant_of_;
+  std::map<core::AgentId, bool> status_alive_;
+  std::set<Participant> command_readers_;
+  std::map<core::AgentId, bool> ready_;
 };
 
 class ManagerNode final : public WireSink {
@@ -58,6 +67,7 @@ class ManagerNode final : public WireSink {
  private:
   class StreamListener;
   class StatusListener;
+  class CommandMatchListener;
   ManagerNode(std::unique_ptr<wire::Node> node, const core::PlantConfig& cfg);
 
   std::unique_ptr<wire::Node> node_;
@@ -70,6 +80,7 @@ class ManagerNode final : public WireSink {
   std::deque<wire::UserReply> recent_replies_;
   AgentDirectory agents_;
   std::vector<std::unique_ptr<dds::DataReaderListener>> listeners_;
+  std::unique_ptr<CommandMatchListener> command_matches_;
 };
 
 }  // namespace mhm::manager_dds

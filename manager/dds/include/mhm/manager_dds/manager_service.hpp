@@ -47,6 +47,9 @@ struct ServiceOptions {
   TimeUs snapshot_period_us{1'000'000};      // and at 1 Hz regardless
   TimeUs forget_after_us{30'000'000};        // a final status stays this long
   std::size_t max_remembered{2048};          // and at most this many (QosLimits::requests)
+  // Live, an agent is in service only once it has been seen (its status and
+  // its command reader matched): a command sent before would be lost.
+  bool agents_start_unknown{true};
 };
 
 class ManagerService : private core::ManagerOutputs {
