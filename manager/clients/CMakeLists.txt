@@ -8,3 +8,7 @@ mhm_target(mhm_client)
 add_executable(mhmctl src/mhmctl.cpp)
 target_link_libraries(mhmctl PRIVATE mhm_client nlohmann_json::nlohmann_json)
 mhm_target(mhmctl)
+
+add_executable(mhm_loadgen src/mhm_loadgen.cpp)
+target_link_libraries(mhm_loadgen PRIVATE mhm_client mhm_sim_workloads nlohmann_json::nlohmann_json)
+mhm_target(mhm_loadgen)
