@@ -18,4 +18,20 @@ if(TARGET mhm_manager AND TARGET mhm_linear_element)
 
   mhm_gtest(plant_test LABEL integration SOURCES plant_test.cpp LIBS mhm_it_support TIMEOUT 180)
   add_dependencies(plant_test ${MHM_PLANT_BINARIES})
+  mhm_gtest(latency_test LABEL integration SOURCES latency_test.cpp LIBS mhm_it_support TIMEOUT 180)
+  add_dependencies(latency_test ${MHM_PLANT_BINARIES})
+endif()
+
+# H4: agent processes and the launcher over loopback DDS.
+if(TARGET mhm_linear_element AND TARGET mhm_launch)
+  set(MHM_AGENT_BINARIES mhm_linear_element mhm_carousel mhm_player mhm_switching_matrix)
+  mhm_gtest(mhm_agents_test LABEL integration TIMEOUT 60 SOURCES agents_test.cpp LIBS mhm_wire)
+  mhm_gtest(mhm_agents_launch_test LABEL integration TIMEOUT 90 SOURCES agents_launch_test.cpp LIBS mhm_wire)
+  foreach(t mhm_agents_test mhm_agents_launch_test)
+    target_compile_definitions(${t} PRIVATE
+      MHM_AGENTS_DIR="$<TARGET_FILE_DIR:mhm_linear_element>"
+      MHM_LAUNCH_BIN="$<TARGET_FILE:mhm_launch>"
+      MHM_PLANT_YAML="${PROJECT_SOURCE_DIR}/launch/plant.yaml")
+    add_dependencies(${t} ${MHM_AGENT_BINARIES} mhm_launch)
+  endforeach()
 endif()

@@ -1,0 +1,244 @@
+// mhm_launch FILE [--domain N] [--time-scale X] [--load R] [--transport T] [--bin-dir DIR]
+// Starts the manager and every agent of the plant in FILE as separate
+// processes, prefixes their lines with their names, keeps a one-line summary
+// from mhm/plant_state, and stops them all on Ctrl-C or SIGTERM.
+// Exit: 0 after a requested stop, 1 when a process failed to start or ended
+// early (or the manager ended), 2 on bad arguments or config.
+
+#include <signal.h>
+#include <sys/signalfd.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <iomanip>
+#include <iostream>
+#include <sstream>
+
+#include "children.hpp"
+#include "mhm/wire/cli.hpp"
+#include "mhm/wire/qos.hpp"
+#include "mhm/wire/topics.hpp"
+#include "plan.hpp"
+
+namespace mhm::launch {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+namespace fs = std::filesystem;
+
+std::string own_dir() {
+  std::error_code ec;
+  const auto exe = fs::read_symlink("/proc/self/exe", ec);
+  return ec ? std::string(".") : exe.parent_path().string();
+}
+
+// Children's lines, prefixed; on a terminal the summary stays the last line.
+class Console {
+ public:
+  Console() : live_(::isatty(STDOUT_FILENO) != 0) {}
+  void line(const std::string& name, const std::string& text) {
+    clear_summary();
+    std::cout << std::left << std::setw(18) << name << "| " << text << '\n';
+    redraw_summary();
+  }
+  void note(const std::string& text) { line("mhm_launch", text); }
+  void summary(const std::string& text, Clock::time_point now) {
+    if (text == summary_) return;
+    summary_ = text;
+    if (live_) {
+      clear_summary();
+      redraw_summary();
+    } else if (now - last_printed_ >= std::chrono::seconds(5)) {
+      // A log file gets the summary now and then, not on every change.
+      last_printed_ = now;
+      std::cout << std::left << std::setw(18) << "summary" << "| " << summary_ << std::endl;
+    }
+  }
+  void finish() {
+    clear_summary();
+    std::cout.flush();
+  }
+
+ private:
+  void clear_summary() {
+    if (live_ && shown_) std::cout << "\r\033[K";
+    shown_ = false;
+  }
+  void redraw_summary() {
+    if (live_ && !summary_.empty()) {
+      std::cout << "\033[1m" << summary_ << "\033[0m" << std::flush;
+      shown_ = true;
+    } else {
+      std::cout.flush();
+    }
+  }
+  bool live_;
+  bool shown_{false};
+  std::string summary_;
+  Clock::time_point last_printed_{};
+};
+
+std::string summary_of(const wire::PlantSnapshot& s) {
+  std::ostringstream o;
+  o << "queued " << s.queued() << " | playing " << s.playing() << " | served " << s.served() << " | mean wait "
+    << std::fixed << std::setprecision(1) << s.wait_mean_s() << " s";
+  if (!s.out_of_service().empty()) o << " | out of service " << s.out_of_service().size();
+  return o.str();
+}
+
+struct Launcher {
+  LaunchOptions options;
+  core::PlantConfig cfg;
+  std::chrono::milliseconds startup{3000};
+  Children children;
+  Console console;
+
+  int run(int signal_fd, const wire::NodeOptions& node_options);
+
+ private:
+  bool start_all();
+  // False when an exit means the plant cannot go on.
+  bool on_exit(const Child& c, bool starting);
+  void show(const std::vector<Line>& lines) {
+    for (const auto& l : lines) console.line(l.name, l.text);
+  }
+};
+
+bool Launcher::start_all() {
+  for (const auto& spec : plant_processes(cfg, options)) {
+    if (spec.name == "manager" && !fs::exists(spec.binary)) {
+      console.note(spec.binary + " is not built: starting the agents only");
+      continue;
+    }
+    if (auto err = children.start(spec)) {
+      console.note(spec.name + ": " + *err);
+      return false;
+    }
+  }
+  std::ostringstream o;
+  o << "started " << children.all().size() << " processes on domain " << options.domain << " (" << options.transport
+    << ", time scale " << options.time_scale << ")";
+  console.note(o.str());
+  return true;
+}
+
+bool Launcher::on_exit(const Child& c, bool starting) {
+  const std::string how = describe_wait_status(*c.wait_status);
+  const bool clean = WIFEXITED(*c.wait_status) && WEXITSTATUS(*c.wait_status) == 0;
+  if (c.spec.name == "loadgen" && clean && !starting) {
+    console.note("the load generator finished");
+    return true;
+  }
+  console.note(c.spec.name + " ended (" + how + ")" + (starting ? " while starting" : ""));
+  return !starting && c.spec.name != "manager";
+}
+
+int Launcher::run(int signal_fd, const wire::NodeOptions& node_options) {
+  if (!start_all()) {
+    show(children.stop_all(std::chrono::milliseconds(2000)));
+    return 1;
+  }
+  // The summary reader comes after the children: fork from a process with
+  // no Fast DDS threads yet.
+  auto made = wire::Node::create(node_options);
+  std::unique_ptr<wire::Node> node;
+  wire::Reader<wire::PlantSnapshot> snapshots;
+  if (auto* n = std::get_if<std::unique_ptr<wire::Node>>(&made)) {
+    node = std::move(*n);
+    snapshots = node->reader<wire::PlantSnapshot>(wire::topics::kPlantState, wire::qos::snapshot_reader());
+  } else {
+    console.note("no summary: " + std::get<wire::NodeError>(made).message);
+  }
+
+  const auto started = Clock::now();
+  int code = 0;
+  bool stop = false;
+  while (!stop) {
+    bool signalled = false;
+    show(children.poll(std::chrono::milliseconds(200), signal_fd, &signalled));
+    if (signalled) {
+      signalfd_siginfo info{};
+      [[maybe_unused]] auto n = ::read(signal_fd, &info, sizeof info);
+      console.note(std::string("stopping on ") + ::strsignal(static_cast<int>(info.ssi_signo)));
+      stop = true;
+    }
+    const bool starting = Clock::now() - started < startup;
+    for (const Child* c : children.exited()) {
+      if (!on_exit(*c, starting)) {
+        code = 1;
+        stop = true;
+      }
+    }
+    if (node) {
+      for (const auto& s : snapshots.take()) console.summary(summary_of(s), Clock::now());
+    }
+    if (children.all_gone()) stop = true;
+  }
+  node.reset();
+  show(children.stop_all(std::chrono::milliseconds(3000)));
+  int clean = 0;
+  for (const Child* c : children.exited()) {
+    if (WIFEXITED(*c->wait_status) && WEXITSTATUS(*c->wait_status) == 0) ++clean;
+    else console.note(c->spec.name + " stopped (" + describe_wait_status(*c->wait_status) + ")");
+  }
+  if (clean > 0) console.note(std::to_string(clean) + " processes stopped cleanly");
+  console.note(code == 0 ? "all processes stopped" : "stopped everything after a failure");
+  console.finish();
+  return code;
+}
+
+}  // namespace
+}  // namespace mhm::launch
+
+int main(int argc, char** argv) {
+  using namespace mhm;
+  CLI::App app("mhm_launch: the whole simulated plant (manager, agents, optional load) as separate processes");
+  wire::CommonOptions common;
+  launch::LaunchOptions options;
+  app.add_option("file", options.plant_file, "plant file (launch/plant.yaml)")->required()->check(CLI::ExistingFile);
+  wire::add_common_options(app, common,
+                           static_cast<unsigned>(wire::CommonFlag::Dds) | static_cast<unsigned>(wire::CommonFlag::TimeScale));
+  double load = 0.0;
+  auto* load_opt = app.add_option("--load", load, "start mhm_loadgen with this many requests per minute")
+                       ->check(CLI::PositiveNumber);
+  double load_duration = 0.0;
+  auto* duration_opt = app.add_option("--load-duration", load_duration, "seconds of load (mhm_loadgen --duration)")
+                           ->check(CLI::PositiveNumber);
+  std::string workload;
+  auto* workload_opt = app.add_option("--workload", workload, "mhm_loadgen --workload FILE")->check(CLI::ExistingFile);
+  options.bin_dir = launch::own_dir();
+  app.add_option("--bin-dir", options.bin_dir, "where the mhm binaries are")->capture_default_str();
+  bool no_manager = false;
+  app.add_flag("--no-manager", no_manager, "agents only (tests, or a manager run elsewhere)");
+  double startup_s = 3.0;
+  app.add_option("--startup-s", startup_s, "a process ending within this time failed to start")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  CLI11_PARSE(app, argc, argv);
+
+  auto loaded = core::load_plant_config(options.plant_file);
+  if (auto* err = std::get_if<core::ConfigError>(&loaded)) {
+    std::cerr << "config refused: " << err->message() << "\n";
+    return 2;
+  }
+  options.domain = common.domain;
+  options.transport = common.transport;
+  options.time_scale = common.time_scale;
+  if (load_opt->count()) options.load_rate_per_min = load;
+  if (duration_opt->count()) options.load_duration_s = load_duration;
+  if (workload_opt->count()) options.workload = workload;
+  options.with_manager = !no_manager;
+
+  // Signals become readable on a descriptor, handled in the main loop.
+  sigset_t set;
+  sigemptyset(&set);
+  for (int sig : {SIGINT, SIGTERM, SIGHUP}) sigaddset(&set, sig);
+  ::sigprocmask(SIG_BLOCK, &set, nullptr);
+  const int signal_fd = ::signalfd(-1, &set, SFD_CLOEXEC);
+
+  launch::Launcher launcher;
+  launcher.options = options;
+  launcher.cfg = std::get<core::PlantConfig>(loaded);
+  launcher.startup = std::chrono::milliseconds(static_cast<long>(startup_s * 1000));
+  return launcher.run(signal_fd, wire::node_options(common, "mhm_launch"));
+}

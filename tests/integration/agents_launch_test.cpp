@@ -1,0 +1,183 @@
+// mhm_launch over loopback DDS, each test on its own domain: it starts every
+// agent the plant implies, stops them all on SIGTERM, fails when a process
+// cannot start or ends early, and leaves nothing behind, even when killed.
+#include <dirent.h>
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/prctl.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <optional>
+#include <set>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "mhm/wire/node.hpp"
+#include "mhm/wire/qos.hpp"
+#include "mhm/wire/topics.hpp"
+
+namespace mhm {
+namespace {
+
+using namespace std::chrono_literals;
+using Clock = std::chrono::steady_clock;
+namespace fs = std::filesystem;
+
+bool eventually(const std::function<bool()>& cond, std::chrono::milliseconds within) {
+  const auto deadline = Clock::now() + within;
+  while (Clock::now() < deadline) {
+    if (cond()) return true;
+    std::this_thread::sleep_for(10ms);
+  }
+  return cond();
+}
+
+// Processes whose command line holds "--domain N": what a launch on N started.
+int processes_on_domain(int domain) {
+  int count = 0;
+  DIR* proc = ::opendir("/proc");
+  while (dirent* e = ::readdir(proc)) {
+    if (e->d_name[0] < '0' || e->d_name[0] > '9') continue;
+    std::ifstream f(std::string("/proc/") + e->d_name + "/cmdline");
+    std::vector<std::string> args;
+    for (std::string a; std::getline(f, a, '\0');) args.push_back(a);
+    for (std::size_t i = 0; i + 1 < args.size(); ++i)
+      if (args[i] == "--domain" && args[i + 1] == std::to_string(domain)) ++count;
+  }
+  ::closedir(proc);
+  return count;
+}
+
+class Launch {
+ public:
+  Launch(std::vector<std::string> args, const std::string& log) {
+    args_.push_back(MHM_LAUNCH_BIN);
+    args_.insert(args_.end(), args.begin(), args.end());
+    std::vector<char*> argv;
+    for (auto& a : args_) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    pid_ = ::fork();
+    if (pid_ == 0) {
+      ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+      const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+      ::dup2(fd, 1);
+      ::dup2(fd, 2);
+      ::execv(argv[0], argv.data());
+      ::_exit(127);
+    }
+  }
+  ~Launch() {
+    if (pid_ > 0) {
+      ::kill(pid_, SIGKILL);
+      ::waitpid(pid_, nullptr, 0);
+    }
+  }
+  void signal(int sig) const { ::kill(pid_, sig); }
+  // The exit code, if it ended within `within`.
+  std::optional<int> wait_exit(std::chrono::milliseconds within) {
+    std::optional<int> code;
+    eventually(
+        [&] {
+          int status = 0;
+          if (::waitpid(pid_, &status, WNOHANG) != pid_) return false;
+          pid_ = -1;
+          code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+          return true;
+        },
+        within);
+    return code;
+  }
+
+ private:
+  std::vector<std::string> args_;
+  pid_t pid_{-1};
+};
+
+std::vector<std::string> plant_args(int domain) {
+  return {MHM_PLANT_YAML, "--domain", std::to_string(domain), "--time-scale", "50", "--no-manager"};
+}
+
+TEST(Launch, StartsEveryAgentAndStopsThemAllOnSigterm) {
+  const int domain = 205;
+  core::PlantConfig cfg = std::get<core::PlantConfig>(core::load_plant_config(MHM_PLANT_YAML));
+  wire::NodeOptions o;
+  o.domain = domain;
+  auto node = std::move(std::get<std::unique_ptr<wire::Node>>(wire::Node::create(o)));
+  auto statuses = node->reader<wire::AgentStatus>(wire::topics::kAgentStatus,
+                                                  wire::qos::agent_status_reader(wire::limits_for(cfg)));
+  const auto t0 = Clock::now();
+  Launch launch(plant_args(domain), "/tmp/mhm_launch_test_205.log");
+  std::set<std::pair<int, int>> seen;
+  ASSERT_TRUE(eventually(
+      [&] {
+        for (const auto& s : statuses.take()) seen.insert({s.kind(), s.index()});
+        return static_cast<int>(seen.size()) == wire::agent_count(cfg);
+      },
+      15s))
+      << "saw " << seen.size() << " of " << wire::agent_count(cfg) << " agents";
+  const double discovered_s = std::chrono::duration<double>(Clock::now() - t0).count();
+  std::printf("all %zu agents started and discovered in %.2f s\n", seen.size(), discovered_s);
+  EXPECT_EQ(processes_on_domain(domain), wire::agent_count(cfg) + 1);  // the agents and the launcher
+
+  launch.signal(SIGTERM);
+  EXPECT_EQ(launch.wait_exit(10s), 0);
+  EXPECT_EQ(processes_on_domain(domain), 0);
+}
+
+TEST(Launch, FailsWhenABinaryCannotBeStarted) {
+  const int domain = 206;
+  auto args = plant_args(domain);
+  args.insert(args.end(), {"--bin-dir", "/nonexistent"});
+  Launch launch(args, "/tmp/mhm_launch_test_206.log");
+  EXPECT_EQ(launch.wait_exit(10s), 1);
+  EXPECT_EQ(processes_on_domain(domain), 0);
+}
+
+TEST(Launch, FailsWhenAProcessEndsWhileStarting) {
+  const int domain = 207;
+  // The real binaries, but a player that dies at once.
+  const fs::path dir = fs::temp_directory_path() / "mhm_launch_test_bin_207";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const fs::path real = fs::path(MHM_LAUNCH_BIN).parent_path();
+  for (const char* b : {"mhm_linear_element", "mhm_carousel", "mhm_switching_matrix"})
+    fs::create_symlink(real / b, dir / b);
+  {
+    std::ofstream player(dir / "mhm_player");
+    player << "#!/bin/sh\necho 'player refuses to start' >&2\nexit 3\n";
+  }
+  fs::permissions(dir / "mhm_player", fs::perms::owner_all);
+  auto args = plant_args(domain);
+  args.insert(args.end(), {"--bin-dir", dir.string()});
+  Launch launch(args, "/tmp/mhm_launch_test_207.log");
+  EXPECT_EQ(launch.wait_exit(15s), 1);
+  EXPECT_EQ(processes_on_domain(domain), 0);
+  std::ifstream log("/tmp/mhm_launch_test_207.log");
+  std::string text;
+  for (std::string line; std::getline(log, line);) text += line + "\n";
+  EXPECT_NE(text.find("player refuses to start"), std::string::npos) << "its output, prefixed:\n" << text;
+  EXPECT_NE(text.find("ended (exit code 3) while starting"), std::string::npos) << text;
+  fs::remove_all(dir);
+}
+
+TEST(Launch, NothingOutlivesAKilledLauncher) {
+  const int domain = 208;
+  Launch launch(plant_args(domain), "/tmp/mhm_launch_test_208.log");
+  ASSERT_TRUE(eventually([&] { return processes_on_domain(domain) >= 23; }, 10s));
+  launch.signal(SIGKILL);
+  launch.wait_exit(2s);
+  EXPECT_TRUE(eventually([&] { return processes_on_domain(domain) == 0; }, 3s))
+      << processes_on_domain(domain) << " processes left";
+}
+
+}  // namespace
+}  // namespace mhm
