@@ -7,3 +7,5 @@ target_compile_definitions(sim_run_test PRIVATE
   MHM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_compile_definitions(sim_bound_test PRIVATE MHM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(sim_run_test mhm_sim)
+mhm_gtest(sim_rest_test LABEL sim SOURCES rest_test.cpp LIBS mhm_sim_simulation TIMEOUT 120)
+target_compile_definitions(sim_rest_test PRIVATE MHM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

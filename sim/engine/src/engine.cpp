@@ -23,6 +23,7 @@ void EventSet::cancel(EventId id) {
 }
 
 void EventSet::drop_cancelled_top() {
+  if (cancelled_.empty()) return;  // the usual case: no hash lookup per event
   while (!heap_.empty()) {
     const auto it = cancelled_.find(heap_.top().id);
     if (it == cancelled_.end()) return;

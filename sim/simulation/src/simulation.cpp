@@ -16,6 +16,11 @@ namespace {
 constexpr TimeUs kRetickUs = 1000;
 constexpr int kResampleTries = 1000;
 constexpr int kPostTries = 3;
+constexpr std::size_t kRefusalExamples = 5;
+// After the measured part: how long the last listeners may take, and then
+// how long the plant gets to put every disc back.
+constexpr double kRestCapHours = 24.0;
+constexpr double kSettleS = 1800.0;
 std::size_t ix(int i) { return static_cast<std::size_t>(i); }
 }  // namespace
 
@@ -129,6 +134,9 @@ void Simulation::send(const core::Action& a) {
   const Begun b = d->begin(a, plant_);
   if (!b.ok) {
     ++counts_.device_refusals;
+    if (counts_.refusal_examples.size() < kRefusalExamples)
+      counts_.refusal_examples.push_back(core::to_string(a.agent) + " at " + std::to_string(core::to_seconds(engine_.now())) +
+                                         " s: " + b.reason);
     schedule(engine_.now(), EventPriority::DeviceEnd, [this, a, why = b.reason] { report(a, false, why); });
     return;
   }
@@ -344,8 +352,22 @@ SimResult Simulation::run() {
   while (waiting_ > 0 && engine_.now() < cap)
     engine_.run_until(std::min(cap, engine_.now() + core::kUsPerSecond * 60), pacing_);
   counts_.unfinished = waiting_;
+  measured_end_ = engine_.now();
+  measured_busy_ = gripper_busy_;
+  come_to_rest(cap);
   const std::chrono::duration<double> wall = std::chrono::steady_clock::now() - wall_start;
   return collect(wall.count());
+}
+
+// Lets the last listeners finish and the plant settle, then counts the discs
+// that are not back on a shelf: a healthy manager returns every one.
+void Simulation::come_to_rest(TimeUs after) {
+  const TimeUs cap = after + core::from_seconds(kRestCapHours * 3600.0);
+  while (!listeners_.empty() && engine_.now() < cap)
+    engine_.run_until(std::min(cap, engine_.now() + 60 * core::kUsPerSecond), pacing_);
+  engine_.run_until(engine_.now() + core::from_seconds(kSettleS), pacing_);
+  for (DiscId d = 0; d < plant_.truth.discs(); ++d)
+    counts_.discs_out_of_place += plant_.truth.where(d).kind != core::PlaceKind::Shelf;
 }
 
 namespace {
@@ -378,10 +400,10 @@ SimResult Simulation::collect(double wall_s) const {
   r.rate_per_min = setup_.rate_per_min;
   r.seed = setup_.seed;
   r.wait = wait_stats(waits_s_);
-  const double span_s = std::max(1e-9, core::to_seconds(engine_.now()));
+  const double span_s = std::max(1e-9, core::to_seconds(measured_end_));
   const double horizon_s = setup_.hours * 3600.0;
   for (std::size_t c = 0; c < gripper_busy_.size(); ++c) {
-    r.gripper_utilization.push_back(std::min(1.0, core::to_seconds(gripper_busy_[c]) / span_s));
+    r.gripper_utilization.push_back(std::min(1.0, core::to_seconds(measured_busy_[c]) / span_s));
     r.offered_load.push_back(offered_work_s_[c] / horizon_s);
   }
   r.events = engine_.events_processed();

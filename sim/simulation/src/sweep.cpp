@@ -6,6 +6,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iomanip>
 #include <map>
 #include <mutex>
 #include <ostream>
@@ -101,6 +102,32 @@ void write_summary(const std::vector<SweepPoint>& points, const fs::path& file) 
       << p.bound_s << '\n';
 }
 
+// The table of docs/RESULTS.md: one row per rate, each policy's mean, p95,
+// p99 and max wait and abandonment, and each policy's lower bound.
+void write_markdown(const SweepSpec& spec, const std::vector<SweepPoint>& points, const fs::path& file) {
+  std::ofstream o(file);
+  o << std::fixed << std::setprecision(1);
+  o << "| rate/min |";
+  for (const auto& p : spec.policies) o << ' ' << p << " mean s | p95 | p99 | max | abandoned |";
+  for (const auto& p : spec.policies) o << " bound (" << p << ") s |";
+  o << "\n|---|";
+  for (std::size_t i = 0; i < spec.policies.size(); ++i) o << "---|---|---|---|---|---|";
+  o << "\n";
+  for (double rate : spec.rates) {
+    o << "| " << rate << " |";
+    std::vector<double> bounds;
+    for (const auto& policy : spec.policies)
+      for (const auto& p : points)
+        if (p.policy == policy && p.rate_per_min == rate) {
+          o << ' ' << p.wait_mean_s << " +- " << p.wait_ci95_s << " | " << p.wait_p95_s << " | " << p.wait_p99_s
+            << " | " << p.wait_max_s << " | " << 100.0 * p.abandonment_rate << " % |";
+          bounds.push_back(p.bound_s);
+        }
+    for (double b : bounds) o << ' ' << b << " |";
+    o << "\n";
+  }
+}
+
 std::string quoted(const fs::path& p) {
   std::string s = p.string(), out = "'";
   for (char c : s) out += c == '\'' ? std::string("''") : std::string(1, c);
@@ -191,6 +218,7 @@ std::variant<SweepOutcome, std::string> run_sweep(const SweepSpec& spec, std::os
   out.points = summarize(out.runs);
   write_results(out.runs, dir / "results.csv");
   write_summary(out.points, dir / "summary.csv");
+  write_markdown(spec, out.points, dir / "summary.md");
   out.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (spec.plot)
     if (auto e = plot(spec, out.points, dir)) return *e;

@@ -65,6 +65,8 @@ TEST(Workload, RefusalsNameFileKeyAndProblem) {
       {base + "rate_per_min: 1\npopularity: {zipf_exponent: 1, drift_ranks: 3}\n", "popularity", "go together"},
       {base + "rate_per_min: 1\nover_requesting: {share: 0.1, users: 0}\n", "over_requesting.users", "at least 1"},
       {base + "rate_per_min: 1\nposts: 0\n", "posts", "at least 1"},
+      {base + "rate_per_min: 1\npopulation: 0\n", "population", "at least 1"},
+      {base + "rate_per_min: 1\nresample_busy_discs: maybe\n", "resample_busy_discs", "boolean"},
       {base + "rate_per_min: [1\n", "<yaml>", ""},
   };
   for (const auto& c : cases) {

@@ -60,6 +60,10 @@ struct SimResult {
   std::uint64_t carousel_transfers{0};
   std::uint64_t actions{0};
   std::uint64_t device_refusals{0};  // physically impossible commands: planner bugs
+  std::vector<std::string> refusal_examples;  // the first few, with agent, time and reason
+  // Discs not back on a shelf once every user has gone and the plant has had
+  // time to come to rest: a disc stranded in a gripper or on a tray.
+  std::uint64_t discs_out_of_place{0};
   std::uint64_t events{0};
   double sim_hours{0};
   double wall_s{0};
@@ -99,7 +103,7 @@ class Simulation final : private core::ManagerOutputs {
   void ended(Listener& l, core::RequestState s);
   void action_ended(const core::Action& a);
   void report(const core::Action& a, bool ok, std::string reason);
-  bool anyone_waiting() const;
+  void come_to_rest(TimeUs after);
   SimResult collect(double wall_s) const;
 
   SimSetup setup_;
@@ -125,6 +129,8 @@ class Simulation final : private core::ManagerOutputs {
   std::vector<double> waits_s_;
   std::vector<BoundRequest> served_bounds_;
   std::vector<TimeUs> gripper_busy_;
+  std::vector<TimeUs> measured_busy_;
+  TimeUs measured_end_{0};
   std::vector<double> offered_work_s_;
 };
 

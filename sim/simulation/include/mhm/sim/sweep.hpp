@@ -1,7 +1,8 @@
 #pragma once
 // A grid of runs (policies x rates x seeds) on every core, written as
 // DIR/results.csv (one row per run), DIR/summary.csv (per policy and rate:
-// means over the seeds with 95 % confidence intervals) and
+// means over the seeds with 95 % confidence intervals), DIR/summary.md (the
+// same as a markdown table) and
 // DIR/wait_vs_rate.png (gnuplot), the paper's Fig. 2.
 
 #include <iosfwd>
