@@ -18,6 +18,8 @@ if(TARGET mhm_manager AND TARGET mhm_linear_element)
 
   mhm_gtest(plant_test LABEL integration SOURCES plant_test.cpp LIBS mhm_it_support TIMEOUT 180)
   add_dependencies(plant_test ${MHM_PLANT_BINARIES})
+  mhm_gtest(latency_test LABEL integration SOURCES latency_test.cpp LIBS mhm_it_support TIMEOUT 180)
+  add_dependencies(latency_test ${MHM_PLANT_BINARIES})
 endif()
 
 # H4: agent processes and the launcher over loopback DDS.

@@ -1,0 +1,179 @@
+// The figures of docs/RESULTS.md "Over DDS", measured on the whole plant over
+// loopback UDP: request -> first command and report -> next command
+// latency (p50, p99), resident memory per process kind, and the time from
+// launch until the plant is discovered and serving. A probe participant
+// hears every command and report and stamps them on arrival, so both
+// latencies include the DDS hops on loopback, not only the manager's work.
+// The housekeeper is off so that every command follows from the probe's
+// own requests.
+
+#include <dirent.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <fstream>
+#include <iostream>
+#include <mutex>
+#include <random>
+#include <sstream>
+#include <thread>
+
+#include <gtest/gtest.h>
+
+#include "mhm/wire/topics.hpp"
+#include "plant_fixture.hpp"
+
+namespace mhm::testing {
+namespace {
+
+using namespace std::chrono_literals;
+namespace dds = eprosima::fastdds::dds;
+
+enum class Heard : std::uint8_t { Request, Command, Report };
+
+// Every command and report as it arrives, and the probe's own requests, in one timeline.
+class Timeline final : public dds::DataReaderListener {
+ public:
+  Timeline(int domain, const core::PlantConfig& cfg) {
+    wire::NodeOptions o;
+    o.name = "it_probe";
+    o.domain = domain;
+    o.transport = wire::Transport::Udp;
+    auto made = wire::Node::create(o);
+    if (auto* err = std::get_if<wire::NodeError>(&made)) throw std::runtime_error(err->message);
+    node_ = std::get<std::unique_ptr<wire::Node>>(std::move(made));
+    (void)cfg;
+    node_->reader<wire::Command>(wire::topics::kCommand, wire::qos::stream_reader(), this);
+    node_->reader<wire::Report>(wire::topics::kReport, wire::qos::stream_reader(), this);
+  }
+  ~Timeline() override { node_.reset(); }
+
+  void on_data_available(dds::DataReader* reader) override {
+    const auto at = Clock::now();
+    const bool command = reader->get_topicdescription()->get_name() == wire::topics::kCommand;
+    const std::size_t n = command ? wire::Reader<wire::Command>(reader).take().size()
+                                  : wire::Reader<wire::Report>(reader).take().size();
+    std::lock_guard lock(mutex_);
+    for (std::size_t i = 0; i < n; ++i) events_.emplace_back(at, command ? Heard::Command : Heard::Report);
+  }
+  void mark_request() {
+    std::lock_guard lock(mutex_);
+    events_.emplace_back(Clock::now(), Heard::Request);
+  }
+  // Waits until nothing has been heard for `quiet` (the plant is at rest).
+  void wait_quiet(Clock::duration quiet, Clock::duration at_most) {
+    const auto deadline = Clock::now() + at_most;
+    while (Clock::now() < deadline) {
+      {
+        std::lock_guard lock(mutex_);
+        if (events_.empty() || Clock::now() - events_.back().first > quiet) return;
+      }
+      std::this_thread::sleep_for(20ms);
+    }
+  }
+  std::vector<std::pair<Clock::time_point, Heard>> events() {
+    std::lock_guard lock(mutex_);
+    auto copy = events_;
+    std::stable_sort(copy.begin(), copy.end(), [](auto& a, auto& b) { return a.first < b.first; });
+    return copy;
+  }
+
+ private:
+  std::unique_ptr<wire::Node> node_;
+  std::mutex mutex_;
+  std::vector<std::pair<Clock::time_point, Heard>> events_;
+};
+
+double ms(Clock::duration d) { return std::chrono::duration<double, std::milli>(d).count(); }
+
+// The latency from each event of kind `from` to the command right after it,
+// when nothing else came between and it came within `window`.
+std::vector<double> next_command_after(const std::vector<std::pair<Clock::time_point, Heard>>& events, Heard from,
+                                       Clock::duration window) {
+  std::vector<double> out;
+  for (std::size_t i = 0; i + 1 < events.size(); ++i) {
+    if (events[i].second != from || events[i + 1].second != Heard::Command) continue;
+    const auto d = events[i + 1].first - events[i].first;
+    if (d <= window) out.push_back(ms(d));
+  }
+  return out;
+}
+
+double percentile(std::vector<double> v, double q) {
+  if (v.empty()) return -1.0;
+  std::sort(v.begin(), v.end());
+  const auto i = static_cast<std::size_t>(q * static_cast<double>(v.size() - 1) + 0.5);
+  return v[i];
+}
+
+// Resident memory (MB) of the test's children, by process name.
+std::map<std::string, std::vector<double>> rss_by_kind() {
+  std::map<std::string, std::vector<double>> out;
+  DIR* proc = ::opendir("/proc");
+  while (dirent* e = ::readdir(proc)) {
+    const std::string pid = e->d_name;
+    if (pid.find_first_not_of("0123456789") != std::string::npos) continue;
+    std::ifstream status("/proc/" + pid + "/status");
+    std::string line, name;
+    long ppid = -1;
+    double rss_kb = -1;
+    while (std::getline(status, line)) {
+      std::istringstream in(line);
+      std::string key;
+      in >> key;
+      if (key == "Name:") in >> name;
+      if (key == "PPid:") in >> ppid;
+      if (key == "VmRSS:") in >> rss_kb;
+    }
+    if (ppid == ::getpid() && rss_kb >= 0) out[name].push_back(rss_kb / 1024.0);
+  }
+  ::closedir(proc);
+  return out;
+}
+
+TEST(OverDds, LatencyMemoryAndDiscoveryOfTheWholePlant) {
+  PlantOptions options;
+  options.edit_config = [](YAML::Node& plant) { plant["housekeeper"]["enabled"] = false; };
+  Plant plant("OverDds.Latency", options);
+  ASSERT_EQ(plant.start(), "");
+  Timeline timeline(plant.domain(), plant.config());
+  std::this_thread::sleep_for(500ms);  // the probe's readers matched
+
+  std::mt19937 rng(7);
+  const int requests = 40;
+  for (int i = 0; i < requests; ++i) {
+    const int disc = static_cast<int>(rng() % static_cast<unsigned>(plant.config().discs));
+    const std::string user = "probe" + std::to_string(i);
+    timeline.mark_request();
+    const auto played = plant.play(user, i % plant.config().posts, disc);
+    ASSERT_TRUE(std::holds_alternative<std::uint64_t>(played)) << std::get<core::Rejection>(played).reason;
+    const auto id = std::get<std::uint64_t>(played);
+    ASSERT_TRUE(plant.wait_for(id, core::RequestState::Playing, 30s));
+    ASSERT_TRUE(std::holds_alternative<std::uint64_t>(plant.stop(user)));
+    ASSERT_TRUE(plant.wait_for(id, core::RequestState::Done, 30s));
+    timeline.wait_quiet(300ms, 10s);  // the disc's return ends before the next request
+  }
+  const auto events = timeline.events();
+  const auto request_to_command = next_command_after(events, Heard::Request, 500ms);
+  const auto report_to_command = next_command_after(events, Heard::Report, 50ms);
+  const auto rss = rss_by_kind();
+
+  std::cout << "[ over dds ] plant discovered and serving " << plant.discovery_s() << " s after launch\n";
+  std::cout << "[ over dds ] request -> first command: n " << request_to_command.size() << ", p50 "
+            << percentile(request_to_command, 0.5) << " ms, p99 " << percentile(request_to_command, 0.99) << " ms\n";
+  std::cout << "[ over dds ] report -> next command:   n " << report_to_command.size() << ", p50 "
+            << percentile(report_to_command, 0.5) << " ms, p99 " << percentile(report_to_command, 0.99) << " ms\n";
+  for (const auto& [name, mb] : rss) {
+    std::cout << "[ over dds ] RSS " << name << ": " << mb.size() << " process(es), "
+              << *std::max_element(mb.begin(), mb.end()) << " MB max\n";
+  }
+  EXPECT_GE(request_to_command.size(), static_cast<std::size_t>(requests * 3 / 4));
+  EXPECT_GE(report_to_command.size(), static_cast<std::size_t>(requests));
+  // Generous bounds for a loaded shared machine; the measured figures are
+  // what docs/RESULTS.md reports against the 2 ms goal.
+  EXPECT_LT(percentile(request_to_command, 0.99), 100.0);
+  EXPECT_LT(percentile(report_to_command, 0.99), 50.0);
+}
+
+}  // namespace
+}  // namespace mhm::testing
