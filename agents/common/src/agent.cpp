@@ -4,6 +4,7 @@
 #include <iostream>
 #include <sstream>
 
+#include "mhm/agents/state_file.hpp"
 #include "mhm/wire/topics.hpp"
 
 namespace mhm::agents {
@@ -67,6 +68,11 @@ Agent::Agent(core::AgentId id, const core::PlantConfig& cfg, AgentOptions option
       listener_(std::make_unique<Listener>(*this)),
       node_(std::move(node)) {
   if (options_.inject != sim::Fault::None) device_->inject(options_.inject);
+  if (!options_.state_file.empty()) {
+    bool loaded = false;
+    if (auto why = load_state(options_.state_file, id_, cfg, plant_.truth, loaded)) log("state file ignored: " + *why);
+    else if (loaded) log("resumed from " + options_.state_file);
+  }
   wire::QosLimits limits = wire::limits_for(cfg);
   limits.liveliness_lease = options_.lease;
   // Writers before readers: our first status is out before peers' arrive.
@@ -260,6 +266,8 @@ void Agent::publish_status(bool force) {
                                                  : wire::AgentState::Idle;
   const wire::AgentStatus s = wire::status_of(id_, plant_.truth, act);
   if (!force && last_status_ && s == *last_status_) return;
+  if (!options_.state_file.empty() && !save_state(options_.state_file, s))
+    log("state file " + options_.state_file + " could not be written");
   if (!status_writer_.write(s)) log("status could not be written");
   last_status_ = s;
 }

@@ -52,6 +52,8 @@ int agent_main(int argc, char** argv, core::AgentKind kind) {
       ->capture_default_str();
   int lease_ms = 1000;
   app.add_option("--lease-ms", lease_ms, "liveliness lease of the status")->check(CLI::Range(50, 60000))->capture_default_str();
+  std::string state_file;
+  app.add_option("--state-file", state_file, "the simulated hardware's own record: written after every change, read at start");
   CLI11_PARSE(app, argc, argv);
 
   auto cfg = wire::load_config(common);
@@ -74,6 +76,7 @@ int agent_main(int argc, char** argv, core::AgentKind kind) {
   options.time_scale = common.time_scale;
   options.lease = std::chrono::milliseconds(lease_ms);
   options.inject = parse_fault(inject);
+  options.state_file = state_file;
   AgentSignals signals;
   install_handlers(signals);
   Agent agent(id, plant, options, std::move(std::get<std::unique_ptr<wire::Node>>(node)));

@@ -69,6 +69,8 @@ wire::UserRequest service_request(const std::string& agent, bool in_service) {
   return r;
 }
 
+wire::UserRequest audit_request() { return request_of(RequestKind::Audit); }
+
 // Stores what arrives and wakes the waiters; nothing else on DDS threads.
 class ManagerClient::Listener final : public dds::DataReaderListener {
  public:

@@ -176,6 +176,7 @@ int main(int argc, char** argv) {
   auto* service = app.add_subcommand("service", "take an agent out of service, or back in");
   service->add_option("--agent", o.agent, "e.g. player/4, linear_element/2, carousel")->required();
   service->add_option("state", o.service_state)->required()->check(CLI::IsMember({"out", "in"}));
+  auto* audit = app.add_subcommand("audit", "compare the disc database with the agents, repair it from them");
   CLI11_PARSE(app, argc, argv);
 
   auto made = ManagerClient::create(wire::node_options(o.common, "mhmctl"));
@@ -188,5 +189,6 @@ int main(int argc, char** argv) {
   if (*priority) return run_simple(client, mhm::clients::priority_request(o.user, o.factor), o);
   if (*service) return run_simple(client, mhm::clients::service_request(o.agent, o.service_state == "in"), o);
   if (*status) return run_status(client, o);
+  if (*audit) return run_simple(client, mhm::clients::audit_request(), o);
   return run_where(client, o);
 }

@@ -42,7 +42,15 @@ int main(int argc, char** argv) {
   // The timeout margin absorbs transport and scheduling delays, which happen
   // in wall time: with a scaled plant it must stay that long in wall time.
   cfg.planner.timeout_margin_s *= common.time_scale;
-  if (!db.empty()) spdlog::warn("--db {}: the store is not part of this build yet; state is not persisted", db);
+  mhm::manager_dds::StoreStart store;
+  if (!db.empty()) {
+    auto opened = mhm::manager_dds::open_store(db, cfg);
+    if (const auto* err = std::get_if<mhm::store::StoreError>(&opened)) {
+      spdlog::error("{}", err->message);
+      return 4;
+    }
+    store = std::move(std::get<mhm::manager_dds::StoreStart>(opened));
+  }
 
   const sigset_t signals = shutdown_signals();
   pthread_sigmask(SIG_BLOCK, &signals, nullptr);
@@ -55,7 +63,9 @@ int main(int argc, char** argv) {
   auto& node = *std::get<std::unique_ptr<mhm::manager_dds::ManagerNode>>(made);
   mhm::manager_dds::ServiceOptions options;
   options.time_scale = common.time_scale;
-  mhm::manager_dds::ManagerService service(cfg, node, options);
+  // A restart waits for the agents' statuses up to a couple of lease periods.
+  options.restart_wait_us = 3 * mhm::wire::limits_for(cfg).liveliness_lease.count() * 1000;
+  mhm::manager_dds::ManagerService service(cfg, node, options, std::move(store));
   node.listen([&service](mhm::manager_dds::ManagerEvent e) { service.post(std::move(e)); });
 
   std::thread signal_waiter([&] {

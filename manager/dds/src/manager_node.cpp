@@ -122,6 +122,7 @@ class ManagerNode::StatusListener final : public dds::DataReaderListener {
     ref.index(s.index());
     const auto agent = wire::from_wire(ref, config_);
     if (const auto* id = wire::value(agent)) {
+      post_(s);  // the agent's truth, for a restart and an audit
       for (const auto& change : agents_.saw_status(info.publication_handle, *id)) post_(change);
     } else {
       spdlog::warn("ignored a malformed agent status: {}", wire::error(agent));

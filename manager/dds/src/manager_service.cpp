@@ -12,13 +12,21 @@
 
 namespace mhm::manager_dds {
 
-ManagerService::ManagerService(const core::PlantConfig& cfg, WireSink& sink, ServiceOptions options)
-    : options_(options), sink_(sink), start_(EventQueue<ManagerEvent>::Clock::now()) {
+ManagerService::ManagerService(const core::PlantConfig& cfg, WireSink& sink, ServiceOptions options,
+                               StoreStart store)
+    : options_(options),
+      sink_(sink),
+      start_(EventQueue<ManagerEvent>::Clock::now()),
+      config_(cfg),
+      store_(std::move(store)),
+      truth_(cfg) {
   if (!(options_.time_scale > 0.0)) throw std::invalid_argument("time_scale must be positive");
-  manager_ = std::make_unique<core::Manager>(cfg, static_cast<core::ManagerOutputs&>(*this), core_time(0));
-  if (options_.agents_start_unknown) {
-    for (const core::AgentId a : all_agents(cfg)) manager_->on_agent_alive(a, false, core_time(0));
+  if (!store_.store) {
+    manager_ = std::make_unique<core::Manager>(cfg, static_cast<core::ManagerOutputs&>(*this), core_time(wall_clock()));
+    return;
   }
+  store_outputs_ = std::make_unique<store::StoreOutputs>(static_cast<core::ManagerOutputs&>(*this), *store_.store);
+  if (!store_.stored) start_fresh(wall_clock());  // a new store; else restart() once the agents are heard
 }
 
 ManagerService::~ManagerService() = default;
@@ -33,15 +41,18 @@ TimeUs ManagerService::wall_time(TimeUs core_now) const {
 }
 
 TimeUs ManagerService::wall_clock() const {
-  return std::chrono::duration_cast<std::chrono::microseconds>(EventQueue<ManagerEvent>::Clock::now() - start_)
+  return std::chrono::duration_cast<std::chrono::microseconds>(std::chrono::system_clock::now().time_since_epoch())
       .count();
 }
 
 void ManagerService::run() {
+  if (restarting()) wait_for_agents();
   for (;;) {
-    const TimeUs deadline = next_deadline(wall_clock());
-    const auto until = deadline == core::kNever ? start_ + std::chrono::hours(24 * 365)
-                                                : start_ + std::chrono::microseconds(deadline);
+    const TimeUs wall = wall_clock();
+    const TimeUs deadline = next_deadline(wall);
+    const auto steady = EventQueue<ManagerEvent>::Clock::now();
+    const auto until = deadline == core::kNever ? steady + std::chrono::hours(24 * 365)
+                                                : steady + std::chrono::microseconds(std::max<TimeUs>(0, deadline - wall));
     if (auto event = queue_.pop_until(until)) {
       if (!handle(*event, wall_clock())) return;
       // Drain what arrived meanwhile before planning timers, so a burst of
@@ -59,13 +70,17 @@ bool ManagerService::handle(const ManagerEvent& event, TimeUs wall_now) {
   changed_ = true;
   const TimeUs now = core_time(wall_now);
   if (std::holds_alternative<Shutdown>(event)) return false;
-  if (const auto* request = std::get_if<wire::UserRequest>(&event)) {
-    sink_.reply(handle_request(*manager_, *request, now));
+  if (const auto* status = std::get_if<wire::AgentStatus>(&event)) {
+    if (auto why = truth_.saw(*status)) spdlog::warn("ignored an agent status: {}", *why);
+  } else if (restarting()) {
+    deferred_.push_back(event);
+  } else if (const auto* request = std::get_if<wire::UserRequest>(&event)) {
+    handle_request_event(*request, now);
   } else if (const auto* report = std::get_if<wire::Report>(&event)) {
-    on_report(*report);
+    call(now, [&] { on_report(*report); });
   } else if (const auto* alive = std::get_if<AgentLiveliness>(&event)) {
     spdlog::info("{} is {}", core::to_string(alive->agent), alive->alive ? "alive" : "gone");
-    manager_->on_agent_alive(alive->agent, alive->alive, now);
+    call(now, [&] { manager_->on_agent_alive(alive->agent, alive->alive, now); });
   }
   return true;
 }
@@ -83,7 +98,8 @@ void ManagerService::on_report(const wire::Report& report) {
 void ManagerService::on_time(TimeUs wall_now) {
   now_wall_ = wall_now;
   const TimeUs now = core_time(wall_now);
-  if (manager_->next_wakeup() <= now) manager_->tick(now);
+  if (restarting()) return;
+  if (manager_->next_wakeup() <= now) call(now, [&] { manager_->tick(now); });
   forget_old(wall_now);
   const bool due_on_change = changed_ && wall_now - last_snapshot_wall_ >= options_.snapshot_min_interval_us;
   const bool due_periodic = last_snapshot_wall_ < 0 || wall_now - last_snapshot_wall_ >= options_.snapshot_period_us;
@@ -91,6 +107,7 @@ void ManagerService::on_time(TimeUs wall_now) {
 }
 
 TimeUs ManagerService::next_deadline(TimeUs wall_now) const {
+  if (restarting()) return wall_now;
   TimeUs deadline = wall_time(manager_->next_wakeup());
   const TimeUs snapshot_due = last_snapshot_wall_ < 0 ? wall_now
                               : last_snapshot_wall_ + (changed_ ? options_.snapshot_min_interval_us

@@ -128,9 +128,14 @@ std::string Plant::start(std::chrono::seconds timeout) {
   for (const auto& a : agent_processes(config_)) {
     auto args = a.args;
     args.insert(args.end(), common.begin(), common.end());
+    if (options_.agent_state_files) args.insert(args.end(), {"--state-file", dir_ + "/" + a.name + ".state"});
+    launched_[a.name] = {a.binary, args};
     processes_.start(a.name, a.binary, args);
   }
-  processes_.start("manager", MHM_MANAGER_BIN, common);
+  auto manager_args = common;
+  manager_args.insert(manager_args.end(), options_.manager_args.begin(), options_.manager_args.end());
+  launched_["manager"] = {MHM_MANAGER_BIN, manager_args};
+  processes_.start("manager", MHM_MANAGER_BIN, manager_args);
   truth_ = std::make_unique<TruthReader>(node_options(domain_, "it_truth"), config_);
   auto made = clients::ManagerClient::create(node_options(domain_, "it_client"));
   if (auto* err = std::get_if<wire::NodeError>(&made)) return err->message;
@@ -149,6 +154,13 @@ std::string Plant::start(std::chrono::seconds timeout) {
   }
   return "the plant was not up within the timeout: " + std::to_string(agents_seen()) + " of " +
          std::to_string(agents) + " agents seen, logs in " + dir_;
+}
+
+void Plant::relaunch(const std::string& name, const std::vector<std::string>& extra_args) {
+  const auto& [binary, first_args] = launched_.at(name);
+  auto args = first_args;
+  args.insert(args.end(), extra_args.begin(), extra_args.end());
+  processes_.start(name, binary, args);
 }
 
 std::size_t Plant::agents_seen() { return truth_ ? truth_->latest().size() : 0; }

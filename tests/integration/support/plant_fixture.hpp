@@ -28,6 +28,11 @@ struct PlantOptions {
   double time_scale{50.0};
   // Changes to launch/plant.yaml for this test (limits, housekeeper...).
   std::function<void(YAML::Node&)> edit_config;
+  // Extra arguments of mhm_manager (e.g. --db FILE).
+  std::vector<std::string> manager_args;
+  // Each agent keeps its own record in a --state-file in the test's folder,
+  // so a killed agent restarts knowing what it holds.
+  bool agent_state_files{false};
 };
 
 class Plant {
@@ -45,6 +50,10 @@ class Plant {
   const core::PlantConfig& config() const { return config_; }
   clients::ManagerClient& client() { return *client_; }
   ProcessGroup& processes() { return processes_; }
+  // Starts a process of the plant again ("manager", "linear_element_2"...),
+  // with the arguments it was first started with.
+  void relaunch(const std::string& name, const std::vector<std::string>& extra_args = {});
+  const std::string& dir() const { return dir_; }
 
   // Accepted request id, or the rejection (code and reason) of a play.
   std::variant<std::uint64_t, core::Rejection> play(const std::string& user, int post, int disc);
@@ -74,6 +83,7 @@ class Plant {
   ProcessGroup processes_;
   std::unique_ptr<clients::ManagerClient> client_;
   std::unique_ptr<TruthReader> truth_;
+  std::map<std::string, std::pair<std::string, std::vector<std::string>>> launched_;
   double discovery_s_{0.0};
 };
 

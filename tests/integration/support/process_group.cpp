@@ -23,8 +23,8 @@ using Clock = std::chrono::steady_clock;
   ::prctl(PR_SET_PDEATHSIG, SIGKILL);
   if (::getppid() != parent) ::_exit(126);  // the parent died before prctl
   ::setpgid(0, group);
-  const int out = ::open(out_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  const int err = err_path == out_path ? out : ::open(err_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  const int out = ::open(out_path.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
+  const int err = err_path == out_path ? out : ::open(err_path.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
   if (out >= 0) ::dup2(out, 1);
   if (err >= 0) ::dup2(err, 2);
   std::vector<std::string> owned{binary};
@@ -63,8 +63,9 @@ pid_t ProcessGroup::start(const std::string& name, const std::string& binary, co
 }
 
 ProcessGroup::Child* ProcessGroup::find(const std::string& name) {
-  for (auto& c : children_) {
-    if (c.name == name) return &c;
+  // The newest of that name: a relaunched process replaces the one it follows.
+  for (auto c = children_.rbegin(); c != children_.rend(); ++c) {
+    if (c->name == name) return &*c;
   }
   return nullptr;
 }

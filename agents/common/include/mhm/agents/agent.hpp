@@ -38,6 +38,7 @@ struct AgentOptions {
   double time_scale{1.0};               // 50: actions take a fiftieth of their real time
   std::chrono::milliseconds lease{1000};  // liveliness lease of the status writer
   sim::Fault inject{sim::Fault::None};  // armed at start
+  std::string state_file;               // the hardware's own record (state_file.hpp); empty: none
 };
 
 // Process-wide requests from signal handlers, polled by run().

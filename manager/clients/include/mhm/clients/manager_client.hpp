@@ -28,6 +28,9 @@ wire::UserRequest stop_request(const std::string& user);
 wire::UserRequest cancel_request(std::uint64_t request_id);
 wire::UserRequest priority_request(const std::string& user, double factor);
 wire::UserRequest service_request(const std::string& agent, bool in_service);
+// The manager compares its disc database with the agents' statuses and
+// repairs it from them; the reply's text lists the differences.
+wire::UserRequest audit_request();
 
 // No answer in time: the manager is not running, not on this domain, or busy.
 struct NoAnswer {

@@ -3,9 +3,15 @@
 // thread, fed by a queue of events that DDS listeners (or tests) post, and
 // writing through a WireSink that the DDS node (or a test) implements.
 //
-// Two clocks: wall time (steady clock, microseconds since start) paces
-// snapshots and forgetting; core time is wall time times `time_scale`, so a
-// manager driving a plant simulated 50x faster sees plant seconds.
+// Two clocks: wall time (system clock, microseconds since the epoch, so that
+// it goes on across a manager restart) paces snapshots and forgetting; core
+// time is wall time times `time_scale`, so a manager driving a plant
+// simulated 50x faster sees plant seconds.
+//
+// With a store (--db), every Manager call is one store transaction and what
+// it sends is released after the commit (mhm/store/store_outputs.hpp); a
+// manager restarted on a store that holds state first waits for the agents'
+// statuses, then reconciles (issue 5).
 
 #include <deque>
 #include <memory>
@@ -15,6 +21,8 @@
 #include "mhm/wire/types.hpp"
 #include "mhm/core/manager.hpp"
 #include "mhm/manager_dds/event_queue.hpp"
+#include "mhm/manager_dds/store_bridge.hpp"
+#include "mhm/store/store_outputs.hpp"
 
 namespace mhm::manager_dds {
 
@@ -27,7 +35,7 @@ struct AgentLiveliness {
 };
 struct Shutdown {};
 
-using ManagerEvent = std::variant<wire::UserRequest, wire::Report, AgentLiveliness, Shutdown>;
+using ManagerEvent = std::variant<wire::UserRequest, wire::Report, AgentLiveliness, Shutdown, wire::AgentStatus>;
 
 // Everything the manager writes. Calls come from the manager thread only.
 class WireSink {
@@ -50,11 +58,13 @@ struct ServiceOptions {
   // Live, an agent is in service only once it has been seen (its status and
   // its command reader matched): a command sent before would be lost.
   bool agents_start_unknown{true};
+  TimeUs restart_wait_us{3'000'000};         // a restart waits this long at most for every agent's status
 };
 
 class ManagerService : private core::ManagerOutputs {
  public:
-  ManagerService(const core::PlantConfig& cfg, WireSink& sink, ServiceOptions options = {});
+  ManagerService(const core::PlantConfig& cfg, WireSink& sink, ServiceOptions options = {},
+                 StoreStart store = {});
   ~ManagerService() override;
 
   // Thread-safe: the only entry point for DDS threads.
@@ -70,6 +80,11 @@ class ManagerService : private core::ManagerOutputs {
   TimeUs next_deadline(TimeUs wall_now) const;
 
   const core::Manager& manager() const { return *manager_; }
+  // A restart waits for the agents' statuses before the Manager exists.
+  bool restarting() const { return manager_ == nullptr; }
+  // Builds the Manager from the stored state and the statuses heard so far.
+  void restart(TimeUs wall_now);
+  const AgentTruth& agents_truth() const { return truth_; }
   std::size_t remembered_final() const { return finished_.size(); }
 
  private:
@@ -78,6 +93,17 @@ class ManagerService : private core::ManagerOutputs {
   void note(TimeUs now, const std::string& text) override;
 
   void on_report(const wire::Report& report);
+  void handle_request_event(const wire::UserRequest& request, TimeUs now);
+  wire::UserReply audit(const wire::UserRequest& request, TimeUs now);
+  void wait_for_agents();
+  void start_fresh(TimeUs wall_now);
+  // One Manager call; with a store, one transaction.
+  template <class Call>
+  void call(TimeUs now, Call&& c) {
+    if (!store_outputs_) return c();
+    if (auto e = store_outputs_->transact(*manager_, now, c)) store_failed(*e);
+  }
+  void store_failed(const store::StoreError& e);
   void publish_snapshot(TimeUs wall_now);
   void forget_old(TimeUs wall_now);
   TimeUs core_time(TimeUs wall_now) const;
@@ -94,6 +120,11 @@ class ManagerService : private core::ManagerOutputs {
   EventQueue<ManagerEvent> queue_;
   EventQueue<ManagerEvent>::Clock::time_point start_;
   TimeUs now_wall_{0};
+  core::PlantConfig config_;
+  StoreStart store_;
+  std::unique_ptr<store::StoreOutputs> store_outputs_;
+  AgentTruth truth_;
+  std::deque<ManagerEvent> deferred_;  // arrived while restarting
   std::unique_ptr<core::Manager> manager_;
   std::deque<Finished> finished_;
   std::optional<core::ManagerSnapshot> last_snapshot_;

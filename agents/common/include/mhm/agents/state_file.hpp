@@ -1,0 +1,25 @@
+#pragma once
+// The simulated hardware's own record (issue 5): real hardware knows what
+// its gripper holds and where it stands after a power cycle; a simulated
+// agent killed with SIGKILL would not. With --state-file the agent writes its
+// own part of the plant after every change and reads it back at start.
+
+#include <optional>
+#include <string>
+
+#include "mhm/core/config.hpp"
+#include "mhm/core/plant_state.hpp"
+#include "mhm/wire/types.hpp"
+
+namespace mhm::agents {
+
+// Writes `status` (the agent's own part) to `path` atomically (a whole file
+// or the previous one). False when it cannot be written.
+bool save_state(const std::string& path, const wire::AgentStatus& status);
+
+// Reads the file back into `truth`. nullopt when there is no file (a first
+// start); an error text when it cannot be used (then `truth` is unchanged).
+std::optional<std::string> load_state(const std::string& path, core::AgentId agent, const core::PlantConfig& cfg,
+                                      core::PlantState& truth, bool& loaded);
+
+}  // namespace mhm::agents

@@ -1,0 +1,88 @@
+// ManagerService with a store: the start on a new or a stored state, the
+// restart's wait for the agents, and the audit (issue 5).
+#include <spdlog/spdlog.h>
+
+#include "mhm/manager_dds/manager_service.hpp"
+#include "mhm/manager_dds/protocol.hpp"
+#include "mhm/manager_dds/request_handler.hpp"
+
+namespace mhm::manager_dds {
+
+void ManagerService::start_fresh(TimeUs wall_now) {
+  const TimeUs now = core_time(wall_now);
+  store_outputs_->begin();
+  manager_ = std::make_unique<core::Manager>(config_, *store_outputs_, now);
+  if (auto e = store_outputs_->end(*manager_, now)) store_failed(*e);
+  spdlog::info("store {}: new, the factory layout", store_.store->path());
+}
+
+void ManagerService::restart(TimeUs wall_now) {
+  if (!restarting()) return;
+  const TimeUs now = core_time(wall_now);
+  const core::PlantState truth = truth_.truth(store_.stored->plant);
+  spdlog::info("store {}: restarting with {} request(s) in progress; {} of {} agents heard", store_.store->path(),
+               store_.stored->requests.size(), truth_.heard(), truth_.agent_count());
+  store_outputs_->begin();
+  manager_ = std::make_unique<core::Manager>(config_, *store_outputs_, now, *store_.stored, truth);
+  if (auto e = store_outputs_->end(*manager_, now)) store_failed(*e);
+  store_.stored.reset();
+  // What arrived meanwhile, in order; an agent not heard from is taken for
+  // dead until its status comes (the liveliness events then bring it back).
+  while (!deferred_.empty()) {
+    const ManagerEvent e = std::move(deferred_.front());
+    deferred_.pop_front();
+    handle(e, wall_now);
+  }
+}
+
+void ManagerService::wait_for_agents() {
+  const TimeUs until = wall_clock() + options_.restart_wait_us;
+  while (!truth_.settled()) {
+    const TimeUs wall = wall_clock();
+    if (wall >= until) break;
+    const auto deadline = EventQueue<ManagerEvent>::Clock::now() + std::chrono::microseconds(until - wall);
+    auto event = queue_.pop_until(deadline);
+    if (!event) break;
+    if (std::holds_alternative<Shutdown>(*event)) {
+      queue_.push(Shutdown{});  // for run() to see once restarted
+      break;
+    }
+    handle(*event, wall_clock());
+  }
+  restart(wall_clock());
+  spdlog::info("serving again after {:.3f} s", core::to_seconds(wall_clock() - (until - options_.restart_wait_us)));
+}
+
+void ManagerService::handle_request_event(const wire::UserRequest& request, TimeUs now) {
+  if (request.kind() == static_cast<std::uint8_t>(RequestKind::Audit)) {
+    sink_.reply(audit(request, now));
+    return;
+  }
+  // The reply leaves after the commit, like the statuses the call published.
+  wire::UserReply reply;
+  call(now, [&] { reply = handle_request(*manager_, request, now); });
+  sink_.reply(reply);
+}
+
+wire::UserReply ManagerService::audit(const wire::UserRequest& request, TimeUs now) {
+  wire::UserReply reply;
+  reply.client(request.client());
+  reply.seq(request.seq());
+  // The agents' truth over what the manager believes: a part no agent has
+  // reported stays as the manager has it.
+  const core::PlantState truth = truth_.truth(manager_->current_state());
+  core::AuditReport report;
+  call(now, [&] { report = manager_->audit(truth, true, now); });
+  reply.ok(true);
+  reply.text(report.text() + std::to_string(truth_.heard()) + " of " + std::to_string(truth_.agent_count()) +
+             " agents reported\n");
+  spdlog::info("audit: {} difference(s), {} skipped", report.differences.size(), report.skipped.size());
+  return reply;
+}
+
+void ManagerService::store_failed(const store::StoreError& e) {
+  // Serving goes on from memory; the next commit writes everything again.
+  spdlog::error("store: {}", e.message);
+}
+
+}  // namespace mhm::manager_dds
