@@ -80,7 +80,7 @@ void write_results(const std::vector<SimResult>& runs, const fs::path& file) {
   std::ofstream o(file);
   o << "policy,rate_per_min,seed,requests,accepted,served,abandoned,abandonment_rate,rejected,no_post,failed,"
        "unfinished,wait_mean_s,wait_p50_s,wait_p95_s,wait_p99_s,wait_max_s,wait_lower_bound_s,bound_binding,"
-       "carousel_transfers,gripper_utilization_mean,offered_load_max,device_refusals,events,wall_s\n";
+       "carousel_transfers,gripper_utilization_mean,offered_load_max,device_refusals,discs_out_of_place,events,wall_s\n";
   for (const auto& r : runs) {
     const auto j = to_json(r);
     o << r.policy << ',' << j["rate_per_min"] << ',' << r.seed << ',' << r.requests << ',' << r.accepted << ','
@@ -88,7 +88,7 @@ void write_results(const std::vector<SimResult>& runs, const fs::path& file) {
       << ',' << r.failed << ',' << r.unfinished << ',' << j["wait_mean_s"] << ',' << j["wait_p50_s"] << ','
       << j["wait_p95_s"] << ',' << j["wait_p99_s"] << ',' << j["wait_max_s"] << ',' << j["wait_lower_bound_s"]
       << ',' << r.bound.binding << ',' << r.carousel_transfers << ',' << gripper_mean(r) << ',' << offered_max(r)
-      << ',' << r.device_refusals << ',' << r.events << ',' << r.wall_s << '\n';
+      << ',' << r.device_refusals << ',' << r.discs_out_of_place << ',' << r.events << ',' << r.wall_s << '\n';
   }
 }
 
@@ -138,7 +138,7 @@ std::string quoted(const fs::path& p) {
 // band, the bound dashed, and the abandonment rate as asterisks on the right
 // axis (the paper marks abandonment with an asterisk).
 std::optional<std::string> plot(const SweepSpec& spec, const std::vector<SweepPoint>& points, const fs::path& dir) {
-  std::string script = "set terminal pngcairo size 1100,700 font ',11'\nset output " +
+  std::string script = "set terminal pngcairo size 1100,700 font ',11' noenhanced\nset output " +
                        quoted(dir / "wait_vs_rate.png") + "\nset title \"mhm_sim: mean waiting time, workload " +
                        spec.workload.name + " (" + std::to_string(spec.seeds) + " seeds x " +
                        std::to_string(static_cast<int>(spec.hours)) +
