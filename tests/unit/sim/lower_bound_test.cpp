@@ -1,4 +1,5 @@
 #include "mhm/sim/lower_bound.hpp"
+#include "mhm/sim/workload.hpp"
 
 #include <gtest/gtest.h>
 
@@ -54,6 +55,42 @@ TEST(WaitBound, TakesTheLargerRelaxation) {
   EXPECT_EQ(p.binding, "player");
   EXPECT_DOUBLE_EQ(p.player_mean_s, (64.0 + 128.0 - 128.0 + 4.0) / 2);
   EXPECT_DOUBLE_EQ(p.mean_s, std::max(p.gripper_mean_s, p.player_mean_s));
+}
+
+}  // namespace
+}  // namespace mhm::sim
+
+namespace mhm::sim {
+namespace {
+
+// Mean busy time of a non-preemptive unit-speed job is start + work / 2; the
+// fast-machine minimum is never above the best single-machine order.
+TEST(MeanBusy, NeverAboveAnyNonPreemptiveOrder) {
+  Rng rng(11);
+  for (int instance = 0; instance < 200; ++instance) {
+    std::vector<BoundJob> jobs;
+    for (int j = 0; j < 5; ++j)
+      jobs.push_back({static_cast<core::TimeUs>(uniform01(rng) * 10 * kS), 0.5 + 5 * uniform01(rng)});
+    const double bound = least_total_mean_busy_s(jobs, 1.0);
+    std::vector<int> order = {0, 1, 2, 3, 4};
+    double best = 1e18;
+    do {
+      double t = 0, sum = 0;
+      for (int j : order) {
+        const auto& job = jobs[static_cast<std::size_t>(j)];
+        t = std::max(t, core::to_seconds(job.release));
+        sum += t + job.work_s / 2;
+        t += job.work_s;
+      }
+      best = std::min(best, sum);
+    } while (std::next_permutation(order.begin(), order.end()));
+    EXPECT_LE(bound, best + 1e-9) << "instance " << instance;
+  }
+}
+
+TEST(MeanBusy, SingleJobIsItsMidPoint) {
+  EXPECT_DOUBLE_EQ(least_total_mean_busy_s({{2 * kS, 4.0}}, 1.0), 4.0);
+  EXPECT_DOUBLE_EQ(least_total_mean_busy_s({{0, 4.0}}, 2.0), 1.0);
 }
 
 }  // namespace

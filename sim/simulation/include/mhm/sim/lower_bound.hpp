@@ -15,7 +15,9 @@
 // load + listening + eject. The real load start times form a feasible
 // schedule of those jobs on P players; the same emulation argument bounds
 // the sum of their completions by SRPT on one machine P times as fast, and
-// wait_i >= completion_i - occupancy_i + load.
+// wait_i >= completion_i - occupancy_i + load. The mean-busy-time
+// relaxation below gives a second bound for both, much the stronger when
+// jobs are long (a 40-minute listening).
 //
 // The larger of the two sums is the bound.
 
@@ -34,6 +36,16 @@ struct BoundJob {
 // Sum over jobs of (completion - release), seconds, under preemptive SRPT on
 // one machine of the given speed: the least possible sum for these jobs.
 double srpt_total_flow_s(std::vector<BoundJob> jobs, double speed);
+
+// The least possible sum of mean busy times (the instant at which a job has
+// received half of its work, averaged over its work) of these jobs on one
+// preemptive machine of the given speed: the preemptive schedule that always
+// runs the released job of least total work (Goemans 1997, the LP schedule
+// of the mean-busy-time relaxation). A job processed at unit speed without a
+// break over [S, S + p) has mean busy time S + p / 2; a schedule of P
+// unit-speed machines is one of the fast machine (see above), so its sum of
+// mean busy times is at least this.
+double least_total_mean_busy_s(std::vector<BoundJob> jobs, double speed);
 
 // One request that reached playing, as the bound needs it.
 struct BoundRequest {
