@@ -41,6 +41,7 @@ struct Task {
   int player{-1};
   PostId post{-1};
   int nodes_left{0};
+  bool started{false};  // an action of it has been sent: the plant has begun to change
   int to_play{0};       // Deliver: Play and Connect still to end
   NodeId connect{0};    // Deliver: the Connect node
 };
@@ -559,6 +560,7 @@ struct Manager::Impl {
                              cfg.planner.timeout_margin_s;
       net.mark_sent(id, now, now + from_seconds(allowed));
       busy.insert(agent);
+      if (auto it = tasks.find(n->task); it != tasks.end()) it->second.started = true;
       const Task task = task_copy(n->task);
       if (task.kind == TaskKind::Deliver) {
         auto it = requests.find(task.request);
@@ -1044,10 +1046,11 @@ struct Manager::Impl {
     return id;
   }
 
+  // Not one action of the task has been sent (none in flight, none done):
+  // taking it back leaves the plant exactly as it is.
   bool nothing_sent(TaskId t) const {
-    for (NodeId n : net.nodes_of(t))
-      if (net.find(n)->state == NodeState::Sent) return false;
-    return true;
+    auto it = tasks.find(t);
+    return it != tasks.end() && !it->second.started;
   }
 
   Result<RequestId> stop(const UserId& user, TimeUs now) {
