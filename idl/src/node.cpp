@@ -83,6 +83,12 @@ std::optional<NodeError> Node::start() {
   dds::DomainParticipantQos qos = dds::PARTICIPANT_QOS_DEFAULT;
   qos.name(options_.name);
   choose_transport(qos, options_.transport, !options_.initial_peers.empty());
+  // A whole plant starts at once on a loaded host: keep announcing for about
+  // a second (default 5 x 100 ms), so a participant that was not up yet is
+  // found now, not at the next periodic announcement 3 s later.
+  auto& announcements = qos.wire_protocol().builtin.discovery_config.initial_announcements;
+  announcements.count = 10;
+  announcements.period = eprosima::fastrtps::Duration_t(0, 100'000'000);
   for (const auto& peer : options_.initial_peers) {
     auto loc = peer_locator(peer);
     if (!loc) return NodeError{"initial peer '" + peer + "' is neither an IPv4 address nor a known host"};

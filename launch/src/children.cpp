@@ -19,6 +19,9 @@ namespace {
 [[noreturn]] void exec_child(char* const* argv, pid_t launcher, int out_w, int err_w) {
   ::prctl(PR_SET_PDEATHSIG, SIGKILL);
   if (::getppid() != launcher) ::_exit(127);  // the launcher died before prctl
+  // Its own process group: a Ctrl-C reaches the launcher only, which then
+  // stops everyone in order.
+  ::setpgid(0, 0);
   sigset_t none;
   sigemptyset(&none);
   ::sigprocmask(SIG_SETMASK, &none, nullptr);  // the launcher blocks signals for its signalfd

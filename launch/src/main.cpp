@@ -42,17 +42,21 @@ class Console {
     redraw_summary();
   }
   void note(const std::string& text) { line("mhm_launch", text); }
-  void summary(const std::string& text, Clock::time_point now) {
+  void summary(const std::string& text) {
     if (text == summary_) return;
     summary_ = text;
+    fresh_ = true;
     if (live_) {
       clear_summary();
       redraw_summary();
-    } else if (now - last_printed_ >= std::chrono::seconds(5)) {
-      // A log file gets the summary now and then, not on every change.
-      last_printed_ = now;
-      std::cout << std::left << std::setw(18) << "summary" << "| " << summary_ << std::endl;
     }
+  }
+  // A log file gets the summary at most every 5 s, and only when it changed.
+  void tick(Clock::time_point now) {
+    if (live_ || !fresh_ || now - last_printed_ < std::chrono::seconds(5)) return;
+    fresh_ = false;
+    last_printed_ = now;
+    std::cout << std::left << std::setw(18) << "summary" << "| " << summary_ << std::endl;
   }
   void finish() {
     clear_summary();
@@ -74,6 +78,7 @@ class Console {
   }
   bool live_;
   bool shown_{false};
+  bool fresh_{false};
   std::string summary_;
   Clock::time_point last_printed_{};
 };
@@ -170,8 +175,9 @@ int Launcher::run(int signal_fd, const wire::NodeOptions& node_options) {
       }
     }
     if (node) {
-      for (const auto& s : snapshots.take()) console.summary(summary_of(s), Clock::now());
+      for (const auto& s : snapshots.take()) console.summary(summary_of(s));
     }
+    console.tick(Clock::now());
     if (children.all_gone()) stop = true;
   }
   node.reset();

@@ -35,7 +35,8 @@ std::vector<ProcessSpec> plant_processes(const core::PlantConfig& cfg, const Lau
   out.push_back(spec(core::to_string(core::switching_matrix()), "mhm_switching_matrix", {}, true));
   if (o.load_rate_per_min) {
     std::vector<std::string> args{"--rate", number(*o.load_rate_per_min)};
-    if (o.load_duration_s) args.insert(args.end(), {"--duration", number(*o.load_duration_s)});
+    // Without a duration the load lasts as long as the launch (a year).
+    args.insert(args.end(), {"--duration", number(o.load_duration_s.value_or(365.0 * 24 * 3600))});
     if (o.workload) args.insert(args.end(), {"--workload", *o.workload});
     out.push_back(spec("loadgen", "mhm_loadgen", args, true));
   }
