@@ -16,9 +16,14 @@ if(TARGET mhm_manager AND TARGET mhm_linear_element)
   mhm_target(mhm_it_support)
   set(MHM_PLANT_BINARIES mhm_manager mhmctl mhm_linear_element mhm_player mhm_carousel mhm_switching_matrix)
 
-  mhm_gtest(plant_test LABEL integration SOURCES plant_test.cpp LIBS mhm_it_support TIMEOUT 180)
+  # A whole plant is 23 processes: on a small machine two at once starve
+  # each other into timeouts, so tests that stand one up take turns.
+  set(MHM_PLANT_LOCK RESOURCE_LOCK mhm_whole_plant)
+  mhm_gtest(plant_test LABEL integration SOURCES plant_test.cpp LIBS mhm_it_support TIMEOUT 180
+    PROPERTIES ${MHM_PLANT_LOCK})
   add_dependencies(plant_test ${MHM_PLANT_BINARIES})
-  mhm_gtest(latency_test LABEL integration SOURCES latency_test.cpp LIBS mhm_it_support TIMEOUT 180)
+  mhm_gtest(latency_test LABEL integration SOURCES latency_test.cpp LIBS mhm_it_support TIMEOUT 180
+    PROPERTIES ${MHM_PLANT_LOCK})
   add_dependencies(latency_test ${MHM_PLANT_BINARIES})
 endif()
 

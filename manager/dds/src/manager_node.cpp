@@ -44,10 +44,21 @@ std::vector<AgentLiveliness> AgentDirectory::command_reader(const dds::InstanceH
   return changes();
 }
 
+std::vector<AgentLiveliness> AgentDirectory::report_writer(const dds::InstanceHandle_t& writer, bool matched) {
+  std::lock_guard lock(mutex_);
+  if (matched) {
+    report_writers_.insert(participant_of(writer));
+  } else {
+    report_writers_.erase(participant_of(writer));
+  }
+  return changes();
+}
+
 std::vector<AgentLiveliness> AgentDirectory::changes() {
   std::vector<AgentLiveliness> changed;
   for (const auto& [agent, alive] : status_alive_) {
-    const bool ready = alive && command_readers_.count(participant_of_.at(agent)) > 0;
+    const Participant& p = participant_of_.at(agent);
+    const bool ready = alive && command_readers_.count(p) > 0 && report_writers_.count(p) > 0;
     bool& was = ready_[agent];
     if (ready != was) changed.push_back({agent, ready});
     was = ready;
@@ -73,12 +84,18 @@ class ManagerNode::CommandMatchListener final : public dds::DataWriterListener {
 // Commands' reports and user requests: take every sample and post it.
 class ManagerNode::StreamListener final : public dds::DataReaderListener {
  public:
-  explicit StreamListener(PostEvent post) : post_(std::move(post)) {}
+  StreamListener(PostEvent post, AgentDirectory& agents) : post_(std::move(post)), agents_(agents) {}
   void on_data_available(dds::DataReader* reader) override {
     if (reader->get_topicdescription()->get_name() == wire::topics::kReport) {
       take<wire::Report>(reader);
     } else {
       take<wire::UserRequest>(reader);
+    }
+  }
+  void on_subscription_matched(dds::DataReader* reader, const dds::SubscriptionMatchedStatus& status) override {
+    if (reader->get_topicdescription()->get_name() != wire::topics::kReport) return;
+    for (const auto& change : agents_.report_writer(status.last_publication_handle, status.current_count_change > 0)) {
+      post_(change);
     }
   }
 
@@ -88,6 +105,7 @@ class ManagerNode::StreamListener final : public dds::DataReaderListener {
     for (T& sample : wire::Reader<T>(reader).take()) post_(std::move(sample));
   }
   PostEvent post_;
+  AgentDirectory& agents_;
 };
 
 // Agent status: a sample says the agent is there; a lost liveliness or a
@@ -158,7 +176,7 @@ ManagerNode::~ManagerNode() { node_.reset(); }
 void ManagerNode::listen(PostEvent post) {
   command_matches_ = std::make_unique<CommandMatchListener>(post, agents_);
   commands_ = node_->writer<wire::Command>(wire::topics::kCommand, wire::qos::stream_writer(), command_matches_.get());
-  auto streams = std::make_unique<StreamListener>(post);
+  auto streams = std::make_unique<StreamListener>(post, agents_);
   node_->reader<wire::Report>(wire::topics::kReport, wire::qos::stream_reader(), streams.get());
   node_->reader<wire::UserRequest>(wire::topics::kUserRequest, wire::qos::stream_reader(), streams.get());
   auto status = std::make_unique<StatusListener>(post, config_, agents_);

@@ -23,6 +23,7 @@ ManagerService::ManagerService(const core::PlantConfig& cfg, WireSink& sink, Ser
   if (!(options_.time_scale > 0.0)) throw std::invalid_argument("time_scale must be positive");
   if (!store_.store) {
     manager_ = std::make_unique<core::Manager>(cfg, static_cast<core::ManagerOutputs&>(*this), core_time(wall_clock()));
+    mark_agents_unknown(core_time(wall_clock()));
     return;
   }
   store_outputs_ = std::make_unique<store::StoreOutputs>(static_cast<core::ManagerOutputs&>(*this), *store_.store);
@@ -79,10 +80,38 @@ bool ManagerService::handle(const ManagerEvent& event, TimeUs wall_now) {
   } else if (const auto* report = std::get_if<wire::Report>(&event)) {
     call(now, [&] { on_report(*report); });
   } else if (const auto* alive = std::get_if<AgentLiveliness>(&event)) {
-    spdlog::info("{} is {}", core::to_string(alive->agent), alive->alive ? "alive" : "gone");
-    call(now, [&] { manager_->on_agent_alive(alive->agent, alive->alive, now); });
+    on_liveliness(*alive, wall_now);
   }
   return true;
+}
+
+void ManagerService::mark_agents_unknown(TimeUs now) {
+  if (!options_.agents_start_unknown) return;
+  for (const core::AgentId a : all_agents(config_)) manager_->on_agent_alive(a, false, now);
+}
+
+void ManagerService::on_liveliness(const AgentLiveliness& a, TimeUs wall_now) {
+  spdlog::info("{} is {}", core::to_string(a.agent), a.alive ? "alive" : "gone");
+  if (a.alive && options_.agent_settle_us > 0) {
+    settling_[a.agent] = wall_now + options_.agent_settle_us;
+    return;
+  }
+  settling_.erase(a.agent);
+  const TimeUs now = core_time(wall_now);
+  call(now, [&] { manager_->on_agent_alive(a.agent, a.alive, now); });
+}
+
+void ManagerService::bring_in_settled(TimeUs wall_now) {
+  const TimeUs now = core_time(wall_now);
+  for (auto it = settling_.begin(); it != settling_.end();) {
+    if (it->second > wall_now) {
+      ++it;
+      continue;
+    }
+    const core::AgentId agent = it->first;
+    it = settling_.erase(it);
+    call(now, [&] { manager_->on_agent_alive(agent, true, now); });
+  }
 }
 
 void ManagerService::on_report(const wire::Report& report) {
@@ -99,6 +128,7 @@ void ManagerService::on_time(TimeUs wall_now) {
   now_wall_ = wall_now;
   const TimeUs now = core_time(wall_now);
   if (restarting()) return;
+  bring_in_settled(wall_now);
   if (manager_->next_wakeup() <= now) call(now, [&] { manager_->tick(now); });
   forget_old(wall_now);
   const bool due_on_change = changed_ && wall_now - last_snapshot_wall_ >= options_.snapshot_min_interval_us;
@@ -114,6 +144,7 @@ TimeUs ManagerService::next_deadline(TimeUs wall_now) const {
                                                                 : options_.snapshot_period_us);
   deadline = std::min(deadline, snapshot_due);
   if (!finished_.empty()) deadline = std::min(deadline, finished_.front().at_wall + options_.forget_after_us);
+  for (const auto& [agent, at] : settling_) deadline = std::min(deadline, at);
   return deadline;
 }
 

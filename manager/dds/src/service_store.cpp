@@ -12,6 +12,7 @@ void ManagerService::start_fresh(TimeUs wall_now) {
   const TimeUs now = core_time(wall_now);
   store_outputs_->begin();
   manager_ = std::make_unique<core::Manager>(config_, *store_outputs_, now);
+  mark_agents_unknown(now);  // in service once seen, as without a store
   if (auto e = store_outputs_->end(*manager_, now)) store_failed(*e);
   spdlog::info("store {}: new, the factory layout", store_.store->path());
 }

@@ -58,6 +58,10 @@ std::string make_dir(int domain) {
 
 std::string write_config(const std::string& dir, const PlantOptions& o) {
   YAML::Node plant = YAML::LoadFile(MHM_SOURCE_DIR "/launch/plant.yaml");
+  // A starved process (23 of them on a small shared machine) may take
+  // seconds to report: a generous margin (wall seconds, see mhm_manager)
+  // keeps that from passing for a fault. Tests of timeouts set their own.
+  plant["planner"]["timeout_margin_s"] = 10.0;
   if (o.edit_config) o.edit_config(plant);
   const std::string path = dir + "/plant.yaml";
   std::ofstream(path) << plant << "\n";

@@ -24,9 +24,9 @@ namespace dds = eprosima::fastdds::dds;
 using PostEvent = std::function<void(ManagerEvent)>;
 
 // Which agents are ready for commands. An agent is ready when its status
-// is alive and its participant's command reader has matched the manager's
-// command writer (a reliable volatile command written before that match is
-// lost). Status writers and command readers are tied to their agent by
+// is alive, its participant's command reader has matched the manager's
+// command writer and its report writer the manager's report reader (a
+// reliable volatile sample written before its match is lost). Status writers and command readers are tied to their agent by
 // their participant (GUID prefix). Each update returns the agents whose
 // readiness changed.
 class AgentDirectory {
@@ -34,6 +34,7 @@ class AgentDirectory {
   std::vector<AgentLiveliness> saw_status(const dds::InstanceHandle_t& writer, core::AgentId agent);
   std::vector<AgentLiveliness> status_lost(const dds::InstanceHandle_t& writer);
   std::vector<AgentLiveliness> command_reader(const dds::InstanceHandle_t& reader, bool matched);
+  std::vector<AgentLiveliness> report_writer(const dds::InstanceHandle_t& writer, bool matched);
 
  private:
   using Participant = eprosima::fastrtps::rtps::GuidPrefix_t;
@@ -44,6 +45,7 @@ class AgentDirectory {
   std::map<core::AgentId, Participant> participant_of_;
   std::map<core::AgentId, bool> status_alive_;
   std::set<Participant> command_readers_;
+  std::set<Participant> report_writers_;
   std::map<core::AgentId, bool> ready_;
 };
 

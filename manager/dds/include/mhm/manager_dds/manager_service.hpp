@@ -14,6 +14,7 @@
 // statuses, then reconciles (issue 5).
 
 #include <deque>
+#include <map>
 #include <memory>
 #include <optional>
 #include <variant>
@@ -58,6 +59,10 @@ struct ServiceOptions {
   // Live, an agent is in service only once it has been seen (its status and
   // its command reader matched): a command sent before would be lost.
   bool agents_start_unknown{true};
+  // Matched on the manager's side, an agent's command reader may not have
+  // matched on its own side yet (a volatile reader drops what came first):
+  // it is brought into service this long after it was seen.
+  TimeUs agent_settle_us{500'000};
   TimeUs restart_wait_us{3'000'000};         // a restart waits this long at most for every agent's status
 };
 
@@ -93,6 +98,9 @@ class ManagerService : private core::ManagerOutputs {
   void note(TimeUs now, const std::string& text) override;
 
   void on_report(const wire::Report& report);
+  void on_liveliness(const AgentLiveliness& a, TimeUs wall_now);
+  void bring_in_settled(TimeUs wall_now);
+  void mark_agents_unknown(TimeUs now);
   void handle_request_event(const wire::UserRequest& request, TimeUs now);
   wire::UserReply audit(const wire::UserRequest& request, TimeUs now);
   void wait_for_agents();
@@ -125,6 +133,7 @@ class ManagerService : private core::ManagerOutputs {
   std::unique_ptr<store::StoreOutputs> store_outputs_;
   AgentTruth truth_;
   std::deque<ManagerEvent> deferred_;  // arrived while restarting
+  std::map<core::AgentId, TimeUs> settling_;  // seen agents, and when they enter service (wall)
   std::unique_ptr<core::Manager> manager_;
   std::deque<Finished> finished_;
   std::optional<core::ManagerSnapshot> last_snapshot_;
