@@ -1,0 +1,140 @@
+// The DDS adapter without DDS: ManagerService driven by hand with a fake
+// WireSink. Every request gets one reply; a malformed sample is answered
+// Malformed and never reaches the core; agents enter service only once seen
+// and settled; final statuses are forgotten after a while.
+
+#include <chrono>
+
+#include <gtest/gtest.h>
+
+#include "mhm/manager_dds/manager_service.hpp"
+#include "mhm/manager_dds/protocol.hpp"
+#include "mhm/manager_dds/snapshot.hpp"
+
+namespace mhm::manager_dds {
+namespace {
+
+struct FakeSink : WireSink {
+  void command(const wire::Command& c) override { commands.push_back(c); }
+  void request_status(const wire::RequestStatus& s) override { statuses.push_back(s); }
+  void forget_request(const wire::RequestStatus& s) override { forgotten.push_back(s.id()); }
+  void reply(const wire::UserReply& r) override { replies.push_back(r); }
+  void snapshot(const wire::PlantSnapshot& s) override { snapshots.push_back(s); }
+  std::vector<wire::Command> commands;
+  std::vector<wire::RequestStatus> statuses;
+  std::vector<std::uint64_t> forgotten;
+  std::vector<wire::UserReply> replies;
+  std::vector<wire::PlantSnapshot> snapshots;
+};
+
+TimeUs wall_now() {
+  return std::chrono::duration_cast<std::chrono::microseconds>(std::chrono::system_clock::now().time_since_epoch())
+      .count();
+}
+
+wire::UserRequest request(RequestKind kind, const std::string& user, int post, int disc) {
+  wire::UserRequest r;
+  r.client("test");
+  r.seq(1);
+  r.kind(static_cast<std::uint8_t>(kind));
+  r.user(user);
+  r.post(post);
+  r.disc(disc);
+  r.factor(1.0);
+  return r;
+}
+
+class AdapterTest : public ::testing::Test {
+ protected:
+  AdapterTest() : service_(core::PlantConfig{}, sink_, options()) {}
+  static ServiceOptions options() {
+    ServiceOptions o;
+    o.forget_after_us = 1'000'000;
+    return o;
+  }
+  // The reply to one request handled at `t_`.
+  wire::UserReply ask(const wire::UserRequest& r) {
+    const std::size_t before = sink_.replies.size();
+    service_.handle(r, t_);
+    EXPECT_EQ(sink_.replies.size(), before + 1) << "one reply per request";
+    return sink_.replies.back();
+  }
+  void every_agent_seen() {
+    for (const auto a : all_agents(service_.manager().config())) service_.handle(AgentLiveliness{a, true}, t_);
+  }
+  void advance(TimeUs us) {
+    t_ += us;
+    service_.on_time(t_);
+  }
+
+  FakeSink sink_;
+  TimeUs t_{wall_now()};
+  ManagerService service_;
+};
+
+TEST_F(AdapterTest, MalformedSamplesAreAnsweredMalformedAndNeverReachTheCore) {
+  auto unknown_kind = request(RequestKind::Play, "ann", 1, 2);
+  unknown_kind.kind(42);
+  const auto cases = {unknown_kind, request(RequestKind::Play, "", 1, 2), request(RequestKind::Play, "ann", 1, -5),
+                      request(RequestKind::Play, "ann", -1, 2), request(RequestKind::Stop, "", -1, -1)};
+  for (const auto& r : cases) {
+    const auto reply = ask(r);
+    EXPECT_FALSE(reply.ok());
+    EXPECT_EQ(reply.code(), static_cast<std::uint8_t>(core::RejectReason::Malformed)) << reply.reason().to_string();
+    EXPECT_EQ(reply.client().to_string(), "test");
+  }
+  auto priority = request(RequestKind::Priority, "ann", -1, -1);
+  priority.factor(std::numeric_limits<double>::quiet_NaN());
+  EXPECT_EQ(ask(priority).code(), static_cast<std::uint8_t>(core::RejectReason::Malformed));
+  auto service = request(RequestKind::Service, "", -1, -1);
+  service.agent("player/99");
+  EXPECT_EQ(ask(service).code(), static_cast<std::uint8_t>(core::RejectReason::Malformed));
+  EXPECT_TRUE(service_.manager().requests().empty()) << "nothing reached the core";
+  EXPECT_TRUE(sink_.statuses.empty());
+}
+
+TEST_F(AdapterTest, AnIdPastThePlantIsTheCoresQuestion) {
+  const auto reply = ask(request(RequestKind::Play, "ann", 1, 9999));
+  EXPECT_FALSE(reply.ok());
+  EXPECT_EQ(reply.code(), static_cast<std::uint8_t>(core::RejectReason::UnknownDisc));
+}
+
+TEST_F(AdapterTest, AgentsEnterServiceOnlyOnceSeenAndSettled) {
+  const auto first = ask(request(RequestKind::Play, "ann", 1, 2));
+  EXPECT_FALSE(first.ok()) << "no agent seen yet: disc 2's column has no gripper in service";
+  every_agent_seen();
+  advance(100'000);
+  EXPECT_FALSE(ask(request(RequestKind::Play, "ann", 1, 2)).ok()) << "seen, not yet settled";
+  advance(ServiceOptions{}.agent_settle_us);
+  const auto played = ask(request(RequestKind::Play, "ann", 1, 2));
+  ASSERT_TRUE(played.ok()) << played.reason().to_string();
+  EXPECT_GT(played.request_id(), 0u);
+  EXPECT_FALSE(sink_.commands.empty()) << "the request's first commands went out";
+  EXPECT_FALSE(sink_.statuses.empty());
+}
+
+TEST_F(AdapterTest, FinalStatusesAreForgottenAfterAWhile) {
+  every_agent_seen();
+  advance(ServiceOptions{}.agent_settle_us);
+  const auto played = ask(request(RequestKind::Play, "ann", 1, 2));
+  ASSERT_TRUE(played.ok());
+  auto cancel = request(RequestKind::Cancel, "", -1, -1);
+  cancel.request_id(played.request_id());
+  ASSERT_TRUE(ask(cancel).ok());
+  advance(10'000);
+  EXPECT_TRUE(sink_.forgotten.empty());
+  advance(options().forget_after_us);
+  ASSERT_EQ(sink_.forgotten.size(), 1u);
+  EXPECT_EQ(sink_.forgotten.front(), played.request_id());
+}
+
+TEST_F(AdapterTest, SnapshotsCarryEveryDiscAndWhoIsOutOfService) {
+  advance(0);
+  ASSERT_FALSE(sink_.snapshots.empty());
+  const auto& s = sink_.snapshots.back();
+  EXPECT_EQ(s.disc_place().size(), static_cast<std::size_t>(core::PlantConfig{}.discs));
+  EXPECT_EQ(s.out_of_service().size(), all_agents(core::PlantConfig{}).size()) << "none seen yet";
+}
+
+}  // namespace
+}  // namespace mhm::manager_dds
