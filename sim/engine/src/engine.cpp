@@ -14,20 +14,20 @@ bool EventSet::Later::operator()(const Event& a, const Event& b) const {
 
 EventId EventSet::push(TimeUs time, EventPriority priority, std::function<void()> action) {
   const EventId id = next_id_++;
+  cancelled_.push_back(false);
   heap_.push(Event{time, priority, id, std::move(action)});
   return id;
 }
 
 void EventSet::cancel(EventId id) {
-  if (id != 0 && id < next_id_) cancelled_.insert(id);
+  if (id == 0 || id >= next_id_ || cancelled_[id]) return;
+  cancelled_[id] = true;
+  ++cancelled_count_;
 }
 
 void EventSet::drop_cancelled_top() {
-  if (cancelled_.empty()) return;  // the usual case: no hash lookup per event
-  while (!heap_.empty()) {
-    const auto it = cancelled_.find(heap_.top().id);
-    if (it == cancelled_.end()) return;
-    cancelled_.erase(it);
+  while (cancelled_count_ > 0 && !heap_.empty() && cancelled_[heap_.top().id]) {
+    --cancelled_count_;
     heap_.pop();
   }
 }
@@ -49,6 +49,7 @@ Event EventSet::pop() {
   // ordering never looks at `action`, so moving it out is safe and saves a copy.
   Event e = std::move(const_cast<Event&>(heap_.top()));
   heap_.pop();
+  cancelled_[e.id] = true;  // gone: a late cancel() of it changes nothing
   return e;
 }
 

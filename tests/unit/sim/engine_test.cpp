@@ -96,3 +96,24 @@ TEST(Engine, PacingIsAskedBeforeEachEvent) {
 
 }  // namespace
 }  // namespace mhm::sim
+
+namespace mhm::sim {
+namespace {
+
+TEST(EventSet, CancellingAnEventThatRanChangesNothing) {
+  EventSet set;
+  int ran = 0;
+  const EventId a = set.push(1, EventPriority::User, [&] { ++ran; });
+  set.push(2, EventPriority::User, [&] { ++ran; });
+  set.pop().action();
+  set.cancel(a);
+  set.cancel(a);
+  EXPECT_EQ(set.size(), 1u);
+  EXPECT_EQ(set.next_time(), 2);
+  set.pop().action();
+  EXPECT_EQ(ran, 2);
+  EXPECT_TRUE(set.empty());
+}
+
+}  // namespace
+}  // namespace mhm::sim

@@ -8,7 +8,6 @@
 #include <cstdint>
 #include <functional>
 #include <queue>
-#include <unordered_set>
 #include <vector>
 
 #include "mhm/core/types.hpp"
@@ -43,7 +42,7 @@ class EventSet {
   TimeUs next_time();
   // Removes and returns the next live event. Precondition: !empty().
   Event pop();
-  std::size_t size() const { return heap_.size() - cancelled_.size(); }
+  std::size_t size() const { return heap_.size() - cancelled_count_; }
 
  private:
   struct Later {
@@ -52,7 +51,11 @@ class EventSet {
   void drop_cancelled_top();
 
   std::priority_queue<Event, std::vector<Event>, Later> heap_;
-  std::unordered_set<EventId> cancelled_;
+  // One bit per event ever pushed (ids are dense): set when it is cancelled
+  // or has run. Cheaper than a hash set on the hot path, where every peek
+  // checks the top.
+  std::vector<bool> cancelled_{false};
+  std::size_t cancelled_count_{0};
   EventId next_id_{1};
 };
 
