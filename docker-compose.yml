@@ -6,12 +6,12 @@
 #   docker-compose up -d                   # the default plant (launch/plant.yaml)
 #   docker-compose run --rm ctl status     # mhmctl from another container
 #   docker-compose down
-# MHM_DOMAIN, MHM_TIME_SCALE and MHM_LOAD (requests per minute) can be set in
+# MHM_IMAGE, MHM_DOMAIN, MHM_TIME_SCALE and MHM_LOAD (requests per plant minute) can be set in
 # the environment. See docs/DEPLOY.md.
 version: "2.4"
 
 x-mhm: &mhm
-  image: mhm:local
+  image: ${MHM_IMAGE:-mhm:local}
   networks: [plant]
   environment:
     MHM_DOMAIN: "${MHM_DOMAIN:-0}"
@@ -125,4 +125,4 @@ services:
 
 networks:
   plant:
-    internal: true   # private: no route out
+    driver: bridge   # private to the project; multicast discovery needs its default route
