@@ -11,7 +11,7 @@
 #include <cmath>
 #include <iostream>
 #include <map>
-#include <set>
+#include <deque>
 
 #include <nlohmann/json.hpp>
 
@@ -70,7 +70,7 @@ class LoadGenerator {
     const TimeUs horizon = plant(static_cast<TimeUs>(o.duration_s * 1e6));
     arrivals_ = sim::generate_arrivals(workload_, popularity_, rate, horizon, o.seed);
     for (std::size_t i = 0; i < arrivals_.size(); ++i) due_.emplace(arrivals_[i].at, Timed{Due::Arrive, i});
-    for (int p = 0; p < posts_; ++p) free_posts_.insert(p);
+    for (int p = 0; p < posts_; ++p) free_posts_.push_back(p);
     client_.on_status([this](const wire::RequestStatus& s) { statuses_.push(s); });
   }
 
@@ -121,7 +121,7 @@ class LoadGenerator {
       ++tally_.no_post;
       return;
     }
-    const int post = *free_posts_.begin();
+    const int post = free_posts_.front();
     if (a.priority != 1.0) call(mhm::clients::priority_request(a.user, a.priority));
     auto reply = call(mhm::clients::play_request(a.user, post, a.disc));
     // A kiosk that greys out discs in use: the user picks another.
@@ -137,7 +137,7 @@ class LoadGenerator {
       return;
     }
     ++tally_.accepted;
-    free_posts_.erase(post);
+    free_posts_.pop_front();
     visits_[reply->request_id()] = Visit{a, post};
     if (a.patience != core::kNever) due_.emplace(now() + a.patience, Timed{Due::GiveUp, reply->request_id()});
     if (auto seen = client_.status(reply->request_id())) on_status(*seen);  // it may have raced the reply
@@ -168,7 +168,8 @@ class LoadGenerator {
     } else {
       ++tally_.failed;
     }
-    free_posts_.insert(v.post);
+    // To the back: the manager disconnects a post a little after the end.
+    free_posts_.push_back(v.post);
     visits_.erase(it);
   }
 
@@ -205,7 +206,7 @@ class LoadGenerator {
   sim::Rng rng_{12345};
   std::vector<sim::Arrival> arrivals_;
   std::multimap<TimeUs, Timed> due_;
-  std::set<int> free_posts_;
+  std::deque<int> free_posts_;  // least recently freed first
   std::map<std::uint64_t, Visit> visits_;
   mhm::manager_dds::EventQueue<wire::RequestStatus> statuses_;
   Clock::time_point start_;
