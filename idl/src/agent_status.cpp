@@ -84,6 +84,34 @@ std::optional<std::string> adopt_player(const AgentStatus& s, int player, const 
   return std::nullopt;
 }
 
+// The matrix's connections: a restarted manager (or the matrix after its own
+// restart, from --state-file) must know which posts really are connected.
+std::optional<std::string> adopt_matrix(const AgentStatus& s, const core::PlantConfig& cfg, core::PlantState& truth) {
+  const auto& c = s.contents();
+  if (c.size() > static_cast<std::size_t>(cfg.posts)) return "switching matrix status has more posts than the plant";
+  for (const int32_t p : c)
+    if (p < -1 || p >= cfg.players()) return "switching matrix status names an unknown player";
+  for (int post = 0; post < static_cast<int>(c.size()); ++post) {
+    const int is = truth.post_player(post);
+    const int should = c[static_cast<std::size_t>(post)];
+    if (is == should) continue;
+    core::Action a;
+    a.agent = core::switching_matrix();
+    a.post = post;
+    if (is >= 0) {
+      a.kind = core::ActionKind::Disconnect;
+      a.player = is;
+      (void)truth.apply(a);
+    }
+    if (should >= 0) {
+      a.kind = core::ActionKind::Connect;
+      a.player = should;
+      (void)truth.apply(a);
+    }
+  }
+  return std::nullopt;
+}
+
 }  // namespace
 
 AgentStatus status_of(core::AgentId agent, const core::PlantState& truth, const AgentActivity& activity) {
@@ -129,7 +157,7 @@ std::optional<std::string> adopt_status(const AgentStatus& status, const core::P
     case AgentKind::LinearElement: return adopt_linear_element(status, id.index, cfg, truth);
     case AgentKind::Carousel: return adopt_carousel(status, cfg, truth);
     case AgentKind::Player: return adopt_player(status, id.index, cfg, truth);
-    case AgentKind::SwitchingMatrix: return std::nullopt;  // connections are re-made by the manager
+    case AgentKind::SwitchingMatrix: return adopt_matrix(status, cfg, truth);
   }
   return std::nullopt;
 }

@@ -89,6 +89,12 @@ std::optional<NodeError> Node::start() {
   auto& announcements = qos.wire_protocol().builtin.discovery_config.initial_announcements;
   announcements.count = 10;
   announcements.period = eprosima::fastrtps::Duration_t(0, 100'000'000);
+  // A killed process must be noticed within about the 1.5 s of issue 5. Writer
+  // liveliness alone missed it when several agents share the status topic
+  // (seen with Fast DDS 2.9); the participant lease always catches it.
+  qos.wire_protocol().builtin.discovery_config.leaseDuration = eprosima::fastrtps::Duration_t(1, 200'000'000);
+  qos.wire_protocol().builtin.discovery_config.leaseDuration_announcementperiod =
+      eprosima::fastrtps::Duration_t(0, 200'000'000);
   for (const auto& peer : options_.initial_peers) {
     auto loc = peer_locator(peer);
     if (!loc) return NodeError{"initial peer '" + peer + "' is neither an IPv4 address nor a known host"};

@@ -27,7 +27,14 @@ RejectReason code_of(const wire::UserReply& r) { return static_cast<RejectReason
 
 // The manager still serves: a play from a fresh user reaches its player.
 void expect_still_serving(Plant& plant, const std::string& user, int post, int disc) {
-  const auto r = plant.play(user, post, disc);
+  auto r = plant.play(user, post, disc);
+  // A post freed by a stop is free once the withdrawn delivery has ended.
+  for (int i = 0; i < 100 && std::holds_alternative<core::Rejection>(r) &&
+                  std::get<core::Rejection>(r).code == RejectReason::PostBusy;
+       ++i) {
+    std::this_thread::sleep_for(200ms);
+    r = plant.play(user, post, disc);
+  }
   ASSERT_TRUE(std::holds_alternative<std::uint64_t>(r)) << std::get<core::Rejection>(r).reason;
   const auto s = plant.wait_for(std::get<std::uint64_t>(r), RequestState::Playing, 30s);
   ASSERT_TRUE(s.has_value());

@@ -38,40 +38,11 @@ bool AgentTruth::settled() const {
   return true;
 }
 
-namespace {
-
-// adopt_status leaves connections to the manager; a restart must know which
-// the matrix really holds (a disconnect may have ended after the crash).
-void adopt_connections(const wire::AgentStatus& matrix, core::PlantState& t) {
-  const auto& want = matrix.contents();
-  for (int post = 0; post < t.posts() && post < static_cast<int>(want.size()); ++post) {
-    const int is = t.post_player(post);
-    const int should = want[static_cast<std::size_t>(post)];
-    if (is == should || should < -1 || should >= t.players()) continue;
-    core::Action a;
-    a.agent = core::switching_matrix();
-    a.post = post;
-    if (is >= 0) {
-      a.kind = core::ActionKind::Disconnect;
-      a.player = is;
-      (void)t.apply(a);
-    }
-    if (should >= 0) {
-      a.kind = core::ActionKind::Connect;
-      a.player = should;
-      (void)t.apply(a);
-    }
-  }
-}
-
-}  // namespace
-
 core::PlantState AgentTruth::truth(const core::PlantState& base) const {
   core::PlantState t = base;
   for (const auto& [agent, status] : latest_) {
     if (auto why = wire::adopt_status(status, cfg_, t))
       spdlog::warn("status of {} not adopted: {}", core::to_string(agent), *why);
-    if (agent.kind == core::AgentKind::SwitchingMatrix) adopt_connections(status, t);
   }
   return t;
 }
