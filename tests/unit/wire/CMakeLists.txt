@@ -1,3 +1,3 @@
 mhm_gtest(mhm_wire_test LABEL unit
-  SOURCES convert_test.cpp qos_test.cpp cli_test.cpp
+  SOURCES convert_test.cpp qos_test.cpp cli_test.cpp agent_status_test.cpp
   LIBS mhm_wire)
