@@ -239,3 +239,30 @@ TEST(Audit, ADiscMadeUncertainByAHangIsPromisedToNobodyUntilFound) {
 
 }  // namespace
 }  // namespace mhm::test
+
+namespace mhm::test {
+namespace {
+
+TEST(AgentDeath, RequestsQueuedWhileTheMatrixIsDeadAreServedWhenItIsBack) {
+  TempDir dir;
+  Library lib(small_config(), dir.file("mhm.db"));
+  lib.start();
+  lib.call([&](Manager& m) {
+    m.on_agent_alive(switching_matrix(), false, lib.plant().now());
+    return 0;
+  });
+  std::vector<RequestId> ids;
+  for (int u = 0; u < 3; ++u)
+    ids.push_back(accepted(lib.call([&](Manager& m) { return m.play({"w" + std::to_string(u), u, 10 + u}, lib.plant().now()); })));
+  lib.plant().advance(from_seconds(30));
+  for (RequestId id : ids) EXPECT_EQ(last(lib, id).state, RequestState::Queued) << last(lib, id).reason;
+  lib.call([&](Manager& m) {
+    m.on_agent_alive(switching_matrix(), true, lib.plant().now());
+    return 0;
+  });
+  lib.plant().advance(from_seconds(120));
+  for (RequestId id : ids) EXPECT_EQ(last(lib, id).state, RequestState::Playing) << last(lib, id).reason;
+}
+
+}  // namespace
+}  // namespace mhm::test
