@@ -1,13 +1,14 @@
 include(GoogleTest)
 include(MhmTests)
 # One folder per area; each owns its CMakeLists.
-foreach(dir unit/config unit/core unit/sim unit/wire unit/store sim)
+foreach(dir unit/config unit/core unit/sim sim)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()
 endforeach()
 if(MHM_WITH_DDS)
-  foreach(dir integration faults compose)
+  # The wire and the store come with the DDS build (mhm_store needs SQLite).
+  foreach(dir unit/wire unit/store integration faults compose)
     if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
       add_subdirectory(${dir})
     endif()

@@ -556,6 +556,13 @@ struct Manager::Impl {
       if (n == nullptr || n->state != NodeState::Waiting) continue;
       const AgentId agent = n->action.agent;
       if (busy.contains(agent) || !in_service(agent)) continue;
+      // The agent is idle and every action before it on its chain is done,
+      // so the current state says exactly where it starts from: estimate the
+      // motion again (an earlier plan may have been withdrawn since).
+      if (n->action.kind == ActionKind::Move)
+        net.set_estimate(id, timing.move(current.gripper_level(agent.index), n->action.level));
+      else if (n->action.kind == ActionKind::Rotate)
+        net.set_estimate(id, timing.rotate(current.carousel_angle(), n->action.angle_deg));
       const double allowed = cfg.planner.timeout_factor * to_seconds(n->action.estimate) +
                              cfg.planner.timeout_margin_s;
       net.mark_sent(id, now, now + from_seconds(allowed));

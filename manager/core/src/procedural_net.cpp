@@ -49,6 +49,8 @@ void ProceduralNet::mark_sent(NodeId id, TimeUs now, TimeUs deadline) {
   ready_.erase(id);
 }
 
+void ProceduralNet::set_estimate(NodeId id, TimeUs estimate) { nodes_.at(id).action.estimate = estimate; }
+
 void ProceduralNet::complete(NodeId id) { remove(id); }
 
 void ProceduralNet::remove(NodeId id) {

@@ -53,6 +53,8 @@ nlohmann::ordered_json to_json(const SimResult& r) {
   j["actions"] = r.actions;
   j["device_refusals"] = r.device_refusals;
   j["refusal_examples"] = r.refusal_examples;
+  j["faults"] = r.faults;
+  j["fault_examples"] = r.fault_examples;
   j["discs_out_of_place"] = r.discs_out_of_place;
   j["events"] = r.events;
   j["sim_hours"] = r.sim_hours;
@@ -82,6 +84,7 @@ std::string summary_text(const SimResult& r) {
     << r.device_refusals << " refused by the devices) in " << std::setprecision(3) << r.wall_s
     << " s wall\n";
   for (const auto& e : r.refusal_examples) o << "  refused    " << e << "\n";
+  for (const auto& e : r.fault_examples) o << "  fault      " << e << "\n";
   if (r.discs_out_of_place > 0)
     o << "  stranded   " << r.discs_out_of_place << " discs not back on a shelf after everyone left\n";
   return o.str();

@@ -156,6 +156,14 @@ void Simulation::report(const core::Action& a, bool ok, std::string reason) {
   manager_->on_report(core::ActionReport{a.id, a.agent, ok, std::move(reason)}, engine_.now());
 }
 
+// The manager's notes on faults and service changes: a healthy run has none.
+void Simulation::note(core::TimeUs now, const std::string& text) {
+  if (text.rfind("fault", 0) != 0 && text.find("out of service") == std::string::npos) return;
+  ++counts_.faults;
+  if (counts_.fault_examples.size() < kRefusalExamples)
+    counts_.fault_examples.push_back(std::to_string(core::to_seconds(now)) + " s: " + text);
+}
+
 void Simulation::publish(const core::RequestStatus& s) {
   auto it = listeners_.find(s.id);
   if (it == listeners_.end()) return;  // still inside play(): nothing to do yet

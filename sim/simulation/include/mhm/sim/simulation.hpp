@@ -61,6 +61,8 @@ struct SimResult {
   std::uint64_t actions{0};
   std::uint64_t device_refusals{0};  // physically impossible commands: planner bugs
   std::vector<std::string> refusal_examples;  // the first few, with agent, time and reason
+  std::uint64_t faults{0};                    // faults the manager noticed (timeouts, failed reports)
+  std::vector<std::string> fault_examples;    // the first few of the manager's notes on them
   // Discs not back on a shelf once every user has gone and the plant has had
   // time to come to rest: a disc stranded in a gripper or on a tray.
   std::uint64_t discs_out_of_place{0};
@@ -89,6 +91,7 @@ class Simulation final : private core::ManagerOutputs {
 
   void send(const core::Action& command) override;
   void publish(const core::RequestStatus& status) override;
+  void note(core::TimeUs now, const std::string& text) override;
 
   void schedule(TimeUs at, EventPriority p, std::function<void()> fn);
   void sync_wakeup();
