@@ -835,7 +835,10 @@ struct Manager::Impl {
     // A restarted agent, or one an operator put back, is trusted again.
     s.faulted = false;
     failures[a] = 0;
-    if (!was_in && s.in()) note(now, to_string(a) + " back in service");
+    if (!was_in && s.in()) {
+      note(now, to_string(a) + " back in service");
+      explain_waits(now);
+    }
   }
 
   // Requests held by an agent out of service say so in their status.
@@ -848,7 +851,8 @@ struct Manager::Impl {
         why = "waiting: " + to_string(linear_element(w.column)) + " is out of service";
       else if (!in_service(switching_matrix()))
         why = "waiting: the switching matrix is out of service";
-      if (!why.empty() && why != rec.status.reason) publish(rec, RequestState::Queued, why, now);
+      const bool stale = why.empty() && rec.status.reason.rfind("waiting:", 0) == 0;
+      if ((!why.empty() && why != rec.status.reason) || stale) publish(rec, RequestState::Queued, why, now);
     }
   }
 

@@ -365,3 +365,29 @@ TEST(Manager, MaintenanceTakesAPlayerOutAndBack) {
 
 }  // namespace
 }  // namespace mhm::test
+
+namespace mhm::test {
+namespace {
+
+TEST(Manager, RequestsSayWhatTheyWaitForAndGoOnWhenItIsBack) {
+  Rig r;
+  r.manager.on_agent_alive(switching_matrix(), false, r.plant.now());
+  const RequestId id = r.play("a", 0, disc_in(1, 4));
+  r.plant.run_all();
+  EXPECT_EQ(r.state(id), RequestState::Queued);
+  EXPECT_NE(r.manager.request(id)->reason.find("switching matrix is out of service"), std::string::npos);
+  r.manager.on_agent_alive(switching_matrix(), true, r.plant.now());
+  r.plant.run_all();
+  EXPECT_EQ(r.state(id), RequestState::Playing);
+  // After the "waiting" status came one that takes it back.
+  bool waiting = false, cleared = false;
+  for (const auto& s : r.plant.statuses()) {
+    if (s.id != id) continue;
+    if (s.reason.rfind("waiting:", 0) == 0) waiting = true;
+    else if (waiting) cleared = true;
+  }
+  EXPECT_TRUE(cleared);
+}
+
+}  // namespace
+}  // namespace mhm::test
