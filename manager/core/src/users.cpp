@@ -71,8 +71,8 @@ Rejection UserRegistry::disqualify(User& user, const UserId& u, TimeUs now, std:
   // A fresh start when the disqualification ends, not an instant relapse on old attempts.
   user.attempts.clear();
   return {RejectReason::TooManyRequests,
-          "user " + u + " is disqualified for " + seconds_text(disqualify_for_) + " s (until " +
-              seconds_text(user.disqualified_until) + " s): " + user.disqualified_because};
+          "user " + u + " is disqualified for " + seconds_text(disqualify_for_) + " s: " +
+              user.disqualified_because};
 }
 
 std::optional<Rejection> UserRegistry::admit(const UserId& u, TimeUs now) {
@@ -82,9 +82,8 @@ std::optional<Rejection> UserRegistry::admit(const UserId& u, TimeUs now) {
   if (user.disqualified_until > now)
     return Rejection{RejectReason::UserDisqualified,
                      "user " + u + " is disqualified for another " +
-                         seconds_text(user.disqualified_until - now) + " s (until " +
-                         seconds_text(user.disqualified_until) +
-                         " s): " + user.disqualified_because};
+                         seconds_text(user.disqualified_until - now) +
+                         " s: " + user.disqualified_because};
   user.attempts.push_back(now);
   const int in_window = static_cast<int>(user.attempts.size());
   if (in_window > spec_.max_requests_per_window)

@@ -52,7 +52,7 @@ TEST(UserRegistry, TooManyActiveRequestsDisqualifies) {
   ASSERT_TRUE(r);
   EXPECT_EQ(r->code, RejectReason::TooManyRequests);
   EXPECT_EQ(r->reason,
-            "user bo is disqualified for 900 s (until 905 s): 3 active requests asked, limit 2");
+            "user bo is disqualified for 900 s: 3 active requests asked, limit 2");
   EXPECT_TRUE(users.disqualified("bo", at(5)));
   EXPECT_EQ(users.disqualified_until("bo"), at(905));
 }
@@ -64,7 +64,7 @@ TEST(UserRegistry, TooManyRequestsInTheWindowDisqualifies) {
   ASSERT_TRUE(r);
   EXPECT_EQ(r->code, RejectReason::TooManyRequests);
   EXPECT_EQ(r->reason,
-            "user cy is disqualified for 900 s (until 1000 s): 11 requests in 600 s, limit 10");
+            "user cy is disqualified for 900 s: 11 requests in 600 s, limit 10");
 }
 
 TEST(UserRegistry, DisqualifiedUserIsRefusedUntilItExpires) {
@@ -75,7 +75,7 @@ TEST(UserRegistry, DisqualifiedUserIsRefusedUntilItExpires) {
   ASSERT_TRUE(r);
   EXPECT_EQ(r->code, RejectReason::UserDisqualified);
   EXPECT_EQ(r->reason,
-            "user di is disqualified for another 409.5 s (until 910 s): 11 requests in 600 s, "
+            "user di is disqualified for another 409.5 s: 11 requests in 600 s, "
             "limit 10");
   EXPECT_TRUE(users.disqualified("di", at(909.9)));
   EXPECT_FALSE(users.disqualified("di", at(910)));
