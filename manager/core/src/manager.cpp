@@ -680,6 +680,7 @@ struct Manager::Impl {
       // The outcome is unknown: the disc it handled is not promised to
       // anyone until an audit finds it, and the agent is out of service.
       if (n.action.disc != kNoDisc && current.known_disc(n.action.disc)) uncertain[ix(n.action.disc)] = true;
+      fail_waiting_for_uncertain(now);
       take_out(agent, "faulted", "no end-of-action report for action " + std::to_string(n.action.id), now);
     } else if (++failures[agent] >= kFailuresOutOfService) {
       take_out(agent, "faulted", std::to_string(failures[agent]) + " failed actions in a row", now);
@@ -689,6 +690,21 @@ struct Manager::Impl {
     node_gone(n);
     withdraw_task(n.task, task, what, now);
     recover_orphans(now);
+  }
+
+  // A request still waiting in a list for a disc nobody can now promise ends
+  // with the reason instead of waiting for ever (an audit can find the disc).
+  void fail_waiting_for_uncertain(TimeUs now) {
+    std::vector<RequestId> doomed;
+    for (const auto& [id, rec] : requests)
+      if (rec.macro != 0 && uncertain[ix(rec.status.disc)]) doomed.push_back(id);
+    for (RequestId id : doomed) {
+      auto it = requests.find(id);
+      planner.remove(it->second.macro);
+      it->second.macro = 0;
+      end_request(it, RequestState::Failed,
+                  "disc " + std::to_string(it->second.status.disc) + "'s whereabouts became uncertain", now);
+    }
   }
 
   Task task_copy(TaskId t) const {
@@ -1255,8 +1271,10 @@ void Manager::on_agent_alive(AgentId a, bool alive, TimeUs now) {
   if (alive) {
     impl_->bring_in(a, "dead", now);
   } else {
-    impl_->take_out(a, "dead", "its process is gone (liveliness lost)", now);
-    // Its action in flight will never be reported: a fault of unknown outcome.
+    // First its action in flight, which will never be reported: a fault of
+    // unknown outcome that makes its disc uncertain (so its request fails
+    // with the reason rather than being planned again for a disc nobody can
+    // promise); then the rest of its work goes back to the planner.
     std::vector<NetNode> lost;
     for (const auto& [id, n] : impl_->net.nodes())
       if (n.state == NodeState::Sent && n.action.agent == a) lost.push_back(n);
@@ -1264,6 +1282,7 @@ void Manager::on_agent_alive(AgentId a, bool alive, TimeUs now) {
       impl_->busy.erase(a);
       impl_->fault(n, "agent died during the action", true, now);
     }
+    impl_->take_out(a, "dead", "its process is gone (liveliness lost)", now);
   }
   impl_->after_change(now);
 }
