@@ -5,7 +5,9 @@ if(TARGET mhm_it_support)
   set(plant_binaries mhm_manager mhmctl mhm_linear_element mhm_player mhm_carousel mhm_switching_matrix)
   foreach(t manager_restart_test agent_fault_test hostile_input_test)
     if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${t}.cpp)
-      mhm_gtest(${t} LABEL faults SOURCES ${t}.cpp LIBS mhm_it_support mhm_store TIMEOUT 150)
+      # A whole plant is 23 processes: two at once on 2 cores time each other out.
+      mhm_gtest(${t} LABEL faults SOURCES ${t}.cpp LIBS mhm_it_support mhm_store TIMEOUT 150
+        PROPERTIES RESOURCE_LOCK mhm_whole_plant)
       target_include_directories(${t} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
       add_dependencies(${t} ${plant_binaries})
     endif()

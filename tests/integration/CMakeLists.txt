@@ -31,7 +31,8 @@ endif()
 if(TARGET mhm_linear_element AND TARGET mhm_launch)
   set(MHM_AGENT_BINARIES mhm_linear_element mhm_carousel mhm_player mhm_switching_matrix)
   mhm_gtest(mhm_agents_test LABEL integration TIMEOUT 60 SOURCES agents_test.cpp LIBS mhm_wire)
-  mhm_gtest(mhm_agents_launch_test LABEL integration TIMEOUT 90 SOURCES agents_launch_test.cpp LIBS mhm_wire)
+  mhm_gtest(mhm_agents_launch_test LABEL integration TIMEOUT 90 SOURCES agents_launch_test.cpp LIBS mhm_wire
+    PROPERTIES RESOURCE_LOCK mhm_whole_plant)
   foreach(t mhm_agents_test mhm_agents_launch_test)
     target_compile_definitions(${t} PRIVATE
       MHM_AGENTS_DIR="$<TARGET_FILE_DIR:mhm_linear_element>"

@@ -125,7 +125,9 @@ CommandResult run_command(const std::string& binary, const std::vector<std::stri
 
 int domain_for(const std::string& test_name) {
   const std::size_t h = std::hash<std::string>{}(test_name) ^ (static_cast<std::size_t>(::getpid()) * 2654435761u);
-  return 1 + static_cast<int>(h % 232);
+  // 1..199: domains 200 and up are the fixed ones of the agent and launcher
+  // tests, which must never meet a plant of another test.
+  return 1 + static_cast<int>(h % 199);
 }
 
 }  // namespace mhm::testing
