@@ -269,7 +269,6 @@ struct Manager::Impl {
   void finish_estimate(Route& r, double acquired_s, int level) const {
     const int cl = cfg.column.carousel_level;
     double t = acquired_s;
-    int col = r.column;
     if (r.to_column != r.column) {
       const TimeUs rot1 = timing.rotate(predicted.carousel_angle(), align_angle(r.slot, r.column));
       t = std::max(t + to_seconds(timing.move(level, cl)), to_seconds(rot1)) +
@@ -278,9 +277,7 @@ struct Manager::Impl {
       const TimeUs approach = timing.move(predicted.gripper_level(r.to_column), cl);
       t = std::max(t, to_seconds(approach)) + to_seconds(timing.pick());
       level = cl;
-      col = r.to_column;
     }
-    (void)col;
     const int dest = r.player >= 0 ? cfg.player_level(r.player) : r.shelf;
     t += to_seconds(timing.move(level, dest) + timing.place());
     if (r.player >= 0) t += to_seconds(timing.load());
@@ -475,9 +472,8 @@ struct Manager::Impl {
       b = r.to_column;
       const NodeId rot1 = add_rotate(t, align_angle(r.slot, a), now);
       add_move(t, a, cl, now);
-      const NodeId placed = add_hand(t, ActionKind::Place, a, slot_place(r.slot), d, {rot1}, now);
+      add_hand(t, ActionKind::Place, a, slot_place(r.slot), d, {rot1}, now);
       const NodeId rot2 = add_rotate(t, align_angle(r.slot, b), now);
-      (void)placed;
       add_move(t, b, cl, now);
       add_hand(t, ActionKind::Pick, b, slot_place(r.slot), d, {rot2}, now);
     }
@@ -970,7 +966,7 @@ struct Manager::Impl {
   // Ends a request: publishes, frees its user and disc (its post stays taken
   // while a stop is still to disconnect it).
   void end_request(std::map<RequestId, RequestRecord>::iterator it, RequestState s,
-                   std::string reason, TimeUs now, bool keep_post = false) {
+                   std::string reason, TimeUs now) {
     RequestRecord& rec = it->second;
     publish(rec, s, std::move(reason), now);
     ++ended;
@@ -979,7 +975,7 @@ struct Manager::Impl {
     auto u = by_user.find(rec.status.user);
     if (u != by_user.end() && u->second == rec.status.id) by_user.erase(u);
     if (by_disc[ix(rec.status.disc)] == rec.status.id) by_disc[ix(rec.status.disc)] = 0;
-    if (keep_post || rec.withdrawn) return;  // a later stop releases it
+    if (rec.withdrawn) return;  // a later stop releases it
     release_post(rec.status.post, rec.status.id);
     if (rec.task == 0) finish_record(it);
   }
