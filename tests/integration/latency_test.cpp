@@ -157,12 +157,19 @@ TEST(OverDds, LatencyMemoryAndDiscoveryOfTheWholePlant) {
   const auto request_to_command = next_command_after(events, Heard::Request, 500ms);
   const auto report_to_command = next_command_after(events, Heard::Report, 50ms);
   const auto rss = rss_by_kind();
+  const auto own = plant.fresh_snapshot();
+  ASSERT_TRUE(own.has_value());
 
   std::cout << "[ over dds ] plant discovered and serving " << plant.discovery_s() << " s after launch\n";
   std::cout << "[ over dds ] request -> first command: n " << request_to_command.size() << ", p50 "
             << percentile(request_to_command, 0.5) << " ms, p99 " << percentile(request_to_command, 0.99) << " ms\n";
   std::cout << "[ over dds ] report -> next command:   n " << report_to_command.size() << ", p50 "
             << percentile(report_to_command, 0.5) << " ms, p99 " << percentile(report_to_command, 0.99) << " ms\n";
+  std::cout << "[ over dds ] the manager's own, arrival -> command written: request p50 "
+            << own->request_to_command().p50_us() << " us, p99 " << own->request_to_command().p99_us()
+            << " us (n " << own->request_to_command().samples() << "); report p50 " << own->report_to_command().p50_us()
+            << " us, p99 " << own->report_to_command().p99_us() << " us (n " << own->report_to_command().samples()
+            << ")\n";
   for (const auto& [name, mb] : rss) {
     std::cout << "[ over dds ] RSS " << name << ": " << mb.size() << " process(es), "
               << *std::max_element(mb.begin(), mb.end()) << " MB max\n";
@@ -174,6 +181,10 @@ TEST(OverDds, LatencyMemoryAndDiscoveryOfTheWholePlant) {
   // reports against the 2 ms goal.
   EXPECT_LT(percentile(request_to_command, 0.99), 1000.0);
   EXPECT_LT(percentile(report_to_command, 0.99), 1000.0);
+  // The manager counted what the probe saw: every request led to a command.
+  EXPECT_GE(own->request_to_command().samples(), static_cast<std::uint64_t>(requests));
+  EXPECT_GE(own->report_to_command().samples(), report_to_command.size() / 2);
+  EXPECT_GE(own->request_to_command().p99_us(), own->request_to_command().p50_us());
 }
 
 }  // namespace

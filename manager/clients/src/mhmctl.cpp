@@ -109,12 +109,18 @@ std::string agent_name(const wire::AgentRef& a) {
   return core::to_string(core::AgentId{static_cast<core::AgentKind>(a.kind()), a.index()});
 }
 
+nlohmann::json latency_json(const wire::DispatchLatency& l) {
+  return {{"samples", l.samples()}, {"p50_us", l.p50_us()}, {"p99_us", l.p99_us()}};
+}
+
 nlohmann::json snapshot_json(const wire::PlantSnapshot& s) {
   nlohmann::json out_of_service = nlohmann::json::array();
   for (const auto& a : s.out_of_service()) out_of_service.push_back(agent_name(a));
   return {{"time_s", core::to_seconds(s.time_us())}, {"queued", s.queued()},           {"playing", s.playing()},
           {"served", s.served()},                    {"ended", s.ended()},             {"wait_mean_s", s.wait_mean_s()},
           {"net_actions", s.net_actions()},          {"in_flight", s.in_flight()},     {"out_of_service", out_of_service},
+          {"request_to_command", latency_json(s.request_to_command())},
+          {"report_to_command", latency_json(s.report_to_command())},
           {"discs", s.disc_place().size()}};
 }
 
@@ -129,7 +135,9 @@ int run_status(ManagerClient& client, const Options& o) {
             << "  mean wait " << s->wait_mean_s() << " s  out of service:";
   if (s->out_of_service().empty()) std::cout << " none";
   for (const auto& a : s->out_of_service()) std::cout << " " << agent_name(a);
-  std::cout << "\n";
+  std::cout << "\ndispatch latency p50/p99: request -> command " << s->request_to_command().p50_us() << "/"
+            << s->request_to_command().p99_us() << " us, report -> command " << s->report_to_command().p50_us()
+            << "/" << s->report_to_command().p99_us() << " us\n";
   return kOk;
 }
 

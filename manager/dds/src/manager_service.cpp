@@ -16,7 +16,6 @@ ManagerService::ManagerService(const core::PlantConfig& cfg, WireSink& sink, Ser
                                StoreStart store)
     : options_(options),
       sink_(sink),
-      start_(EventQueue<ManagerEvent>::Clock::now()),
       config_(cfg),
       store_(std::move(store)),
       truth_(cfg) {
@@ -51,19 +50,27 @@ void ManagerService::run() {
   for (;;) {
     const TimeUs wall = wall_clock();
     const TimeUs deadline = next_deadline(wall);
-    const auto steady = EventQueue<ManagerEvent>::Clock::now();
+    const auto steady = Clock::now();
     const auto until = deadline == core::kNever ? steady + std::chrono::hours(24 * 365)
                                                 : steady + std::chrono::microseconds(std::max<TimeUs>(0, deadline - wall));
     if (auto event = queue_.pop_until(until)) {
-      if (!handle(*event, wall_clock())) return;
+      if (!handle(event->event, wall_clock(), event->at)) return;
       // Drain what arrived meanwhile before planning timers, so a burst of
       // reports is handled in order without a tick between each.
       while (auto more = queue_.try_pop()) {
-        if (!handle(*more, wall_clock())) return;
+        if (!handle(more->event, wall_clock(), more->at)) return;
       }
     }
     on_time(wall_clock());
   }
+}
+
+bool ManagerService::handle(const ManagerEvent& event, TimeUs wall_now, Clock::time_point arrived) {
+  if (std::holds_alternative<wire::UserRequest>(event)) cause_ = Cause{&request_latency_, arrived};
+  else if (std::holds_alternative<wire::Report>(event)) cause_ = Cause{&report_latency_, arrived};
+  const bool go_on = handle(event, wall_now);
+  cause_.reset();  // what it did not lead to at once is not its latency
+  return go_on;
 }
 
 bool ManagerService::handle(const ManagerEvent& event, TimeUs wall_now) {
@@ -151,6 +158,11 @@ TimeUs ManagerService::next_deadline(TimeUs wall_now) const {
 void ManagerService::send(const core::Action& command) {
   changed_ = true;
   sink_.command(wire::to_wire(command));
+  if (cause_) {
+    // Written, with the store's commit before it: what a device waits for.
+    cause_->window->add(std::chrono::duration_cast<std::chrono::microseconds>(Clock::now() - cause_->at).count());
+    cause_.reset();
+  }
 }
 
 void ManagerService::publish(const core::RequestStatus& status) {
@@ -165,7 +177,17 @@ void ManagerService::note(TimeUs now, const std::string& text) {
 }
 
 void ManagerService::publish_snapshot(TimeUs wall_now) {
-  sink_.snapshot(make_snapshot(*manager_, core_time(wall_now)));
+  wire::PlantSnapshot s = make_snapshot(*manager_, core_time(wall_now));
+  const auto latency = [](const LatencyWindow& w) {
+    wire::DispatchLatency l;
+    l.samples(w.samples());
+    l.p50_us(w.percentile(0.5));
+    l.p99_us(w.percentile(0.99));
+    return l;
+  };
+  s.request_to_command(latency(request_latency_));
+  s.report_to_command(latency(report_latency_));
+  sink_.snapshot(s);
   last_snapshot_wall_ = wall_now;
   changed_ = false;
 }

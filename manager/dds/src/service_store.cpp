@@ -41,14 +41,14 @@ void ManagerService::wait_for_agents() {
   while (!truth_.settled()) {
     const TimeUs wall = wall_clock();
     if (wall >= until) break;
-    const auto deadline = EventQueue<ManagerEvent>::Clock::now() + std::chrono::microseconds(until - wall);
+    const auto deadline = Clock::now() + std::chrono::microseconds(until - wall);
     auto event = queue_.pop_until(deadline);
     if (!event) break;
-    if (std::holds_alternative<Shutdown>(*event)) {
-      queue_.push(Shutdown{});  // for run() to see once restarted
+    if (std::holds_alternative<Shutdown>(event->event)) {
+      post(Shutdown{});  // for run() to see once restarted
       break;
     }
-    handle(*event, wall_clock());
+    handle(event->event, wall_clock());
   }
   restart(wall_clock());
   spdlog::info("serving again after {:.3f} s", core::to_seconds(wall_clock() - (until - options_.restart_wait_us)));

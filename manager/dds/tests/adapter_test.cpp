@@ -138,3 +138,41 @@ TEST_F(AdapterTest, SnapshotsCarryEveryDiscAndWhoIsOutOfService) {
 
 }  // namespace
 }  // namespace mhm::manager_dds
+
+namespace mhm::manager_dds {
+namespace {
+
+TEST(LatencyWindow, NearestRankPercentilesOverTheLatestSamples) {
+  LatencyWindow w(100);
+  EXPECT_EQ(w.percentile(0.5), -1) << "no sample yet";
+  for (int i = 1; i <= 100; ++i) w.add(i);
+  EXPECT_EQ(w.percentile(0.5), 50);
+  EXPECT_EQ(w.percentile(0.99), 99);
+  EXPECT_EQ(w.percentile(1.0), 100);
+  EXPECT_EQ(w.percentile(0.0), 1);
+  for (int i = 0; i < 100; ++i) w.add(1000);  // the window moves on: old samples are gone
+  EXPECT_EQ(w.percentile(0.01), 1000);
+  EXPECT_EQ(w.samples(), 200u);
+}
+
+TEST_F(AdapterTest, ARequestThatLeadsToACommandCountsInTheDispatchLatency) {
+  every_agent_seen();
+  advance(ServiceOptions{}.agent_settle_us);
+  const auto arrived = ManagerService::Clock::now() - std::chrono::milliseconds(5);
+  service_.handle(request(RequestKind::Play, "ann", 1, 2), t_, arrived);
+  ASSERT_FALSE(sink_.commands.empty());
+  ASSERT_EQ(service_.request_latency().samples(), 1u) << "one sample per request, not per command";
+  EXPECT_GE(service_.request_latency().percentile(0.5), 5000) << "from its arrival, not from its handling";
+  // A request that sends nothing (a rejection) is not a dispatch.
+  service_.handle(request(RequestKind::Play, "bob", 2, 99999), t_, ManagerService::Clock::now());
+  EXPECT_EQ(service_.request_latency().samples(), 1u);
+  EXPECT_EQ(service_.report_latency().samples(), 0u);
+  advance(1'000'000);
+  ASSERT_FALSE(sink_.snapshots.empty());
+  EXPECT_EQ(sink_.snapshots.back().request_to_command().samples(), 1u);
+  EXPECT_GE(sink_.snapshots.back().request_to_command().p99_us(), 5000);
+  EXPECT_EQ(sink_.snapshots.back().report_to_command().p50_us(), -1);
+}
+
+}  // namespace
+}  // namespace mhm::manager_dds

@@ -22,6 +22,7 @@
 #include "mhm/wire/types.hpp"
 #include "mhm/core/manager.hpp"
 #include "mhm/manager_dds/event_queue.hpp"
+#include "mhm/manager_dds/latency.hpp"
 #include "mhm/manager_dds/store_bridge.hpp"
 #include "mhm/store/store_outputs.hpp"
 
@@ -72,8 +73,10 @@ class ManagerService : private core::ManagerOutputs {
                  StoreStart store = {});
   ~ManagerService() override;
 
-  // Thread-safe: the only entry point for DDS threads.
-  void post(ManagerEvent event) { queue_.push(std::move(event)); }
+  using Clock = std::chrono::steady_clock;
+  // Thread-safe: the only entry point for DDS threads. Stamped on arrival
+  // for the dispatch latency.
+  void post(ManagerEvent event) { queue_.push({Clock::now(), std::move(event)}); }
   // The manager thread: pops events and wakes for the core's timers and the
   // snapshot period, until a Shutdown event.
   void run();
@@ -81,6 +84,11 @@ class ManagerService : private core::ManagerOutputs {
   // The same steps run() takes, for tests that drive time by hand.
   // Returns false for Shutdown.
   bool handle(const ManagerEvent& event, TimeUs wall_now);
+  // As handle(); a request or a report that arrived at `arrived` counts in
+  // the dispatch latency when it leads to a command.
+  bool handle(const ManagerEvent& event, TimeUs wall_now, Clock::time_point arrived);
+  const LatencyWindow& request_latency() const { return request_latency_; }
+  const LatencyWindow& report_latency() const { return report_latency_; }
   void on_time(TimeUs wall_now);
   TimeUs next_deadline(TimeUs wall_now) const;
 
@@ -125,8 +133,19 @@ class ManagerService : private core::ManagerOutputs {
 
   ServiceOptions options_;
   WireSink& sink_;
-  EventQueue<ManagerEvent> queue_;
-  EventQueue<ManagerEvent>::Clock::time_point start_;
+  struct Arrival {
+    Clock::time_point at;
+    ManagerEvent event;
+  };
+  // The sample being handled, until the first command it caused is written.
+  struct Cause {
+    LatencyWindow* window;
+    Clock::time_point at;
+  };
+  EventQueue<Arrival> queue_;
+  std::optional<Cause> cause_;
+  LatencyWindow request_latency_;
+  LatencyWindow report_latency_;
   TimeUs now_wall_{0};
   core::PlantConfig config_;
   StoreStart store_;
