@@ -71,10 +71,8 @@ TEST(AgentKilled, EachKindIsNoticedWithinTheLeaseAndComesBackInService) {
   }
   const std::vector<Victim> victims{{"linear_element_2", "linear_element/2"},
                                     {"player_4", "player/4"},
-                                    {"carousel", "carousel"}};
-  // Not the switching matrix yet: after its restart, requests that waited
-  // for it stay "waiting: the switching matrix is out of service" although
-  // the manager has it back in service (to be fixed in the core's replanning).
+                                    {"carousel", "carousel"},
+                                    {"switching_matrix", "switching_matrix"}};
   std::vector<std::string> figures;
   for (const Victim& v : victims) {
     for (int i = 0; i < 20; ++i) {  // load first
@@ -98,9 +96,9 @@ TEST(AgentKilled, EachKindIsNoticedWithinTheLeaseAndComesBackInService) {
         10s, 50ms))
         << v.agent << " never noticed dead; see " << manager_log;
     const double notice_s = std::chrono::duration<double>(*noticed - killed).count();
-    // The goal is 1.5 s (issue 5); the participant lease is 1.2 s, and a
-    // loaded 2-core machine adds scheduling delay.
-    EXPECT_LT(notice_s, 2.0) << v.agent;
+    // The goal of issue 5: the participant lease (1 s, idl/src/node.cpp)
+    // expires at most 1 s after the death; the rest is the manager's margin.
+    EXPECT_LT(notice_s, 1.5) << v.agent;
     EXPECT_TRUE(eventually([&] { return listed_out_of_service(plant, v.agent); }, 3s)) << v.agent;
 
     if (v.process == "linear_element_2") {  // its column's discs: a clear answer, no hang
