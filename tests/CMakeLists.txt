@@ -1,14 +1,16 @@
 include(GoogleTest)
 include(MhmTests)
 # One folder per area; each owns its CMakeLists.
-foreach(dir unit/config unit/core unit/sim sim)
+# The store's tests (restart, audit) need only mhm_store and SQLite, which
+# every build has.
+foreach(dir unit/config unit/core unit/sim unit/store sim)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()
 endforeach()
 if(MHM_WITH_DDS)
-  # The wire and the store come with the DDS build (mhm_store needs SQLite).
-  foreach(dir unit/wire unit/store integration faults compose)
+  # The wire types come with the DDS build.
+  foreach(dir unit/wire integration faults compose)
     if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
       add_subdirectory(${dir})
     endif()
