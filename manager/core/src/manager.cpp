@@ -84,6 +84,16 @@ double normalize_deg(double a) {
   return a < 0 ? a + 360.0 : a;
 }
 
+// What an audit finds for one disc, nullopt when its record is right. A repair
+// makes the record the agents' place, uncertain exactly when no agent has it.
+std::optional<AuditDifference::Kind> audit_finding(const Place& manager, const Place& agents,
+                                                   bool uncertain) {
+  if (agents.kind == PlaceKind::None) return AuditDifference::Kind::Missing;
+  if (uncertain) return AuditDifference::Kind::Found;
+  if (manager != agents) return AuditDifference::Kind::Moved;
+  return std::nullopt;
+}
+
 }  // namespace
 
 struct Manager::Impl {
@@ -1180,8 +1190,8 @@ struct Manager::Impl {
       }
       const Place m = current.where(d);
       const Place a = truth.where(d);
-      if (m != a || (uncertain[ix(d)] && a.kind == PlaceKind::None))
-        report.differences.push_back({d, m, a});
+      if (const auto kind = audit_finding(m, a, uncertain[ix(d)]))
+        report.differences.push_back({.disc = d, .manager = m, .agents = a, .kind = *kind});
       if (!repair) continue;
       if (m != a) {
         current.put(d, a);
@@ -1240,12 +1250,29 @@ PersistedState Manager::persisted(TimeUs now) const { return impl_->persisted(no
 
 std::string AuditReport::text() const {
   std::string t;
-  for (const AuditDifference& d : differences)
-    t += "disc " + std::to_string(d.disc) + ": manager says " + to_string(d.manager) + ", agents say " +
-         to_string(d.agents) + "\n";
-  if (differences.empty()) t = "no differences\n";
+  for (const AuditDifference& d : differences) {
+    t += "disc " + std::to_string(d.disc) + ": ";
+    switch (d.kind) {
+      case AuditDifference::Kind::Moved:
+        t += "manager says " + to_string(d.manager) + ", agents say " + to_string(d.agents);
+        break;
+      case AuditDifference::Kind::Missing:
+        t += "manager says " + to_string(d.manager) + ", no agent has it";
+        break;
+      case AuditDifference::Kind::Found:
+        t += "was uncertain, found at " + to_string(d.agents);
+        if (d.manager != d.agents) t += " (manager says " + to_string(d.manager) + ")";
+        break;
+    }
+    t += "\n";
+  }
+  if (differences.empty()) {
+    t = "no differences\n";
+  } else {
+    t += std::to_string(differences.size()) + " difference(s)" +
+         (repaired ? " repaired from the agents' truth" : "") + "\n";
+  }
   if (!skipped.empty()) t += std::to_string(skipped.size()) + " disc(s) in motion not compared\n";
-  if (repaired && !differences.empty()) t += "repaired from the agents' truth\n";
   return t;
 }
 

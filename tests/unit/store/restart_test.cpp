@@ -237,6 +237,67 @@ TEST(Audit, ADiscMadeUncertainByAHangIsPromisedToNobodyUntilFound) {
   EXPECT_EQ(last(lib, found).state, RequestState::Playing) << last(lib, found).reason;
 }
 
+TEST(Audit, ListsAnUncertainDiscFoundWhereTheManagerBelievedIt) {
+  TempDir dir;
+  Library lib(small_config(), dir.file("mhm.db"));
+  lib.start();
+  constexpr DiscId kDisc = 11;  // column 1: player 3 is nearest
+  lib.plant().hang_next(player(3));
+  const RequestId id = accepted(lib.call([&](Manager& m) { return m.play({"dee", 0, kDisc}, lib.plant().now()); }));
+  lib.plant().advance(from_seconds(300));
+  ASSERT_EQ(last(lib, id).state, RequestState::Failed) << last(lib, id).reason;
+  const Place in_player = lib.plant().truth().where(kDisc);
+  ASSERT_EQ(in_player.kind, PlaceKind::Player);
+  ASSERT_EQ(lib.manager().current_state().where(kDisc), in_player) << "no move to find: only the doubt";
+  PlantState truth = lib.plant().truth();
+  const Place free_shelf = shelf_place(0, truth.shelves_per_column() - 1);
+  ASSERT_EQ(truth.shelf(0, truth.shelves_per_column() - 1), kNoDisc);
+  truth.put(5, free_shelf);  // and an operator moved disc 5
+
+  auto expect_both = [&](const AuditReport& r) {
+    ASSERT_EQ(r.differences.size(), 2u) << r.text();
+    EXPECT_EQ(r.differences[0].disc, 5);
+    EXPECT_EQ(r.differences[0].kind, AuditDifference::Kind::Moved);
+    EXPECT_EQ(r.differences[1].disc, kDisc);
+    EXPECT_EQ(r.differences[1].kind, AuditDifference::Kind::Found);
+    EXPECT_EQ(r.differences[1].manager, in_player);
+    EXPECT_EQ(r.differences[1].agents, in_player);
+    EXPECT_NE(r.text().find("disc 11: was uncertain, found at " + to_string(in_player) + "\n"), std::string::npos)
+        << r.text();
+  };
+  const AuditReport look = lib.call([&](Manager& m) { return m.audit(truth, false, lib.plant().now()); });
+  expect_both(look);
+  EXPECT_NE(look.text().find("2 difference(s)\n"), std::string::npos) << look.text();
+  EXPECT_EQ(lib.manager().persisted(lib.plant().now()).uncertain, std::vector<DiscId>{kDisc}) << "a look must not repair";
+
+  const AuditReport fix = lib.call([&](Manager& m) { return m.audit(truth, true, lib.plant().now()); });
+  expect_both(fix);
+  EXPECT_NE(fix.text().find("2 difference(s) repaired from the agents' truth"), std::string::npos) << fix.text();
+  EXPECT_TRUE(lib.manager().persisted(lib.plant().now()).uncertain.empty());
+  EXPECT_TRUE(lib.call([&](Manager& m) { return m.audit(truth, false, lib.plant().now()); }).differences.empty());
+}
+
+TEST(Audit, ADiscNoAgentHasIsListedMissingAndStaysUncertain) {
+  TempDir dir;
+  Library lib(small_config(), dir.file("mhm.db"));
+  lib.start();
+  PlantState truth = lib.plant().truth();
+  const Place was = truth.where(7);
+  truth.put(7, Place{});  // taken out by hand
+  for (int round = 0; round < 2; ++round) {
+    const AuditReport fix = lib.call([&](Manager& m) { return m.audit(truth, true, lib.plant().now()); });
+    ASSERT_EQ(fix.differences.size(), 1u) << fix.text();
+    EXPECT_EQ(fix.differences[0].kind, AuditDifference::Kind::Missing);
+    const std::string said = round == 0 ? to_string(was) : "nowhere";
+    EXPECT_NE(fix.text().find("disc 7: manager says " + said + ", no agent has it\n"), std::string::npos)
+        << fix.text();
+    EXPECT_EQ(lib.manager().persisted(lib.plant().now()).uncertain, std::vector<DiscId>{7});
+  }
+  auto again = lib.call([&](Manager& m) { return m.play({"fay", 1, 7}, lib.plant().now()); });
+  ASSERT_TRUE(std::holds_alternative<Rejection>(again));
+  EXPECT_EQ(std::get<Rejection>(again).code, RejectReason::DiscUnavailable);
+}
+
 }  // namespace
 }  // namespace mhm::test
 

@@ -44,15 +44,22 @@ struct PersistedState {
   std::vector<DiscId> uncertain;        // discs whose whereabouts are not known
 };
 
-// One disc whose place differs between the manager and the agents' truth.
+// One disc whose record the audit changes (or, without repair, would change).
 struct AuditDifference {
+  // Moved:   the agents have it elsewhere than the manager believed.
+  // Missing: no agent has it; it is (or stays) uncertain.
+  // Found:   it was uncertain and an agent has it, perhaps just where the
+  //          manager believed: the audit clears the doubt, and the operator
+  //          sees which uncertain discs it resolved.
+  enum class Kind : std::uint8_t { Moved, Missing, Found };
   DiscId disc{kNoDisc};
   Place manager;  // where the manager believed it was
   Place agents;   // where the agents say it is (None: no agent has it)
+  Kind kind{Kind::Moved};
 };
 
 struct AuditReport {
-  std::vector<AuditDifference> differences;
+  std::vector<AuditDifference> differences;  // every kind: its size is the total
   std::vector<DiscId> skipped;   // in the hands of an action in flight: not compared
   bool repaired{false};
   std::string text() const;      // one line per difference, for operators
@@ -98,7 +105,8 @@ class Manager {
 
   // Compares the current state with the agents' truth (like a tape
   // library's audit). With repair, the manager adopts the agents' truth,
-  // and discs found again are no longer uncertain.
+  // and discs found again are no longer uncertain; the report lists every
+  // disc whose record that changes, a cleared doubt included.
   AuditReport audit(const PlantState& agents_truth, bool repair, TimeUs now);
   // Everything the store keeps, at `now`.
   PersistedState persisted(TimeUs now) const;
