@@ -41,7 +41,8 @@ struct Task {
   int player{-1};
   PostId post{-1};
   int nodes_left{0};
-  bool started{false};  // an action of it has been sent: the plant has begun to change
+  bool started{false};  // an action of it has been sent (or, at a restart, the plant had
+                        // begun it): the plant has begun to change
   int to_play{0};       // Deliver: Play and Connect still to end
   NodeId connect{0};    // Deliver: the Connect node
 };
@@ -651,10 +652,15 @@ struct Manager::Impl {
       finish_record(rit);
       return;
     }
+    now_playing(rec, "player " + std::to_string(task.player), now);
+  }
+
+  // The listener hears the disc: the request is served, its wait ends.
+  void now_playing(RequestRecord& rec, std::string reason, TimeUs now) {
     rec.status.playing_at = now;
     ++served;
     wait_sum_s += to_seconds(now - rec.status.accepted_at);
-    publish(rec, RequestState::Playing, "player " + std::to_string(task.player), now);
+    publish(rec, RequestState::Playing, std::move(reason), now);
   }
 
   // Disconnect, eject, and a Return macro action to bring the disc home.
@@ -1130,14 +1136,8 @@ struct Manager::Impl {
       by_post[ix(st.post)] = st.id;
       by_disc[ix(st.disc)] = st.id;
       auto it = requests.find(st.id);
-      const int p = st.player;
-      const bool still_playing = st.state == RequestState::Playing && p >= 0 && p < cfg.players() &&
-                                 current.player_disc(p) == st.disc &&
-                                 current.player_mode(p) == PlayerMode::Playing &&
-                                 current.post_player(st.post) == p;
-      if (still_playing) {
-        publish(rec, RequestState::Playing, "still playing after a manager restart", now);
-      } else if (uncertain[ix(st.disc)]) {
+      if (carry_on_in_player(rec, now)) continue;
+      if (uncertain[ix(st.disc)]) {
         end_request(it, RequestState::Failed, "disc " + std::to_string(st.disc) +
                                                   "'s whereabouts are uncertain after a manager restart", now);
       } else {
@@ -1149,6 +1149,56 @@ struct Manager::Impl {
     }
     recover_orphans(now);
     after_change(now);
+  }
+
+  // At a restart, a request whose disc the agents' truth has in a player got
+  // that far before the manager died (it heard no end-of-action report since):
+  // it is playing if the player plays to its post; otherwise it goes on with
+  // what is left of a delivery's tail (load, play, connect), so the disc is
+  // not sent home and fetched again. False when it cannot go on from there:
+  // then it is planned again like any request on its way.
+  bool carry_on_in_player(RequestRecord& rec, TimeUs now) {
+    const Place w = current.where(rec.status.disc);
+    if (w.kind != PlaceKind::Player) return false;
+    const int p = w.index;
+    const PostId post = rec.status.post;
+    const PlayerMode mode = current.player_mode(p);
+    const bool was_playing = rec.status.state == RequestState::Playing;
+    if (mode == PlayerMode::Playing && current.post_player(post) == p) {
+      rec.status.player = p;
+      if (was_playing) publish(rec, RequestState::Playing, "still playing after a manager restart", now);
+      else now_playing(rec, "playing after a manager restart", now);
+      return true;
+    }
+    // Planned again: a request that played and no longer does, a player whose
+    // mode contradicts its disc, a post still connected to another player
+    // (recover_orphans disconnects it before a fresh delivery connects it).
+    if (was_playing || mode == PlayerMode::Empty) return false;
+    if (const int q = current.post_player(post); q >= 0 && q != p) return false;
+    const TaskId t = next_task++;
+    Task& task = tasks[t];
+    task.kind = TaskKind::Deliver;
+    task.request = rec.status.id;
+    task.disc = rec.status.disc;
+    task.player = p;
+    task.post = post;
+    task.started = true;  // the disc is out of its shelf: taking it back needs a stop
+    std::vector<NodeId> loaded;
+    if (mode == PlayerMode::Tray)
+      loaded.push_back(add_player_action(t, ActionKind::Load, p, task.disc, {}, now));
+    if (mode != PlayerMode::Playing) {
+      add_player_action(t, ActionKind::Play, p, task.disc, loaded, now);
+      ++task.to_play;
+    }
+    if (current.post_player(post) != p) {
+      task.connect = add_matrix(t, ActionKind::Connect, post, p, {}, now);
+      ++task.to_play;
+    }
+    rec.task = t;
+    rec.status.player = p;
+    publish(rec, RequestState::Executing,
+            "player " + std::to_string(p) + ", carried on after a manager restart", now);
+    return true;
   }
 
   // Adopts the agents' truth wholesale (no action is in flight at a restart).

@@ -92,6 +92,10 @@ class FakePlant : public ManagerOutputs {
   void fail_next(AgentId agent) { fail_.insert(agent); }
   // Makes the next action of `agent` never end.
   void hang_next(AgentId agent) { hang_.insert(agent); }
+  // The next action of `kind` to end does so in the truth, but its report is
+  // lost, as when the manager dies just before hearing it.
+  void lose_next_report(ActionKind kind) { lose_.insert(kind); }
+  int reports_lost() const { return reports_lost_; }
 
  private:
   struct Event {
@@ -116,6 +120,10 @@ class FakePlant : public ManagerOutputs {
       r.ok = false;
       r.reason = *err;
     }
+    if (r.ok && lose_.erase(a.kind) > 0) {
+      ++reports_lost_;
+      return;
+    }
     if (manager_) call([&] { manager_->on_report(r, now_); });
   }
 
@@ -136,6 +144,8 @@ class FakePlant : public ManagerOutputs {
   std::set<int> engaged_;
   std::set<AgentId> fail_;
   std::set<AgentId> hang_;
+  std::set<ActionKind> lose_;
+  int reports_lost_{0};
   std::vector<std::string> violations_;
   std::vector<Action> sent_;
   std::vector<RequestStatus> statuses_;

@@ -8,7 +8,9 @@
 
 #include <iostream>
 #include <map>
+#include <ostream>
 #include <random>
+#include <set>
 
 #include "library.hpp"
 #include "temp_dir.hpp"
@@ -190,6 +192,129 @@ TEST(Restart, ADiscInTheGripperAtTheCrashIsDeliveredFromThere) {
   EXPECT_EQ(last(lib, id).state, RequestState::Playing);
   EXPECT_TRUE(lib.plant().violations().empty());
 }
+
+// The manager dies while a delivery's disc is in its player: the plant did one
+// more action than the manager heard of (`lost`), and perhaps the matrix never
+// connected the post. The restarted manager goes on from where the plant is.
+struct DiedInPlayer {
+  const char* name;
+  ActionKind lost;                // its report never came
+  bool connect_hangs;             // the post was never connected
+  PlayerMode mode;                // what the player then shows
+  std::vector<ActionKind> rest;   // all the restarted manager still has to do
+};
+
+std::ostream& operator<<(std::ostream& os, const DiedInPlayer& c) { return os << c.name; }
+
+class RestartWithTheDiscInItsPlayer : public ::testing::TestWithParam<DiedInPlayer> {
+ protected:
+  static constexpr DiscId kDisc = 42;
+  static constexpr PostId kPost = 3;
+
+  // Plays, and kills the manager right after the lost report; returns the request.
+  RequestId die_in_player(Library& lib) {
+    const DiedInPlayer& c = GetParam();
+    lib.plant().lose_next_report(c.lost);
+    if (c.connect_hangs) lib.plant().hang_next(switching_matrix());
+    const RequestId id =
+        accepted(lib.call([&](Manager& m) { return m.play({"ann", kPost, kDisc}, lib.plant().now()); }));
+    for (int i = 0; i < 600 && lib.plant().reports_lost() == 0; ++i) lib.plant().advance(100'000);
+    EXPECT_EQ(lib.plant().reports_lost(), 1);
+    EXPECT_EQ(last(lib, id).state, RequestState::Executing) << "the manager has not heard the end";
+    lib.kill();
+    lib.down_for(from_seconds(1));
+    player_ = lib.plant().truth().where(kDisc).index;
+    EXPECT_EQ(lib.plant().truth().where(kDisc).kind, PlaceKind::Player);
+    EXPECT_EQ(player_, last(lib, id).player) << "the player chosen before the crash";
+    EXPECT_EQ(lib.plant().truth().player_mode(player_), c.mode);
+    const bool connected = !c.connect_hangs && c.lost != ActionKind::Place;
+    EXPECT_EQ(lib.plant().truth().post_player(kPost), connected ? player_ : -1);
+    return id;
+  }
+
+  std::multiset<ActionKind> sent_since(Library& lib, std::size_t from) {
+    std::multiset<ActionKind> kinds;
+    for (std::size_t i = from; i < lib.plant().sent().size(); ++i) kinds.insert(lib.plant().sent()[i].kind);
+    return kinds;
+  }
+
+  int player_{-1};
+};
+
+TEST_P(RestartWithTheDiscInItsPlayer, GoesOnFromThereAndIsServedOnce) {
+  TempDir dir;
+  Library lib(small_config(), dir.file("mhm.db"));
+  lib.start();
+  const RequestId id = die_in_player(lib);
+  const std::size_t sent_before = lib.plant().sent().size();
+  const TimeUs restarted = lib.plant().now();
+  lib.start();
+  lib.plant().advance(from_seconds(60));
+  const RequestStatus playing = last(lib, id);
+  ASSERT_EQ(playing.state, RequestState::Playing) << playing.reason;
+  EXPECT_EQ(playing.player, player_);
+  EXPECT_GE(playing.playing_at, restarted);
+  if (GetParam().rest.empty()) {
+    EXPECT_EQ(playing.reason, "playing after a manager restart");
+  }
+  const auto& rest = GetParam().rest;
+  EXPECT_EQ(sent_since(lib, sent_before), std::multiset<ActionKind>(rest.begin(), rest.end()))
+      << "only what the plant had not done: the disc is not sent home and fetched again";
+  int served = 0;
+  for (const RequestStatus& s : lib.plant().statuses())
+    served += s.id == id && s.state == RequestState::Playing;
+  EXPECT_EQ(served, 1);
+  EXPECT_EQ(lib.manager().snapshot().playing, 1);
+
+  accepted(lib.call([&](Manager& m) { return m.stop("ann", lib.plant().now()); }));
+  lib.plant().run_all();
+  EXPECT_EQ(last(lib, id).state, RequestState::Done);
+  EXPECT_EQ(lib.plant().truth().where(kDisc).kind, PlaceKind::Shelf);
+  EXPECT_EQ(lib.plant().truth().post_player(kPost), -1);
+  EXPECT_TRUE(lib.plant().violations().empty()) << lib.plant().violations().front();
+  expect_discs_where_the_truth_says(lib);
+}
+
+// A request that is not playing yet can be cancelled: its delivery ends and is
+// stopped at once, the disc going home.
+class RestartBeforeItPlays : public RestartWithTheDiscInItsPlayer {};
+
+TEST_P(RestartBeforeItPlays, CancelledTheDiscGoesHome) {
+  TempDir dir;
+  Library lib(small_config(), dir.file("mhm.db"));
+  lib.start();
+  const RequestId id = die_in_player(lib);
+  lib.start();
+  accepted(lib.call([&](Manager& m) { return m.cancel(id, lib.plant().now()); }));
+  lib.plant().run_all();
+  EXPECT_EQ(last(lib, id).state, RequestState::Cancelled);
+  for (const RequestStatus& s : lib.plant().statuses())
+    EXPECT_FALSE(s.id == id && s.state == RequestState::Playing) << "a cancelled request played";
+  EXPECT_EQ(lib.plant().truth().where(kDisc).kind, PlaceKind::Shelf);
+  EXPECT_EQ(lib.plant().truth().post_player(kPost), -1);
+  EXPECT_EQ(lib.plant().truth().player_mode(player_), PlayerMode::Empty);
+  EXPECT_TRUE(lib.plant().violations().empty()) << lib.plant().violations().front();
+  expect_discs_where_the_truth_says(lib);
+}
+
+const DiedInPlayer kDiedInPlayer[] = {
+    {"PlayingToItsPost", ActionKind::Play, false, PlayerMode::Playing, {}},
+    {"PlayingToNoPost", ActionKind::Play, true, PlayerMode::Playing, {ActionKind::Connect}},
+    {"LoadedAndConnected", ActionKind::Load, false, PlayerMode::Loaded, {ActionKind::Play}},
+    {"LoadedToNoPost", ActionKind::Load, true, PlayerMode::Loaded,
+     {ActionKind::Play, ActionKind::Connect}},
+    {"OnTheTray", ActionKind::Place, false, PlayerMode::Tray,
+     {ActionKind::Load, ActionKind::Play, ActionKind::Connect}},
+};
+
+std::string case_name(const ::testing::TestParamInfo<DiedInPlayer>& param) { return param.param.name; }
+
+INSTANTIATE_TEST_SUITE_P(Cases, RestartWithTheDiscInItsPlayer, ::testing::ValuesIn(kDiedInPlayer),
+                         case_name);
+// Every case but the first, which is playing at once.
+INSTANTIATE_TEST_SUITE_P(Cases, RestartBeforeItPlays,
+                         ::testing::ValuesIn(std::begin(kDiedInPlayer) + 1, std::end(kDiedInPlayer)),
+                         case_name);
 
 TEST(Audit, ListsAndRepairsADiscMovedByHand) {
   TempDir dir;

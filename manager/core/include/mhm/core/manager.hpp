@@ -82,9 +82,11 @@ class Manager {
   // Starts from a known plant state (a restart, or a test's layout).
   Manager(const PlantConfig& cfg, ManagerOutputs& out, TimeUs now, PlantState initial);
   // A restart: the stored state, reconciled with what the agents report
-  // (`agents_truth`, their transient-local status) before serving. Requests
-  // that were on their way are planned again from where their disc now is;
-  // a request whose disc is found playing at its post goes on playing.
+  // (`agents_truth`, their transient-local status) before serving. A request
+  // whose disc is found playing at its post is playing; one whose disc is
+  // found in a player (on the tray, loaded, playing to no post) goes on from
+  // there; other requests on their way are planned again from where their
+  // disc now is.
   Manager(const PlantConfig& cfg, ManagerOutputs& out, TimeUs now, const PersistedState& stored,
           const PlantState& agents_truth);
   ~Manager();
