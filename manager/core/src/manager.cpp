@@ -1124,6 +1124,7 @@ struct Manager::Impl {
     users.restore(stored.users);
     if (!stored.statistics.empty()) stats.restore(stored.statistics, stored.statistics_reference);
     next_request = std::max<RequestId>(stored.next_request, 1);
+    net.resume_ids_from(stored.next_action);
     for (DiscId d : stored.uncertain)
       if (current.known_disc(d)) uncertain[ix(d)] = true;
     adopt_truth(truth, now);
@@ -1270,6 +1271,7 @@ struct Manager::Impl {
     p.statistics = stats.raw();
     p.statistics_reference = stats.reference_time();
     p.next_request = next_request;
+    p.next_action = net.next_id();
     for (DiscId d = 0; d < current.discs(); ++d)
       if (uncertain[ix(d)]) p.uncertain.push_back(d);
     (void)now;

@@ -263,6 +263,7 @@ bool Store::write_users(const std::vector<core::UserRecord>& all) {
 bool Store::write_meta(const PersistedState& s) {
   auto& put = st_->put_meta;
   if (!put.bind(1, std::string("next_request")).bind(2, static_cast<std::int64_t>(s.next_request)).run()) return false;
+  if (!put.bind(1, std::string("next_action")).bind(2, static_cast<std::int64_t>(s.next_action)).run()) return false;
   if (!put.bind(1, std::string("statistics_reference")).bind(2, s.statistics_reference).run()) return false;
   if (!put.bind(1, std::string("carousel_angle")).bind(2, s.plant.carousel_angle()).run()) return false;
   return put.bind(1, std::string("state")).bind(2, std::int64_t{1}).run();

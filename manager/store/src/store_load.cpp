@@ -142,6 +142,7 @@ Loaded Store::load() {
     const std::string key = meta.text(0);
     if (key == "state") has_state = true;
     else if (key == "next_request") s.next_request = static_cast<core::RequestId>(meta.integer(1));
+    else if (key == "next_action") s.next_action = static_cast<std::uint64_t>(meta.integer(1));
     else if (key == "statistics_reference") s.statistics_reference = meta.integer(1);
     else if (key == "carousel_angle") s.plant.set_carousel_angle(meta.real(1));
   }

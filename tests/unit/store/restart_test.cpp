@@ -452,3 +452,32 @@ TEST(AgentDeath, RequestsQueuedWhileTheMatrixIsDeadAreServedWhenItIsBack) {
 
 }  // namespace
 }  // namespace mhm::test
+
+namespace mhm::test {
+namespace {
+
+TEST(Restart, ActionIdsGoOnFromTheStoreSoALateReportMatchesNoNewAction) {
+  TempDir dir;
+  Library lib(small_config(), dir.file("mhm.db"));
+  lib.start();
+  (void)accepted(lib.call([&](Manager& m) { return m.play({"ann", 3, 42}, lib.plant().now()); }));
+  lib.plant().advance(from_seconds(2));  // part of the delivery sent
+  ASSERT_FALSE(lib.plant().sent().empty());
+  ActionId last_before = 0;
+  for (const Action& a : lib.plant().sent()) last_before = std::max(last_before, a.id);
+  lib.kill();
+  lib.down_for(from_seconds(60));
+  lib.start();
+  const RequestId id = accepted(lib.call([&](Manager& m) { return m.play({"bob", 4, 7}, lib.plant().now()); }));
+  lib.plant().advance(from_seconds(60));
+  ASSERT_EQ(last(lib, id).state, RequestState::Playing);
+  std::size_t after = 0;
+  for (const Action& a : lib.plant().sent()) after += a.id > last_before ? 1 : 0;
+  EXPECT_GT(after, 0u);
+  // Every action sent after the restart has a new id, never one the plant saw before it.
+  std::set<ActionId> seen;
+  for (const Action& a : lib.plant().sent()) EXPECT_TRUE(seen.insert(a.id).second) << "action id " << a.id << " reused";
+}
+
+}  // namespace
+}  // namespace mhm::test

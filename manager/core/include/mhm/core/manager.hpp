@@ -41,6 +41,7 @@ struct PersistedState {
   std::vector<double> statistics;       // RequestStatistics::raw()
   TimeUs statistics_reference{0};
   RequestId next_request{1};
+  std::uint64_t next_action{1};         // the procedural net's next action id
   std::vector<DiscId> uncertain;        // discs whose whereabouts are not known
 };
 

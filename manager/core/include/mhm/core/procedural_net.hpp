@@ -10,6 +10,7 @@
 // in the net" (the predicted state) is the virtual state plus the nodes here.
 
 #include <cstdint>
+#include <algorithm>
 #include <map>
 #include <set>
 #include <span>
@@ -58,6 +59,11 @@ class ProceduralNet {
 
   // Nodes not yet sent that are on `agent`'s chain.
   int waiting_on(AgentId agent) const;
+  // Ids from here on are at least `first`: a restarted manager goes on
+  // from its store's count, so a late report of an action sent before the
+  // crash can never be taken for one of a new action (same id).
+  void resume_ids_from(NodeId first) { next_id_ = std::max(next_id_, first); }
+  NodeId next_id() const { return next_id_; }
   // The last node on an agent's chain, 0 when none.
   NodeId last_on(AgentId agent) const;
   bool empty() const { return nodes_.empty(); }
