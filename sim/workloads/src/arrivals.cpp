@@ -104,32 +104,40 @@ double priority_of(const Workload& w, Rng& rng) {
 
 }  // namespace
 
+ArrivalStream::ArrivalStream(Workload w, Popularity popularity, double rate_per_min, std::uint64_t seed)
+    : workload_(std::move(w)),
+      popularity_(std::move(popularity)),
+      mean_gap_s_(60.0 / rate_per_min),
+      times_(seed * 4 + 1),
+      choices_(seed * 4 + 2),
+      durations_(seed * 4 + 3) {
+  if (!(rate_per_min > 0.0)) throw std::invalid_argument("arrival rate must be positive");
+}
+
+Arrival ArrivalStream::next() {
+  const Workload& w = workload_;
+  t_s_ += exponential(times_, mean_gap_s_);
+  Arrival a;
+  a.at = core::from_seconds(t_s_);
+  a.over_requesting = w.over_requesting_users > 0 && uniform01(choices_) < w.over_requesting_share;
+  if (a.over_requesting) {
+    const auto k = static_cast<int>(uniform01(choices_) * w.over_requesting_users);
+    a.user = "greedy" + std::to_string(std::min(k, w.over_requesting_users - 1));
+  } else {
+    a.user = "u" + std::to_string(fresh_++);
+  }
+  a.disc = popularity_.draw(choices_, a.at);
+  a.priority = priority_of(w, choices_);
+  a.listening = w.listening.sample(durations_);
+  a.patience = w.patience.sample(durations_);
+  return a;
+}
+
 std::vector<Arrival> generate_arrivals(const Workload& w, const Popularity& popularity,
                                        double rate_per_min, TimeUs horizon, std::uint64_t seed) {
-  if (!(rate_per_min > 0.0)) throw std::invalid_argument("arrival rate must be positive");
-  // Separate streams, so changing one model (say patience) does not move the
-  // arrival times of the others.
-  Rng times(seed * 4 + 1), choices(seed * 4 + 2), durations(seed * 4 + 3);
-  const double mean_gap_s = 60.0 / rate_per_min;
+  ArrivalStream stream(w, popularity, rate_per_min, seed);
   std::vector<Arrival> out;
-  std::uint64_t fresh = 0;
-  for (double t = exponential(times, mean_gap_s); core::from_seconds(t) < horizon;
-       t += exponential(times, mean_gap_s)) {
-    Arrival a;
-    a.at = core::from_seconds(t);
-    a.over_requesting = w.over_requesting_users > 0 && uniform01(choices) < w.over_requesting_share;
-    if (a.over_requesting) {
-      const auto k = static_cast<int>(uniform01(choices) * w.over_requesting_users);
-      a.user = "greedy" + std::to_string(std::min(k, w.over_requesting_users - 1));
-    } else {
-      a.user = "u" + std::to_string(fresh++);
-    }
-    a.disc = popularity.draw(choices, a.at);
-    a.priority = priority_of(w, choices);
-    a.listening = w.listening.sample(durations);
-    a.patience = w.patience.sample(durations);
-    out.push_back(std::move(a));
-  }
+  for (Arrival a = stream.next(); a.at < horizon; a = stream.next()) out.push_back(std::move(a));
   return out;
 }
 

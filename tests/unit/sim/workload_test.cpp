@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 
@@ -158,6 +159,103 @@ TEST(Arrivals, PoissonAtTheRateAndReproducible) {
   EXPECT_NEAR(static_cast<double>(long_gaps) / static_cast<double>(a.size()), std::exp(-1.0), 0.01);
   EXPECT_NEAR(per_user["greedy0"] + per_user["greedy1"], 0.1 * expected, 0.01 * expected);
   EXPECT_NE(generate_arrivals(w, pop, 6.0, horizon, 43)[0].at, a[0].at);
+}
+
+Workload kiosk() {
+  auto r = load_workload(std::string(MHM_WORKLOADS_DIR) + "/kiosk.yaml");
+  if (auto* e = std::get_if<WorkloadError>(&r)) ADD_FAILURE() << e->message();
+  return std::get<Workload>(r);
+}
+
+// FNV-1a over every field of the arrivals, to pin a long trace in one number.
+std::uint64_t fingerprint(const std::vector<Arrival>& arrivals) {
+  std::uint64_t h = 0xcbf29ce484222325ULL;
+  const auto mix = [&h](std::uint64_t x) {
+    for (int i = 0; i < 8; ++i) {
+      h ^= (x >> (8 * i)) & 0xff;
+      h *= 0x100000001b3ULL;
+    }
+  };
+  for (const auto& a : arrivals) {
+    mix(static_cast<std::uint64_t>(a.at));
+    mix(static_cast<std::uint64_t>(a.disc));
+    mix(static_cast<std::uint64_t>(a.listening));
+    mix(static_cast<std::uint64_t>(a.patience));
+    mix(static_cast<std::uint64_t>(a.priority * 1000));
+    mix(static_cast<std::uint64_t>(a.over_requesting));
+    for (const char c : a.user) mix(static_cast<unsigned char>(c));
+  }
+  return h;
+}
+
+std::vector<Arrival> first(ArrivalStream& stream, std::size_t n) {
+  std::vector<Arrival> out;
+  for (std::size_t i = 0; i < n; ++i) out.push_back(stream.next());
+  return out;
+}
+
+// mhm_loadgen draws its arrivals lazily; a seed must still give the trace it
+// gave when the whole trace was drawn up front. These are the first arrivals
+// of kiosk.yaml (480 discs, 20/min, seed 3) as the eager generator of commit
+// 5080480 drew them: the uniform listening, lognormal patience, priority
+// classes, over-requesting users and drifting popularity all draw from the
+// generators, so any change in what is drawn, or in what order, shows.
+TEST(Arrivals, StreamDrawsTheTraceTheEagerGeneratorDrew) {
+  const Workload w = kiosk();
+  ArrivalStream stream(w, Popularity(w, 480, 3), 20.0, 3);
+  const auto a = first(stream, 2000);
+  struct Expected {
+    TimeUs at;
+    const char* user;
+    DiscId disc;
+    TimeUs listening, patience;
+  };
+  const Expected expected[] = {{2827021, "u0", 477, 17827144, 152530796},
+                               {4380077, "u1", 324, 17501223, 410003414},
+                               {4436233, "u2", 393, 16682371, 232440915},
+                               {5829573, "u3", 45, 15003390, 338993106}};
+  for (std::size_t i = 0; i < std::size(expected); ++i) {
+    EXPECT_EQ(a[i].at, expected[i].at) << i;
+    EXPECT_EQ(a[i].user, expected[i].user) << i;
+    EXPECT_EQ(a[i].disc, expected[i].disc) << i;
+    EXPECT_EQ(a[i].listening, expected[i].listening) << i;
+    EXPECT_EQ(a[i].patience, expected[i].patience) << i;
+  }
+  EXPECT_EQ(std::count_if(a.begin(), a.end(), [](const Arrival& x) { return x.over_requesting; }), 46);
+  EXPECT_EQ(std::count_if(a.begin(), a.end(), [](const Arrival& x) { return x.priority != 1.0; }), 204);
+  EXPECT_EQ(fingerprint(a), 0xf1cdaf77f4dfd955ULL);
+}
+
+// What mhm_sim runs (the eager trace of a horizon) and what mhm_loadgen
+// runs (the stream) are the same arrivals.
+TEST(Arrivals, EagerTraceIsThePrefixOfTheStream) {
+  const Workload w = kiosk();
+  const Popularity pop(w, 480, 9);
+  const TimeUs horizon = 3 * 3600 * core::kUsPerSecond;
+  const auto eager = generate_arrivals(w, pop, 20.0, horizon, 9);
+  ASSERT_GT(eager.size(), 3000u);
+  ArrivalStream stream(w, pop, 20.0, 9);
+  const auto lazy = first(stream, eager.size());
+  EXPECT_EQ(fingerprint(lazy), fingerprint(eager));
+  EXPECT_EQ(lazy.back().user, eager.back().user);
+  EXPECT_GE(stream.next().at, horizon) << "the eager trace stopped early";
+}
+
+// The stream has no horizon: a year of arrivals is as cheap per arrival as
+// the first hour, and stays in time order.
+TEST(Arrivals, StreamGoesOnInTimeOrder) {
+  const Workload w = parsed(kMinimal);
+  ArrivalStream stream(w, Popularity(w, 480, 1), 1.0, 1);
+  TimeUs last = 0;
+  const TimeUs year = 365LL * 24 * 3600 * core::kUsPerSecond;
+  // 1/min for a year: about 525600 arrivals, drawn one at a time.
+  std::size_t n = 0;
+  for (; last < year; ++n) {
+    const Arrival a = stream.next();
+    ASSERT_GE(a.at, last);
+    last = a.at;
+  }
+  EXPECT_NEAR(static_cast<double>(n), 525600.0, 4 * std::sqrt(525600.0));
 }
 
 }  // namespace

@@ -108,8 +108,29 @@ struct Arrival {
   bool over_requesting{false};
 };
 
-// The arrivals of [0, horizon): the same (workload, discs, rate, seed) give
-// the same trace, whatever policy then serves it.
+// The arrivals one at a time, in time order, without end: a run of any
+// length holds the next arrival, not its whole trace (mhm_loadgen may be
+// asked for a year at a high time scale: millions of arrivals). The same
+// (workload, discs, rate, seed) give the same sequence, whatever policy then
+// serves it.
+class ArrivalStream {
+ public:
+  ArrivalStream(Workload w, Popularity popularity, double rate_per_min, std::uint64_t seed);
+  Arrival next();
+
+ private:
+  Workload workload_;
+  Popularity popularity_;
+  double mean_gap_s_;
+  // Separate generators, so changing one model (say patience) does not move
+  // the arrival times or discs of the others.
+  Rng times_, choices_, durations_;
+  double t_s_{0.0};          // the last arrival, seconds: gaps summed in double, as always
+  std::uint64_t fresh_{0};   // new users so far (u0, u1, ...)
+};
+
+// The arrivals of [0, horizon): the prefix of the ArrivalStream of the same
+// arguments.
 std::vector<Arrival> generate_arrivals(const Workload& w, const Popularity& popularity,
                                        double rate_per_min, TimeUs horizon, std::uint64_t seed);
 
