@@ -35,9 +35,10 @@ std::vector<ProcessSpec> plant_processes(const core::PlantConfig& cfg, const Lau
   out.push_back(spec(core::to_string(core::switching_matrix()), "mhm_switching_matrix", {}, true));
   if (o.load_rate_per_min) {
     std::vector<std::string> args{"--rate", number(*o.load_rate_per_min)};
-    // Without a duration the load lasts a day of wall time. Not longer: the
-    // load generator draws its whole arrival trace up front, and a year at
-    // a high time scale is millions of arrivals before the first request.
+    // Without a duration the load lasts a day of wall time. (The day was
+    // chosen when the load generator drew its whole trace before its first
+    // request; it now draws as it goes, so a longer default would cost
+    // nothing up front.)
     args.insert(args.end(), {"--duration", number(o.load_duration_s.value_or(24.0 * 3600))});
     if (o.workload) args.insert(args.end(), {"--workload", *o.workload});
     out.push_back(spec("loadgen", "mhm_loadgen", args, true));

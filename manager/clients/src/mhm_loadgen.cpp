@@ -6,12 +6,17 @@
 // Times in the workload are plant times; with --time-scale X they pass X
 // times faster (run the manager and the agents with the same X). --duration
 // is wall seconds. Waiting times are the manager's (accepted to playing).
+// Arrivals are drawn one ahead as the run goes, so the first request comes
+// within one inter-arrival time however long the run, and the memory held is
+// that of the users in flight, not of the whole trace.
 
 #include <algorithm>
 #include <cmath>
+#include <deque>
 #include <iostream>
 #include <map>
-#include <deque>
+#include <optional>
+#include <utility>
 
 #include <nlohmann/json.hpp>
 
@@ -40,6 +45,16 @@ struct Options {
   double timeout_s{5.0};
 };
 
+// What the run does at a plant time, for a request: the user stops
+// listening, or gives up waiting. (The next arrival is kept apart: there is
+// one at a time.)
+enum class Due : std::uint8_t { Stop, GiveUp };
+struct Timed {
+  Due what;
+  std::uint64_t request;
+};
+using DueList = std::multimap<TimeUs, Timed>;
+
 // A user of the run, from arrival to the end of their request.
 struct Visit {
   sim::Arrival arrival;
@@ -47,6 +62,10 @@ struct Visit {
   bool playing{false};
   bool gave_up{false};   // we cancelled it: patience ran out
   bool cut_off{false};   // we cancelled or stopped it: the run ended
+  // Its entries in the due list, taken out as soon as they no longer apply
+  // (patience once it plays, both once it ends), so the list holds the users
+  // in flight and nothing of those gone.
+  std::optional<DueList::iterator> give_up_due{}, stop_due{};
 };
 
 struct Tally {
@@ -55,21 +74,16 @@ struct Tally {
   std::vector<double> waits_s;
 };
 
-// What the run does at a plant time.
-enum class Due : std::uint8_t { Arrive, Stop, GiveUp };
-struct Timed {
-  Due what;
-  std::size_t index;  // arrival index (Arrive) or request id (Stop, GiveUp)
-};
-
 class LoadGenerator {
  public:
   LoadGenerator(ManagerClient& client, const Options& o, sim::Workload w, int discs, int posts)
-      : client_(client), options_(o), workload_(std::move(w)), popularity_(workload_, discs, o.seed), posts_(posts) {
-    const double rate = o.rate_per_min > 0 ? o.rate_per_min : workload_.rate_per_min;
-    const TimeUs horizon = plant(static_cast<TimeUs>(o.duration_s * 1e6));
-    arrivals_ = sim::generate_arrivals(workload_, popularity_, rate, horizon, o.seed);
-    for (std::size_t i = 0; i < arrivals_.size(); ++i) due_.emplace(arrivals_[i].at, Timed{Due::Arrive, i});
+      : client_(client),
+        options_(o),
+        workload_(std::move(w)),
+        popularity_(workload_, discs, o.seed),
+        posts_(posts),
+        arrivals_(workload_, popularity_, o.rate_per_min > 0 ? o.rate_per_min : workload_.rate_per_min, o.seed),
+        next_arrival_(arrivals_.next()) {
     for (int p = 0; p < posts_; ++p) free_posts_.push_back(p);
     client_.on_status([this](const wire::RequestStatus& s) { statuses_.push(s); });
   }
@@ -93,17 +107,27 @@ class LoadGenerator {
 
   // Handles the statuses that came in, then whatever is due, until `limit`.
   void step(TimeUs limit) {
-    const TimeUs next = due_.empty() ? limit : std::min(limit, due_.begin()->first);
+    const TimeUs next = std::min({limit, next_arrival_.at, due_.empty() ? limit : due_.begin()->first});
     if (auto s = statuses_.pop_until(wall_at(next))) {
       on_status(*s);
       return;
     }
-    while (!due_.empty() && due_.begin()->first <= now()) {
-      const Timed t = due_.begin()->second;
-      due_.erase(due_.begin());
-      if (t.what == Due::Arrive) arrive(t.index);
-      if (t.what == Due::Stop) stop(t.index);
-      if (t.what == Due::GiveUp) give_up(t.index);
+    // In time order; an arrival first when it ties with a request's due.
+    // Only the arrivals before `limit` (the end of the run): the stream has
+    // no end, and a generator that has fallen behind must still stop.
+    for (TimeUs t = now();; t = now()) {
+      const bool request_due = !due_.empty() && due_.begin()->first <= t;
+      const bool arrival_due = next_arrival_.at <= t && next_arrival_.at < limit;
+      if (arrival_due && (!request_due || next_arrival_.at <= due_.begin()->first)) {
+        arrive(std::exchange(next_arrival_, arrivals_.next()));
+      } else if (request_due) {
+        const Timed d = due_.begin()->second;
+        due_.erase(due_.begin());
+        if (d.what == Due::Stop) stop(d.request);
+        if (d.what == Due::GiveUp) give_up(d.request);
+      } else {
+        break;
+      }
     }
   }
 
@@ -114,8 +138,7 @@ class LoadGenerator {
     return std::nullopt;
   }
 
-  void arrive(std::size_t index) {
-    sim::Arrival a = arrivals_[index];
+  void arrive(sim::Arrival a) {
     ++tally_.requests;
     if (free_posts_.empty()) {
       ++tally_.no_post;
@@ -138,9 +161,10 @@ class LoadGenerator {
     }
     ++tally_.accepted;
     free_posts_.pop_front();
-    visits_[reply->request_id()] = Visit{a, post};
-    if (a.patience != core::kNever) due_.emplace(now() + a.patience, Timed{Due::GiveUp, reply->request_id()});
-    if (auto seen = client_.status(reply->request_id())) on_status(*seen);  // it may have raced the reply
+    const std::uint64_t id = reply->request_id();
+    Visit& v = visits_[id] = Visit{a, post};
+    if (a.patience != core::kNever) v.give_up_due = due_.emplace(now() + a.patience, Timed{Due::GiveUp, id});
+    if (auto seen = client_.status(id)) on_status(*seen);  // it may have raced the reply
   }
 
   void on_status(const wire::RequestStatus& s) {
@@ -152,13 +176,16 @@ class LoadGenerator {
       v.playing = true;
       ++tally_.served;
       tally_.waits_s.push_back(core::to_seconds(s.playing_at_us() - s.accepted_at_us()));
-      due_.emplace(now() + v.arrival.listening, Timed{Due::Stop, s.id()});
+      forget_due(v.give_up_due);
+      v.stop_due = due_.emplace(now() + v.arrival.listening, Timed{Due::Stop, s.id()});
     }
     if (core::is_final(state)) end_visit(it, state);
   }
 
   void end_visit(std::map<std::uint64_t, Visit>::iterator it, core::RequestState state) {
-    const Visit& v = it->second;
+    Visit& v = it->second;
+    forget_due(v.give_up_due);
+    forget_due(v.stop_due);
     if (v.cut_off) {
       ++tally_.cut_off;
     } else if (v.gave_up || state == core::RequestState::Abandoned) {
@@ -173,14 +200,25 @@ class LoadGenerator {
     visits_.erase(it);
   }
 
+  // A due entry that will not be run (its request played or ended) leaves the list.
+  void forget_due(std::optional<DueList::iterator>& entry) {
+    if (entry) due_.erase(*entry);
+    entry.reset();
+  }
+
+  // stop and give_up run after step took their entry out of the list.
   void stop(std::uint64_t id) {
     const auto it = visits_.find(id);
-    if (it != visits_.end()) call(mhm::clients::stop_request(it->second.arrival.user));
+    if (it == visits_.end()) return;
+    it->second.stop_due.reset();
+    call(mhm::clients::stop_request(it->second.arrival.user));
   }
 
   void give_up(std::uint64_t id) {
     const auto it = visits_.find(id);
-    if (it == visits_.end() || it->second.playing) return;
+    if (it == visits_.end()) return;
+    it->second.give_up_due.reset();
+    if (it->second.playing) return;
     it->second.gave_up = true;
     call(mhm::clients::cancel_request(id));
   }
@@ -204,8 +242,9 @@ class LoadGenerator {
   sim::Popularity popularity_;
   int posts_;
   sim::Rng rng_{12345};
-  std::vector<sim::Arrival> arrivals_;
-  std::multimap<TimeUs, Timed> due_;
+  sim::ArrivalStream arrivals_;
+  sim::Arrival next_arrival_;  // the one look-ahead
+  DueList due_;                // stops and give-ups of the users in flight
   std::deque<int> free_posts_;  // least recently freed first
   std::map<std::uint64_t, Visit> visits_;
   mhm::manager_dds::EventQueue<wire::RequestStatus> statuses_;
