@@ -188,6 +188,11 @@ std::optional<wire::RequestStatus> ManagerClient::status(std::uint64_t id) {
   return it->second;
 }
 
+void ManagerClient::forget(std::uint64_t id) {
+  std::lock_guard lock(mutex_);
+  status_by_id_.erase(id);
+}
+
 void ManagerClient::on_status(std::function<void(const wire::RequestStatus&)> callback) {
   std::lock_guard lock(mutex_);
   status_callback_ = std::move(callback);

@@ -168,10 +168,14 @@ class LoadGenerator {
   }
 
   void on_status(const wire::RequestStatus& s) {
+    const auto state = static_cast<core::RequestState>(s.state());
+    // Ours or anyone's, an ended request is of no more use to the client.
+    // (A status racing the reply of our play is looked up in arrive(),
+    // before the queued ones are handled here.)
+    if (core::is_final(state)) client_.forget(s.id());
     const auto it = visits_.find(s.id());
     if (it == visits_.end()) return;
     Visit& v = it->second;
-    const auto state = static_cast<core::RequestState>(s.state());
     if (state == core::RequestState::Playing && !v.playing) {
       v.playing = true;
       ++tally_.served;

@@ -55,6 +55,11 @@ class ManagerClient {
                                                  const std::function<bool(const wire::RequestStatus&)>& done,
                                                  Clock::time_point deadline);
   std::optional<wire::RequestStatus> status(std::uint64_t id);
+  // Drops the status of a request the caller is done with. Every status
+  // heard is kept for status() and wait_status(); a client that runs for
+  // days (mhm_loadgen) forgets the ended ones so it holds the requests in
+  // flight, not every request of the run.
+  void forget(std::uint64_t id);
   // Called (on a DDS thread) for every request status received.
   void on_status(std::function<void(const wire::RequestStatus&)> callback);
 
