@@ -25,6 +25,12 @@ if(TARGET mhm_manager AND TARGET mhm_linear_element)
   mhm_gtest(latency_test LABEL integration SOURCES latency_test.cpp LIBS mhm_it_support TIMEOUT 180
     PROPERTIES ${MHM_PLANT_LOCK})
   add_dependencies(latency_test ${MHM_PLANT_BINARIES})
+  if(TARGET mhm_loadgen)
+    mhm_gtest(loadgen_test LABEL integration SOURCES loadgen_test.cpp LIBS mhm_it_support TIMEOUT 180
+      PROPERTIES ${MHM_PLANT_LOCK})
+    target_compile_definitions(loadgen_test PRIVATE MHM_LOADGEN_BIN="$<TARGET_FILE:mhm_loadgen>")
+    add_dependencies(loadgen_test ${MHM_PLANT_BINARIES} mhm_loadgen)
+  endif()
 endif()
 
 # H4: agent processes and the launcher over loopback DDS.

@@ -1,0 +1,168 @@
+// mhm_loadgen, the real binary, against the whole plant (23 processes over
+// loopback UDP on a domain of the test's own). A few plant minutes of kiosk
+// customers end in the summary the issue asks for ("what it saw: served,
+// abandoned, mean and p99 wait"), with counts that add up; and a run as long
+// as a year makes its first request at once, because arrivals are drawn as
+// the run goes rather than all before the first request.
+
+#include <algorithm>
+#include <condition_variable>
+#include <fstream>
+#include <iostream>
+#include <mutex>
+#include <regex>
+#include <sstream>
+#include <thread>
+
+#include <gtest/gtest.h>
+
+#include "plant_fixture.hpp"
+
+namespace mhm::testing {
+namespace {
+
+using namespace std::chrono_literals;
+
+// Both runs at the plant's time scale: 24 wall seconds are 4 plant minutes.
+constexpr double kTimeScale = 10.0;
+constexpr double kRunS = 24.0;
+const std::string kKiosk = MHM_SOURCE_DIR "/sim/workloads/kiosk.yaml";
+
+std::vector<std::string> loadgen_args(const Plant& plant, const std::string& duration_s) {
+  std::ostringstream scale;
+  scale << kTimeScale;
+  // 12 a minute is half what the kiosk's grippers can serve: requests are
+  // served, and a few wait long.
+  return {"--domain", std::to_string(plant.domain()), "--transport", "udp", "--time-scale", scale.str(),
+          "--rate", "12", "--duration", duration_s, "--seed", "3", "--workload", kKiosk};
+}
+
+std::string slurp(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// Resident memory of a process, MB (-1 once it is gone).
+double rss_mb(pid_t pid) {
+  std::ifstream status("/proc/" + std::to_string(pid) + "/status");
+  for (std::string line; std::getline(status, line);) {
+    std::istringstream in(line);
+    std::string key;
+    double kb = -1;
+    in >> key >> kb;
+    if (key == "VmRSS:") return kb / 1024.0;
+  }
+  return -1;
+}
+
+// The two lines of the text summary, as mhm_loadgen prints them.
+struct Summary {
+  std::uint64_t requests{0}, served{0}, abandoned{0}, rejected{0}, failed{0}, cut_off{0}, no_free_post{0};
+  double wait_mean_s{-1}, wait_p50_s{-1}, wait_p99_s{-1}, wait_max_s{-1};
+};
+
+std::optional<Summary> parse_summary(const std::string& out) {
+  static const std::regex counts(
+      R"(mhm_loadgen: requests (\d+), served (\d+), abandoned (\d+), rejected (\d+)(?: \{[^}]*\})?, )"
+      R"(failed (\d+), cut off at the end (\d+), no free post (\d+)\n)");
+  static const std::regex waits(
+      R"(mhm_loadgen: wait mean (\S+) s, p50 (\S+) s, p99 (\S+) s, max (\S+) s \(plant time\)\n)");
+  std::smatch c, w;
+  if (!std::regex_search(out, c, counts) || !std::regex_search(out, w, waits)) return std::nullopt;
+  const auto n = [&](int i) { return std::stoull(c[i].str()); };
+  const auto x = [&](int i) { return std::stod(w[i].str()); };
+  return Summary{n(1), n(2), n(3), n(4), n(5), n(6), n(7), x(1), x(2), x(3), x(4)};
+}
+
+TEST(Loadgen, AFewPlantMinutesEndInASummaryOfWhatItSaw) {
+  PlantOptions options;
+  options.time_scale = kTimeScale;
+  Plant plant("Loadgen.Summary", options);
+  ASSERT_EQ(plant.start(), "");
+  auto args = loadgen_args(plant, std::to_string(static_cast<int>(kRunS)));
+  args.insert(args.end(), {"--config", plant.dir() + "/plant.yaml"});
+  // The run, then up to 5 s for the cut-off users' ends, on a slow machine.
+  const auto r = run_command(MHM_LOADGEN_BIN, args, plant.dir(), 120s);
+  std::cout << r.out;
+  ASSERT_EQ(r.code, 0) << "stderr: " << r.err;
+  const auto s = parse_summary(r.out);
+  ASSERT_TRUE(s.has_value()) << "no summary in:\n" << r.out;
+  RecordProperty("served", std::to_string(s->served));
+  RecordProperty("wait_p99_s", std::to_string(s->wait_p99_s));
+
+  // 12 a minute for 4 plant minutes: about 48 users, most of them served.
+  EXPECT_GT(s->requests, 10u);
+  EXPECT_GT(s->served, 0u);
+  // The counts add up: a user who got no post or was refused has no request;
+  // the others were accepted, and each ends at most one way.
+  ASSERT_LE(s->rejected + s->no_free_post, s->requests);
+  const std::uint64_t accepted_at_most = s->requests - s->rejected - s->no_free_post;
+  EXPECT_LE(s->served, accepted_at_most);
+  EXPECT_LE(s->abandoned + s->failed + s->cut_off, accepted_at_most);
+  // Waits are of the served, in plant seconds: positive (a disc must at
+  // least be fetched and loaded), ordered, and no longer than the run.
+  EXPECT_GT(s->wait_mean_s, 0.0);
+  EXPECT_LE(s->wait_p50_s, s->wait_p99_s);
+  EXPECT_LE(s->wait_p99_s, s->wait_max_s);
+  EXPECT_LE(s->wait_mean_s, s->wait_max_s);
+  EXPECT_LE(s->wait_max_s, kRunS * kTimeScale);
+  // What it saw is what the manager did: it served at least those.
+  const auto snapshot = plant.fresh_snapshot();
+  ASSERT_TRUE(snapshot.has_value());
+  EXPECT_GE(snapshot->served(), s->served);
+}
+
+TEST(Loadgen, AYearLongRunMakesItsFirstRequestAtOnce) {
+  PlantOptions options;
+  options.time_scale = kTimeScale;
+  Plant plant("Loadgen.Year", options);
+  ASSERT_EQ(plant.start(), "");
+  std::mutex mutex;
+  std::condition_variable changed;
+  std::uint64_t statuses = 0;
+  plant.client().on_status([&](const wire::RequestStatus&) {
+    std::lock_guard lock(mutex);
+    ++statuses;
+    changed.notify_all();
+  });
+  const auto seen = [&](std::uint64_t n) {
+    std::lock_guard lock(mutex);
+    return statuses >= n;
+  };
+
+  // A year of wall time, ten years of plant time: some 63 million arrivals.
+  // No --config: the plant's size comes from the manager's snapshot.
+  const auto launched = Clock::now();
+  const pid_t pid = plant.processes().start("loadgen", MHM_LOADGEN_BIN, loadgen_args(plant, "31536000"));
+  // Generous for a noisy machine: the loadgen's own discovery of the
+  // manager takes most of it; a mean gap between arrivals is 0.5 s wall.
+  // A loadgen that drew the whole trace first would grow by gigabytes
+  // meanwhile: it is stopped before it takes the machine down.
+  const auto deadline = launched + 30s;
+  double peak_mb = 0.0;
+  while (!seen(1) && Clock::now() < deadline && plant.processes().running("loadgen")) {
+    peak_mb = std::max(peak_mb, rss_mb(pid));
+    ASSERT_LT(peak_mb, 1024.0) << "mhm_loadgen is drawing its whole run before its first request";
+    std::unique_lock lock(mutex);
+    changed.wait_for(lock, 50ms);
+  }
+  const double first_s = std::chrono::duration<double>(Clock::now() - launched).count();
+  ASSERT_TRUE(seen(1)) << "no request within " << first_s << " s; mhm_loadgen's log:\n"
+                       << slurp(plant.processes().log_path("loadgen"));
+  std::cout << "[ loadgen  ] first request status " << first_s << " s after launch\n";
+  RecordProperty("first_request_s", std::to_string(first_s));
+
+  // And it goes on: more users come, in memory the size of those in flight.
+  std::this_thread::sleep_for(5s);
+  EXPECT_TRUE(plant.processes().running("loadgen")) << slurp(plant.processes().log_path("loadgen"));
+  EXPECT_TRUE(seen(5));
+  const double rss = rss_mb(pid);
+  std::cout << "[ loadgen  ] resident " << rss << " MB\n";
+  RecordProperty("loadgen_rss_mb", std::to_string(rss));
+  EXPECT_LT(rss, 200.0);
+}
+
+}  // namespace
+}  // namespace mhm::testing
