@@ -8,7 +8,8 @@ target_include_directories(mhm_idl SYSTEM PUBLIC ${FASTDDS_GENERATED_DIR})
 target_link_libraries(mhm_idl PUBLIC fastrtps fastcdr)
 set_target_properties(mhm_idl PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
-add_library(mhm_wire STATIC src/qos.cpp src/node.cpp src/convert.cpp src/agent_status.cpp src/cli.cpp)
+add_library(mhm_wire STATIC src/qos.cpp src/node.cpp src/convert.cpp src/agent_status.cpp src/cli.cpp
+  src/partitions.cpp)
 target_include_directories(mhm_wire PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(mhm_wire PUBLIC mhm_idl mhm_core CLI11::CLI11)
 mhm_target(mhm_wire)

@@ -110,9 +110,7 @@ std::optional<NodeError> Node::start() {
     return NodeError{"cannot create a DDS participant on domain " + std::to_string(options_.domain) +
                      " with transport " + to_string(options_.transport)};
   }
-  publisher_ = participant_->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
-  subscriber_ = participant_->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);
-  if (!publisher_ || !subscriber_) return NodeError{"cannot create the DDS publisher/subscriber"};
+  if (!publisher_in({}) || !subscriber_in({})) return NodeError{"cannot create the DDS publisher/subscriber"};
   return std::nullopt;
 }
 
@@ -140,14 +138,38 @@ dds::Topic* Node::topic(const std::string& name, dds::TypeSupport type) {
   return t;
 }
 
-dds::DataWriter* Node::make_writer(dds::Topic* t, const dds::DataWriterQos& qos, dds::DataWriterListener* l) {
-  dds::DataWriter* w = publisher_->create_datawriter(t, qos, l);
+dds::Publisher* Node::publisher_in(const Partitions& partitions) {
+  if (auto it = publishers_.find(partitions); it != publishers_.end()) return it->second;
+  dds::PublisherQos qos = dds::PUBLISHER_QOS_DEFAULT;
+  for (const auto& p : partitions) qos.partition().push_back(p.c_str());
+  dds::Publisher* made = participant_->create_publisher(qos);
+  if (made) publishers_.emplace(partitions, made);
+  return made;
+}
+
+dds::Subscriber* Node::subscriber_in(const Partitions& partitions) {
+  if (auto it = subscribers_.find(partitions); it != subscribers_.end()) return it->second;
+  dds::SubscriberQos qos = dds::SUBSCRIBER_QOS_DEFAULT;
+  for (const auto& p : partitions) qos.partition().push_back(p.c_str());
+  dds::Subscriber* made = participant_->create_subscriber(qos);
+  if (made) subscribers_.emplace(partitions, made);
+  return made;
+}
+
+dds::DataWriter* Node::make_writer(dds::Topic* t, const dds::DataWriterQos& qos, dds::DataWriterListener* l,
+                                   const Partitions& partitions) {
+  dds::Publisher* publisher = publisher_in(partitions);
+  if (!publisher) throw std::logic_error("cannot create a DDS publisher for " + t->get_name());
+  dds::DataWriter* w = publisher->create_datawriter(t, qos, l);
   if (!w) throw std::logic_error("cannot create a DDS writer on " + t->get_name() + " (inconsistent QoS?)");
   return w;
 }
 
-dds::DataReader* Node::make_reader(dds::Topic* t, const dds::DataReaderQos& qos, dds::DataReaderListener* l) {
-  dds::DataReader* r = subscriber_->create_datareader(t, qos, l);
+dds::DataReader* Node::make_reader(dds::Topic* t, const dds::DataReaderQos& qos, dds::DataReaderListener* l,
+                                   const Partitions& partitions) {
+  dds::Subscriber* subscriber = subscriber_in(partitions);
+  if (!subscriber) throw std::logic_error("cannot create a DDS subscriber for " + t->get_name());
+  dds::DataReader* r = subscriber->create_datareader(t, qos, l);
   if (!r) throw std::logic_error("cannot create a DDS reader on " + t->get_name() + " (inconsistent QoS?)");
   return r;
 }

@@ -9,6 +9,7 @@
 #include "faults_support.hpp"
 #include "mhm/wire/node.hpp"
 #include "mhm/wire/qos.hpp"
+#include "mhm/wire/partitions.hpp"
 #include "mhm/wire/topics.hpp"
 
 namespace mhm::testing {
@@ -98,9 +99,18 @@ TEST_F(Hostile, GarbageOnTheAgentTopicsIsIgnoredAndServingGoesOn) {
   ASSERT_TRUE(std::holds_alternative<std::unique_ptr<wire::Node>>(made));
   auto node = std::get<std::unique_ptr<wire::Node>>(std::move(made));
   const auto limits = wire::limits_for(plant.config());
-  auto reports = node->writer<wire::Report>(wire::topics::kReport, wire::qos::stream_writer());
-  auto statuses = node->writer<wire::AgentStatus>(wire::topics::kAgentStatus, wire::qos::agent_status_writer(limits));
-  std::this_thread::sleep_for(500ms);  // matched
+  // In a partition of no agent: the manager hears every partition.
+  const wire::Node::Partitions forged{"forged"};
+  auto reports = node->writer<wire::Report>(wire::topics::kReport, wire::qos::stream_writer(), nullptr, forged);
+  auto statuses = node->writer<wire::AgentStatus>(wire::topics::kAgentStatus, wire::qos::agent_status_writer(limits),
+                                                  nullptr, forged);
+  // Matched first: a volatile sample written before would simply be lost.
+  const auto matched = [](eprosima::fastdds::dds::DataWriter* w) {
+    eprosima::fastdds::dds::PublicationMatchedStatus st;
+    w->get_publication_matched_status(st);
+    return st.current_count > 0;
+  };
+  ASSERT_TRUE(eventually([&] { return matched(reports.raw()) && matched(statuses.raw()); }, 10s));
   for (int i = 0; i < 200; ++i) {
     wire::Command c;
     c.action_id(1'000'000 + static_cast<std::uint64_t>(i));
@@ -125,7 +135,12 @@ TEST_F(Hostile, GarbageOnTheAgentTopicsIsIgnoredAndServingGoesOn) {
   wrong_size.index(40);
   wrong_size.contents(std::vector<std::int32_t>(1024, 7));
   statuses.write(wrong_size);
-  std::this_thread::sleep_for(500ms);
+  // The reports reached the manager (it hears every partition) and were
+  // refused. The statuses of unknown agents never get that far: the status
+  // reader holds one instance per agent of the plant and drops other keys.
+  const std::string log = plant.processes().log_path("manager");
+  const auto since = std::chrono::system_clock::time_point{};
+  EXPECT_TRUE(eventually([&] { return logged_at(log, "ignored a malformed report", since).has_value(); }, 5s)) << log;
   expect_still_serving(plant, "after-vandal", 6, 21);
   auto audit = plant.mhmctl({"audit"});
   EXPECT_NE(audit.out.find("no differences"), std::string::npos) << audit.out;

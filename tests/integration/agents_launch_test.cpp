@@ -23,6 +23,7 @@
 
 #include "mhm/wire/node.hpp"
 #include "mhm/wire/qos.hpp"
+#include "mhm/wire/partitions.hpp"
 #include "mhm/wire/topics.hpp"
 
 namespace mhm {
@@ -113,7 +114,8 @@ TEST(Launch, StartsEveryAgentAndStopsThemAllOnSigterm) {
   o.domain = domain;
   auto node = std::move(std::get<std::unique_ptr<wire::Node>>(wire::Node::create(o)));
   auto statuses = node->reader<wire::AgentStatus>(wire::topics::kAgentStatus,
-                                                  wire::qos::agent_status_reader(wire::limits_for(cfg)));
+                                                  wire::qos::agent_status_reader(wire::limits_for(cfg)), nullptr,
+                                                  wire::kEveryAgent);
   const auto t0 = Clock::now();
   Launch launch(plant_args(domain), "/tmp/mhm_launch_test_205.log");
   std::set<std::pair<int, int>> seen;

@@ -20,6 +20,7 @@
 #include "mhm/wire/convert.hpp"
 #include "mhm/wire/node.hpp"
 #include "mhm/wire/qos.hpp"
+#include "mhm/wire/partitions.hpp"
 #include "mhm/wire/topics.hpp"
 
 namespace mhm {
@@ -104,9 +105,12 @@ class Bench {
     o.domain = domain;
     node_ = std::move(std::get<std::unique_ptr<wire::Node>>(wire::Node::create(o)));
     const auto limits = wire::limits_for(cfg_);
-    commands_ = node_->writer<wire::Command>(wire::topics::kCommand, wire::qos::stream_writer());
-    reports_ = node_->reader<wire::Report>(wire::topics::kReport, wire::qos::stream_reader());
-    statuses_ = node_->reader<wire::AgentStatus>(wire::topics::kAgentStatus, wire::qos::agent_status_reader(limits));
+    // A stand-in manager: it writes in every agent's partition and hears them all.
+    commands_ = node_->writer<wire::Command>(wire::topics::kCommand, wire::qos::stream_writer(), nullptr,
+                                             wire::every_agent_partition(cfg_));
+    reports_ = node_->reader<wire::Report>(wire::topics::kReport, wire::qos::stream_reader(), nullptr, wire::kEveryAgent);
+    statuses_ = node_->reader<wire::AgentStatus>(wire::topics::kAgentStatus, wire::qos::agent_status_reader(limits),
+                                                 nullptr, wire::kEveryAgent);
   }
 
   std::unique_ptr<Process> start(const std::string& kind, std::vector<std::string> extra = {}) {

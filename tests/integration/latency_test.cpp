@@ -20,6 +20,7 @@
 
 #include <gtest/gtest.h>
 
+#include "mhm/wire/partitions.hpp"
 #include "mhm/wire/topics.hpp"
 #include "plant_fixture.hpp"
 
@@ -43,8 +44,8 @@ class Timeline final : public dds::DataReaderListener {
     if (auto* err = std::get_if<wire::NodeError>(&made)) throw std::runtime_error(err->message);
     node_ = std::get<std::unique_ptr<wire::Node>>(std::move(made));
     (void)cfg;
-    node_->reader<wire::Command>(wire::topics::kCommand, wire::qos::stream_reader(), this);
-    node_->reader<wire::Report>(wire::topics::kReport, wire::qos::stream_reader(), this);
+    node_->reader<wire::Command>(wire::topics::kCommand, wire::qos::stream_reader(), this, wire::kEveryAgent);
+    node_->reader<wire::Report>(wire::topics::kReport, wire::qos::stream_reader(), this, wire::kEveryAgent);
   }
   ~Timeline() override { node_.reset(); }
 

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "mhm/agents/state_file.hpp"
+#include "mhm/wire/partitions.hpp"
 #include "mhm/wire/topics.hpp"
 
 namespace mhm::agents {
@@ -76,13 +77,21 @@ Agent::Agent(core::AgentId id, const core::PlantConfig& cfg, AgentOptions option
   wire::QosLimits limits = wire::limits_for(cfg);
   limits.liveliness_lease = options_.lease;
   // Writers before readers: our first status is out before peers' arrive.
-  report_writer_ = node_->writer<wire::Report>(wire::topics::kReport, wire::qos::stream_writer());
-  status_writer_ = node_->writer<wire::AgentStatus>(wire::topics::kAgentStatus, wire::qos::agent_status_writer(limits));
-  command_reader_ =
-      node_->reader<wire::Command>(wire::topics::kCommand, wire::qos::stream_reader(), listener_.get());
-  report_reader_ = node_->reader<wire::Report>(wire::topics::kReport, wire::qos::stream_reader(), listener_.get());
-  status_reader_ = node_->reader<wire::AgentStatus>(wire::topics::kAgentStatus,
-                                                    wire::qos::agent_status_reader(limits), listener_.get());
+  // Each in its DDS partitions: only who needs a sample hears it.
+  const auto own = wire::partition_of(id_);
+  report_writer_ = node_->writer<wire::Report>(wire::topics::kReport, wire::qos::stream_writer(), nullptr, own);
+  status_writer_ = node_->writer<wire::AgentStatus>(wire::topics::kAgentStatus, wire::qos::agent_status_writer(limits),
+                                                    nullptr, own);
+  command_reader_ = node_->reader<wire::Command>(wire::topics::kCommand, wire::qos::stream_reader(), listener_.get(),
+                                                 wire::command_partitions(id_, cfg));
+  // A switching matrix mirrors nobody: no peer readers (the default
+  // partition would be no partition of an agent).
+  if (const auto peers = wire::peer_partitions(id_, cfg); !peers.empty()) {
+    report_reader_ =
+        node_->reader<wire::Report>(wire::topics::kReport, wire::qos::stream_reader(), listener_.get(), peers);
+    status_reader_ = node_->reader<wire::AgentStatus>(wire::topics::kAgentStatus, wire::qos::agent_status_reader(limits),
+                                                      listener_.get(), peers);
+  }
 }
 
 Agent::~Agent() { node_.reset(); }
@@ -178,9 +187,9 @@ void Agent::handle(const PeerCommand& c) { interlock(c.action, true); }
 void Agent::handle(const PeerReport& r) {
   interlock(r.action, false);
   if (!r.ok) return;
-  if (auto err = plant_.truth.apply(r.action)) {
-    log("mirror of " + core::to_string(r.action.agent) + " action " + std::to_string(r.action.id) + ": " + *err);
-  }
+  // We hear only our peers (mhm/wire/partitions.hpp): the report is the
+  // truth even where our picture of the rest of the plant is stale.
+  plant_.truth.mirror(r.action);
   publish_status();  // only if our own part changed (a disc on our tray, in our slot)
 }
 

@@ -125,6 +125,32 @@ std::optional<std::string> PlantState::reachable(int column, const Place& p) con
   return std::nullopt;
 }
 
+void PlantState::mirror(const Action& a) {
+  const int c = a.agent.index;
+  switch (a.kind) {
+    case ActionKind::Pick:
+      if (a.agent.kind != AgentKind::LinearElement || c < 0 || c >= columns_ || !known_disc(a.disc)) return;
+      if (a.place.kind == PlaceKind::Player && valid_place(*this, a.place))
+        player_mode_[ix(a.place.index)] = PlayerMode::Empty;
+      put(a.disc, gripper_place(c));
+      return;
+    case ActionKind::Place:
+      if (a.agent.kind != AgentKind::LinearElement || !known_disc(a.disc) || !valid_place(*this, a.place)) return;
+      put(a.disc, a.place);
+      if (a.place.kind == PlaceKind::Player) player_mode_[ix(a.place.index)] = PlayerMode::Tray;
+      return;
+    case ActionKind::Load:
+    case ActionKind::Play:
+    case ActionKind::Eject:
+      if (a.agent.kind != AgentKind::Player || c < 0 || c >= players()) return;
+      player_mode_[ix(c)] = a.kind == ActionKind::Load   ? PlayerMode::Loaded
+                            : a.kind == ActionKind::Play ? PlayerMode::Playing
+                                                         : PlayerMode::Tray;
+      return;
+    default: (void)apply(a); return;  // moves, rotations, connections: no container to disagree on
+  }
+}
+
 std::optional<std::string> PlantState::apply(const Action& a) {
   const int c = a.agent.index;
   switch (a.kind) {

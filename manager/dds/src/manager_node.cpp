@@ -4,6 +4,8 @@
 
 #include "mhm/manager_dds/protocol.hpp"
 #include "mhm/wire/convert.hpp"
+#include "mhm/manager_dds/snapshot.hpp"
+#include "mhm/wire/partitions.hpp"
 #include "mhm/wire/topics.hpp"
 
 namespace mhm::manager_dds {
@@ -34,12 +36,13 @@ std::vector<AgentLiveliness> AgentDirectory::status_lost(const dds::InstanceHand
   return changes();
 }
 
-std::vector<AgentLiveliness> AgentDirectory::command_reader(const dds::InstanceHandle_t& reader, bool matched) {
+std::vector<AgentLiveliness> AgentDirectory::command_reader(const dds::InstanceHandle_t& reader,
+                                                            core::AgentId partition, bool matched) {
   std::lock_guard lock(mutex_);
   if (matched) {
-    command_readers_.insert(participant_of(reader));
+    command_readers_.insert({participant_of(reader), partition});
   } else {
-    command_readers_.erase(participant_of(reader));
+    command_readers_.erase({participant_of(reader), partition});
   }
   return changes();
 }
@@ -58,7 +61,7 @@ std::vector<AgentLiveliness> AgentDirectory::changes() {
   std::vector<AgentLiveliness> changed;
   for (const auto& [agent, alive] : status_alive_) {
     const Participant& p = participant_of_.at(agent);
-    const bool ready = alive && command_readers_.count(p) > 0 && report_writers_.count(p) > 0;
+    const bool ready = alive && command_readers_.count({p, agent}) > 0 && report_writers_.count(p) > 0;
     bool& was = ready_[agent];
     if (ready != was) changed.push_back({agent, ready});
     was = ready;
@@ -66,12 +69,14 @@ std::vector<AgentLiveliness> AgentDirectory::changes() {
   return changed;
 }
 
-// The command writer's matches: which agents can hear commands.
+// A command writer's matches: which agents can hear the commands of its partition.
 class ManagerNode::CommandMatchListener final : public dds::DataWriterListener {
  public:
-  CommandMatchListener(PostEvent post, AgentDirectory& agents) : post_(std::move(post)), agents_(agents) {}
+  CommandMatchListener(PostEvent post, AgentDirectory& agents, core::AgentId partition)
+      : post_(std::move(post)), agents_(agents), partition_(partition) {}
   void on_publication_matched(dds::DataWriter*, const dds::PublicationMatchedStatus& status) override {
-    for (const auto& change : agents_.command_reader(status.last_subscription_handle, status.current_count_change > 0)) {
+    for (const auto& change :
+         agents_.command_reader(status.last_subscription_handle, partition_, status.current_count_change > 0)) {
       post_(change);
     }
   }
@@ -79,6 +84,7 @@ class ManagerNode::CommandMatchListener final : public dds::DataWriterListener {
  private:
   PostEvent post_;
   AgentDirectory& agents_;
+  core::AgentId partition_;
 };
 
 // Commands' reports and user requests: take every sample and post it.
@@ -174,20 +180,32 @@ ManagerNode::ManagerNode(std::unique_ptr<wire::Node> node, const core::PlantConf
 ManagerNode::~ManagerNode() { node_.reset(); }
 
 void ManagerNode::listen(PostEvent post) {
-  command_matches_ = std::make_unique<CommandMatchListener>(post, agents_);
-  commands_ = node_->writer<wire::Command>(wire::topics::kCommand, wire::qos::stream_writer(), command_matches_.get());
+  // A writer per agent partition: a command reaches its agent (and the
+  // peers that watch it for an interlock), not the whole plant.
+  for (const core::AgentId a : all_agents(config_)) {
+    auto& listener = command_matches_.emplace_back(std::make_unique<CommandMatchListener>(post, agents_, a));
+    commands_[a] = node_->writer<wire::Command>(wire::topics::kCommand, wire::qos::stream_writer(), listener.get(),
+                                                wire::partition_of(a));
+  }
   auto streams = std::make_unique<StreamListener>(post, agents_);
-  node_->reader<wire::Report>(wire::topics::kReport, wire::qos::stream_reader(), streams.get());
+  node_->reader<wire::Report>(wire::topics::kReport, wire::qos::stream_reader(), streams.get(), wire::kEveryAgent);
   node_->reader<wire::UserRequest>(wire::topics::kUserRequest, wire::qos::stream_reader(), streams.get());
   auto status = std::make_unique<StatusListener>(post, config_, agents_);
   node_->reader<wire::AgentStatus>(wire::topics::kAgentStatus, wire::qos::agent_status_reader(limits_),
-                                   status.get());
+                                   status.get(), wire::kEveryAgent);
   listeners_.push_back(std::move(streams));
   listeners_.push_back(std::move(status));
 }
 
 void ManagerNode::command(const wire::Command& c) {
-  if (commands_.raw() == nullptr || !commands_.write(c)) spdlog::error("command {} could not be written", c.action_id());
+  const auto agent = wire::from_wire(c.agent(), config_);
+  const auto* id = wire::value(agent);
+  const auto it = id ? commands_.find(*id) : commands_.end();
+  if (it == commands_.end()) {
+    spdlog::error("command {} is for no agent of the plant", c.action_id());
+    return;
+  }
+  if (!it->second.write(c)) spdlog::error("command {} could not be written", c.action_id());
 }
 
 void ManagerNode::request_status(const wire::RequestStatus& s) {

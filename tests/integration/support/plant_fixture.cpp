@@ -11,6 +11,7 @@
 
 #include "mhm/wire/agent_status.hpp"
 #include "mhm/wire/convert.hpp"
+#include "mhm/wire/partitions.hpp"
 #include "mhm/wire/topics.hpp"
 
 namespace mhm::testing {
@@ -27,7 +28,7 @@ class Plant::TruthReader final : public dds::DataReaderListener {
     if (auto* err = std::get_if<wire::NodeError>(&made)) throw std::runtime_error(err->message);
     node_ = std::get<std::unique_ptr<wire::Node>>(std::move(made));
     node_->reader<wire::AgentStatus>(wire::topics::kAgentStatus,
-                                     wire::qos::agent_status_reader(wire::limits_for(cfg)), this);
+                                     wire::qos::agent_status_reader(wire::limits_for(cfg)), this, wire::kEveryAgent);
   }
   ~TruthReader() override { node_.reset(); }
   void on_data_available(dds::DataReader* reader) override {

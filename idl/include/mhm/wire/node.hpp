@@ -98,16 +98,19 @@ class Node {
 
   // Creating a writer or reader fails only on misuse (inconsistent QoS, a
   // topic name reused with another type): std::logic_error naming the topic.
-  // Listeners must outlive the Node.
+  // Listeners must outlive the Node. `partitions` (mhm/wire/partitions.hpp)
+  // puts it in a publisher or subscriber of those DDS partitions; none is
+  // the default partition.
+  using Partitions = std::vector<std::string>;
   template <class T>
   Writer<T> writer(const std::string& topic, const dds::DataWriterQos& qos,
-                   dds::DataWriterListener* listener = nullptr) {
-    return Writer<T>(make_writer(topic_for<T>(topic), qos, listener));
+                   dds::DataWriterListener* listener = nullptr, const Partitions& partitions = {}) {
+    return Writer<T>(make_writer(topic_for<T>(topic), qos, listener, partitions));
   }
   template <class T>
   Reader<T> reader(const std::string& topic, const dds::DataReaderQos& qos,
-                   dds::DataReaderListener* listener = nullptr) {
-    return Reader<T>(make_reader(topic_for<T>(topic), qos, listener));
+                   dds::DataReaderListener* listener = nullptr, const Partitions& partitions = {}) {
+    return Reader<T>(make_reader(topic_for<T>(topic), qos, listener, partitions));
   }
 
   const NodeOptions& options() const { return options_; }
@@ -122,13 +125,17 @@ class Node {
     return topic(name, dds::TypeSupport(new typename PubSubOf<T>::type()));
   }
   dds::Topic* topic(const std::string& name, dds::TypeSupport type);
-  dds::DataWriter* make_writer(dds::Topic* t, const dds::DataWriterQos& qos, dds::DataWriterListener* l);
-  dds::DataReader* make_reader(dds::Topic* t, const dds::DataReaderQos& qos, dds::DataReaderListener* l);
+  dds::DataWriter* make_writer(dds::Topic* t, const dds::DataWriterQos& qos, dds::DataWriterListener* l,
+                               const Partitions& partitions);
+  dds::DataReader* make_reader(dds::Topic* t, const dds::DataReaderQos& qos, dds::DataReaderListener* l,
+                               const Partitions& partitions);
+  dds::Publisher* publisher_in(const Partitions& partitions);
+  dds::Subscriber* subscriber_in(const Partitions& partitions);
 
   NodeOptions options_;
   dds::DomainParticipant* participant_{nullptr};
-  dds::Publisher* publisher_{nullptr};
-  dds::Subscriber* subscriber_{nullptr};
+  std::map<Partitions, dds::Publisher*> publishers_;   // {} is the default partition
+  std::map<Partitions, dds::Subscriber*> subscribers_;
   std::map<std::string, dds::Topic*> topics_;
 };
 

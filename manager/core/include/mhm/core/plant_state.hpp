@@ -29,6 +29,13 @@ class PlantState {
   // The effect of a successful action. Returns an error text when the action
   // is impossible in this state (a planner bug); the state is then unchanged.
   std::optional<std::string> apply(const Action& a);
+  // The effect of a peer's action reported done, for an observer that sees
+  // only part of the plant (an agent mirrors only its peers, see
+  // mhm/wire/partitions.hpp): the report is the truth, so a pick or place
+  // moves the disc it names from wherever this state had it, and a player
+  // action sets the mode it leads to. Never refuses; an impossible action
+  // kind or index is ignored.
+  void mirror(const Action& a);
 
   int columns() const { return columns_; }
   int shelves_per_column() const { return shelves_; }

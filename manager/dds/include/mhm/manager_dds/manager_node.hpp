@@ -25,7 +25,7 @@ using PostEvent = std::function<void(ManagerEvent)>;
 
 // Which agents are ready for commands. An agent is ready when its status
 // is alive, its participant's command reader has matched the manager's
-// command writer and its report writer the manager's report reader (a
+// command writer of its partition and its report writer the manager's report reader (a
 // reliable volatile sample written before its match is lost). Status writers and command readers are tied to their agent by
 // their participant (GUID prefix). Each update returns the agents whose
 // readiness changed.
@@ -33,7 +33,9 @@ class AgentDirectory {
  public:
   std::vector<AgentLiveliness> saw_status(const dds::InstanceHandle_t& writer, core::AgentId agent);
   std::vector<AgentLiveliness> status_lost(const dds::InstanceHandle_t& writer);
-  std::vector<AgentLiveliness> command_reader(const dds::InstanceHandle_t& reader, bool matched);
+  // A command reader matched (or lost) the writer of `partition`'s commands.
+  std::vector<AgentLiveliness> command_reader(const dds::InstanceHandle_t& reader, core::AgentId partition,
+                                              bool matched);
   std::vector<AgentLiveliness> report_writer(const dds::InstanceHandle_t& writer, bool matched);
 
  private:
@@ -44,7 +46,7 @@ class AgentDirectory {
   std::map<Participant, core::AgentId> agent_of_;
   std::map<core::AgentId, Participant> participant_of_;
   std::map<core::AgentId, bool> status_alive_;
-  std::set<Participant> command_readers_;
+  std::set<std::pair<Participant, core::AgentId>> command_readers_;
   std::set<Participant> report_writers_;
   std::map<core::AgentId, bool> ready_;
 };
@@ -75,14 +77,14 @@ class ManagerNode final : public WireSink {
   std::unique_ptr<wire::Node> node_;
   core::PlantConfig config_;
   wire::QosLimits limits_;
-  wire::Writer<wire::Command> commands_;
+  std::map<core::AgentId, wire::Writer<wire::Command>> commands_;  // one per agent partition
   wire::Writer<wire::RequestStatus> statuses_;
   wire::Writer<wire::UserReply> replies_;
   wire::Writer<wire::PlantSnapshot> snapshots_;
   std::deque<wire::UserReply> recent_replies_;
   AgentDirectory agents_;
   std::vector<std::unique_ptr<dds::DataReaderListener>> listeners_;
-  std::unique_ptr<CommandMatchListener> command_matches_;
+  std::vector<std::unique_ptr<CommandMatchListener>> command_matches_;
 };
 
 }  // namespace mhm::manager_dds
