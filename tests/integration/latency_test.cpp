@@ -5,12 +5,13 @@
 // hears every command and report and stamps them on arrival, so both
 // latencies include the DDS hops on loopback, not only the manager's work.
 // The housekeeper is off so that every command follows from the probe's
-// own requests.
+// own requests; the manager runs with its store (--db), as deployed.
 
 #include <dirent.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <mutex>
@@ -135,6 +136,16 @@ std::map<std::string, std::vector<double>> rss_by_kind() {
 TEST(OverDds, LatencyMemoryAndDiscoveryOfTheWholePlant) {
   PlantOptions options;
   options.edit_config = [](YAML::Node& plant) { plant["housekeeper"]["enabled"] = false; };
+  // As deployed: with its store, whose commit comes before every command.
+  const std::string db = (std::filesystem::temp_directory_path() /
+                          ("mhm-latency-" + std::to_string(::getpid()) + ".db")).string();
+  struct Cleanup {
+    std::string db;
+    ~Cleanup() {
+      for (const char* ext : {"", "-wal", "-shm"}) std::filesystem::remove(db + ext);
+    }
+  } cleanup{db};
+  options.manager_args = {"--db", db};
   Plant plant("OverDds.Latency", options);
   ASSERT_EQ(plant.start(), "");
   Timeline timeline(plant.domain(), plant.config());

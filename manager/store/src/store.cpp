@@ -1,7 +1,11 @@
 #include "mhm/store/store.hpp"
 
 #include <algorithm>
+#include <condition_variable>
+#include <mutex>
 #include <set>
+#include <stop_token>
+#include <thread>
 
 namespace mhm::store {
 
@@ -58,7 +62,36 @@ struct Store::Statements {
 Store::Store(Database db, std::string path, const core::PlantConfig& cfg, StoreOptions options)
     : db_(std::move(db)), path_(std::move(path)), cfg_(cfg), options_(options) {}
 
+// Checkpoints the WAL from its own connection and thread, PASSIVE: it never
+// waits for, nor blocks, the manager's writes (https://sqlite.org/wal.html,
+// "Checkpointing"). A crash mid-checkpoint is safe: the WAL still holds
+// every committed frame.
+class Store::Checkpointer {
+ public:
+  Checkpointer(Database db, std::chrono::milliseconds period)
+      : db_(std::move(db)), thread_([this, period](std::stop_token stop) { run(stop, period); }) {}
+  ~Checkpointer() {
+    thread_.request_stop();
+    wake_.notify_all();
+  }
+
+ private:
+  void run(std::stop_token stop, std::chrono::milliseconds period) {
+    std::unique_lock lock(mutex_);
+    for (;;) {
+      wake_.wait_for(lock, stop, period, [] { return false; });  // returns early only when stopped
+      if (stop.stop_requested()) return;
+      db_.exec("PRAGMA wal_checkpoint(PASSIVE)");
+    }
+  }
+  Database db_;
+  std::mutex mutex_;
+  std::condition_variable_any wake_;
+  std::jthread thread_;  // last: it stops and joins before the connection closes
+};
+
 Store::~Store() {
+  checkpointer_.reset();
   if (open_) rollback();
 }
 
@@ -71,6 +104,11 @@ std::variant<std::unique_ptr<Store>, StoreError> Store::open(const std::string& 
   if (auto e = s->create_schema()) return *e;
   if (auto e = s->check_shape()) return *e;
   s->prepare();
+  std::string ignored;
+  if (auto second = Database::open(path, ignored); second && !second->exec("PRAGMA synchronous=NORMAL") &&
+                                                   !s->db_.exec("PRAGMA wal_autocheckpoint=0")) {
+    s->checkpointer_ = std::make_unique<Checkpointer>(std::move(*second), options.checkpoint_period);
+  }  // else SQLite checkpoints on the committing thread, as by default
   return s;
 }
 

@@ -83,6 +83,44 @@ TEST(Store, ARunningManagersStateSurvivesTheRoundTripAtEveryStep) {
   EXPECT_GT(lib.store().commits(), 40u);
 }
 
+TEST(Store, TheWalIsCheckpointedOffTheCommittingThread) {
+  TempDir dir;
+  const PlantConfig cfg = small_config();
+  const std::string path = dir.file("mhm.db");
+  store::StoreOptions options;
+  options.checkpoint_period = std::chrono::milliseconds(20);
+  auto s = open_store(path, cfg, options);
+  ASSERT_TRUE(s);
+  // The committing connection never checkpoints itself (that fsync would
+  // sit before the commands of the call that filled the WAL).
+  PersistedState state;
+  state.plant = PlantState::initial(cfg);
+  ASSERT_FALSE(s->commit(state).has_value());
+  // The background connection copies the committed frames into the main file.
+  const auto in_main_file = [&] {
+    sqlite3_stmt* st = nullptr;
+    // A fresh read of the main file only: immutable=1 ignores the WAL.
+    sqlite3* main_only = nullptr;
+    const std::string uri = "file:" + path + "?immutable=1";
+    if (sqlite3_open_v2(uri.c_str(), &main_only, SQLITE_OPEN_READONLY | SQLITE_OPEN_URI, nullptr) != SQLITE_OK) {
+      sqlite3_close(main_only);
+      return 0;
+    }
+    int n = 0;
+    if (sqlite3_prepare_v2(main_only, "SELECT COUNT(*) FROM discs", -1, &st, nullptr) == SQLITE_OK &&
+        sqlite3_step(st) == SQLITE_ROW)
+      n = sqlite3_column_int(st, 0);
+    sqlite3_finalize(st);
+    sqlite3_close(main_only);
+    return n;
+  };
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+  while (in_main_file() < cfg.discs && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  EXPECT_EQ(in_main_file(), cfg.discs);
+  s.reset();  // stops the checkpointer; returns at once
+}
+
 TEST(Store, EndedRequestsStayAsHistoryButAreNotRestarted) {
   TempDir dir;
   const std::string path = dir.file("mhm.db");

@@ -11,6 +11,7 @@
 // previous commit (it keeps a copy of what it last wrote).
 
 #include <cstdint>
+#include <chrono>
 #include <map>
 #include <memory>
 #include <optional>
@@ -36,6 +37,11 @@ struct StoreOptions {
   // Ended requests kept as history (what `sqlite3 FILE` shows an operator);
   // older ones are pruned so the file stays bounded.
   std::size_t history{20'000};
+  // How often a background connection copies the WAL into the database
+  // (a checkpoint, which fsyncs). On the committing thread, SQLite's own
+  // automatic checkpoint put that fsync, 10-30 ms on a busy disk, before
+  // the commands of whichever Manager call filled the WAL.
+  std::chrono::milliseconds checkpoint_period{1000};
 };
 
 class Store {
@@ -92,6 +98,8 @@ class Store {
   std::map<core::UserId, core::UserRecord> users_;        // user records changed in this transaction
   struct Statements;
   std::unique_ptr<Statements> st_;
+  class Checkpointer;
+  std::unique_ptr<Checkpointer> checkpointer_;
 };
 
 }  // namespace mhm::store
