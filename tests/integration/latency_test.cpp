@@ -145,7 +145,7 @@ TEST(OverDds, LatencyMemoryAndDiscoveryOfTheWholePlant) {
       for (const char* ext : {"", "-wal", "-shm"}) std::filesystem::remove(db + ext);
     }
   } cleanup{db};
-  options.manager_args = {"--db", db};
+  if (!std::getenv("MHM_LATENCY_NO_DB")) options.manager_args = {"--db", db};
   Plant plant("OverDds.Latency", options);
   ASSERT_EQ(plant.start(), "");
   Timeline timeline(plant.domain(), plant.config());
