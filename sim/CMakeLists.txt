@@ -1,7 +1,7 @@
 # mhm_sim: the plant in virtual time (DESIGN.md section 6).
 #  mhm_sim_engine     discrete-event engine (event set, engine, pacing)
 #  mhm_sim_devices    simulated devices over the physical truth (also used by agents/)
-#  mhm_sim_workloads  workload files and arrival traces
+#  mhm_sim_workloads  workload files, arrival traces and the clientele
 #  mhm_sim_simulation the manager core wired to devices and users; the lower bound
 #  mhm_sim            the command line (run, sweep)
 
@@ -15,7 +15,8 @@ target_include_directories(mhm_sim_devices PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/de
 target_link_libraries(mhm_sim_devices PUBLIC mhm_core)
 mhm_target(mhm_sim_devices)
 
-add_library(mhm_sim_workloads STATIC workloads/src/workload.cpp workloads/src/arrivals.cpp)
+add_library(mhm_sim_workloads STATIC workloads/src/workload.cpp workloads/src/arrivals.cpp
+  workloads/src/clientele.cpp)
 target_include_directories(mhm_sim_workloads PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/workloads/include)
 target_link_libraries(mhm_sim_workloads PUBLIC mhm_core yaml-cpp)
 mhm_target(mhm_sim_workloads)

@@ -47,15 +47,12 @@ std::variant<SimSetup, std::string> make_setup(const core::PlantConfig& plant, c
     return "--rate: must be a positive number of requests per minute";
   if (!(hours > 0.0) || hours > 24.0 * 366) return "--hours: must be in (0, 8784]";
   if (auto e = validate(w)) return e->message();
+  core::PlantConfig with_policy = plant;
+  with_policy.planner.policy = policy;
+  auto checked = plant_for(with_policy, w);
+  if (auto* e = std::get_if<std::string>(&checked)) return *e;
   SimSetup s;
-  s.plant = plant;
-  if (w.posts) s.plant.posts = *w.posts;
-  s.plant.planner.policy = policy;
-  auto checked = core::validate(s.plant);
-  if (auto* e = std::get_if<core::ConfigError>(&checked)) {
-    return e->message() + (w.posts ? " (posts overridden by workload " + w.source + ")" : "");
-  }
-  s.plant = std::get<core::PlantConfig>(checked);
+  s.plant = std::get<core::PlantConfig>(std::move(checked));
   s.workload = w;
   s.policy = policy;
   s.rate_per_min = rate_per_min;
@@ -70,6 +67,7 @@ Simulation::Simulation(SimSetup setup)
       devices_(make_devices(setup_.plant)),
       popularity_(setup_.workload, setup_.plant.discs, setup_.seed),
       rng_(setup_.seed * 4 + 4),
+      clientele_(setup_.workload, setup_.plant.users.default_priority),
       disc_users_(ix(setup_.plant.discs), 0),
       gripper_busy_(ix(setup_.plant.columns), 0),
       offered_work_s_(ix(setup_.plant.columns), 0.0) {
@@ -237,7 +235,7 @@ void Simulation::arrive(const Arrival& a) {
   l->id = std::get<core::RequestId>(result);
   l->arrival = a;
   l->arrival.user = user;
-  active_users_.insert(user);
+  clientele_.came(user);
   l->disc = disc;
   l->post = post;
   bound.arrival = now;
@@ -256,33 +254,12 @@ void Simulation::arrive(const Arrival& a) {
   listeners_.emplace(l->id, std::move(l));
 }
 
-// A user with a priority factor is one of a few regulars of that class (staff,
-// researchers) whose factor an operator set once: a person, not a fresh name
-// per visit, so the manager's registry stays the size of the real population.
+// The person of an arrival (the workload's clientele); a regular's factor is
+// set before their first request, as an operator would have.
 UserId Simulation::user_for(const Arrival& a) {
-  if (a.over_requesting) return a.user;
-  if (a.priority == setup_.plant.users.default_priority) return visitor(a);
-  const std::string cls = "regular" + std::to_string(static_cast<int>(std::lround(a.priority * 100))) + "-";
-  for (int k = 0;; ++k) {
-    UserId u = cls + std::to_string(k);
-    if (active_users_.count(u)) continue;
-    if (known_regulars_.insert(u).second) (void)manager_->set_priority(u, a.priority, engine_.now());
-    return u;
-  }
-}
-
-// Someone of the clientele who is not already here; with no clientele set,
-// the arrival's own new name.
-UserId Simulation::visitor(const Arrival& a) {
-  const auto& pop = setup_.workload.population;
-  if (!pop) return a.user;
-  const auto n = static_cast<std::uint64_t>(*pop);
-  const std::uint64_t start = std::stoull(a.user.substr(1)) % n;
-  for (std::uint64_t k = 0; k < n; ++k) {
-    UserId u = "u" + std::to_string((start + k) % n);
-    if (!active_users_.count(u)) return u;
-  }
-  return a.user;  // everyone is here already: a stranger
+  const Clientele::Person p = clientele_.who(a);
+  if (p.set_priority) (void)manager_->set_priority(p.user, a.priority, engine_.now());
+  return p.user;
 }
 
 // The user sits at the lowest free post whose headphones are disconnected
@@ -335,7 +312,7 @@ void Simulation::ended(Listener& l, RequestState s) {
   free_posts_.push_back(l.post);
   std::sort(free_posts_.rbegin(), free_posts_.rend());
   --disc_users_[ix(l.disc)];
-  active_users_.erase(l.arrival.user);
+  clientele_.left(l.arrival.user);
   listeners_.erase(l.id);
 }
 

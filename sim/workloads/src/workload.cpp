@@ -207,4 +207,13 @@ std::optional<WorkloadError> validate(const Workload& w) {
   return std::nullopt;
 }
 
+std::variant<core::PlantConfig, std::string> plant_for(core::PlantConfig plant, const Workload& w) {
+  if (w.posts) plant.posts = *w.posts;
+  auto checked = core::validate(plant);
+  if (auto* e = std::get_if<core::ConfigError>(&checked)) {
+    return e->message() + (w.posts ? " (posts overridden by workload " + w.source + ")" : "");
+  }
+  return std::get<core::PlantConfig>(std::move(checked));
+}
+
 }  // namespace mhm::sim

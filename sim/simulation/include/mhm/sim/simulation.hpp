@@ -8,7 +8,6 @@
 
 #include <cstdint>
 #include <map>
-#include <set>
 #include <memory>
 #include <string>
 #include <unordered_map>
@@ -17,6 +16,7 @@
 #include "mhm/core/config.hpp"
 #include "mhm/core/high_level_planner.hpp"
 #include "mhm/core/manager.hpp"
+#include "mhm/sim/clientele.hpp"
 #include "mhm/sim/devices.hpp"
 #include "mhm/sim/engine.hpp"
 #include "mhm/sim/lower_bound.hpp"
@@ -98,7 +98,6 @@ class Simulation final : private core::ManagerOutputs {
   void arrive(const Arrival& a);
   DiscId choose_disc(const Arrival& a);
   UserId user_for(const Arrival& a);
-  UserId visitor(const Arrival& a);
   std::pair<core::Result<core::RequestId>, int> play_at_a_free_post(const UserId& user, DiscId disc, TimeUs now);
   BoundRequest bound_inputs(DiscId disc) const;
   void give_up(core::RequestId id);
@@ -116,12 +115,11 @@ class Simulation final : private core::ManagerOutputs {
   AsFastAsPossible pacing_;
   Popularity popularity_;
   Rng rng_;
+  Clientele clientele_;  // who the arrivals are, and who is here
   std::unique_ptr<core::Manager> manager_;
 
   std::vector<int> free_posts_;  // a stack, lowest on top
   std::vector<int> disc_users_;  // listeners per disc (for resampling)
-  std::set<UserId> active_users_;    // people with a request under way
-  std::set<UserId> known_regulars_;  // regulars whose priority was set
   std::unordered_map<core::RequestId, std::unique_ptr<Listener>> listeners_;
   std::size_t waiting_{0};
   EventId wakeup_event_{0};

@@ -12,6 +12,7 @@
 #include <variant>
 #include <vector>
 
+#include "mhm/core/config.hpp"
 #include "mhm/core/types.hpp"
 
 namespace mhm::sim {
@@ -78,6 +79,12 @@ std::variant<Workload, WorkloadError> parse_workload(const std::string& yaml_tex
                                                      const std::string& source_name);
 // Checks a workload built in code; the same rules as the loader.
 std::optional<WorkloadError> validate(const Workload& w);
+
+// The plant a workload runs on: the workload's posts, when it sets them,
+// replace the plant's (a shop counter has more headphones than the plant
+// file's desks), for mhm_sim and for a launched plant alike. Validated
+// again; the error says the posts came from the workload.
+std::variant<core::PlantConfig, std::string> plant_for(core::PlantConfig plant, const Workload& w);
 
 // Disc popularity: Zipf over a seeded random ranking of the discs, the
 // ranking rotating by drift_ranks every drift_period_h.
