@@ -16,6 +16,10 @@ void add_common_options(CLI::App& app, CommonOptions& o, unsigned which, bool co
   if (which & static_cast<unsigned>(CommonFlag::Config)) {
     auto* opt = app.add_option("--config", o.config, "plant file (launch/plant.yaml)")->check(CLI::ExistingFile);
     if (config_required) opt->required();
+    // Every process of a plant must agree on its posts (the manager refuses
+    // a post it does not know, the switching matrix cannot connect one), so
+    // a workload's posts reach them all as this flag, not as a second file.
+    app.add_option("--posts", o.posts, "listening posts, replacing the plant file's")->check(CLI::PositiveNumber);
   }
   if (which & static_cast<unsigned>(CommonFlag::TimeScale)) {
     app.add_option("--time-scale", o.time_scale, "run simulated devices X times faster (50 = fifty times)")
@@ -36,7 +40,12 @@ NodeOptions node_options(const CommonOptions& o, const std::string& participant_
 std::variant<core::PlantConfig, std::string> load_config(const CommonOptions& o) {
   auto loaded = core::load_plant_config(o.config);
   if (auto* err = std::get_if<core::ConfigError>(&loaded)) return err->message();
-  return std::get<core::PlantConfig>(std::move(loaded));
+  if (!o.posts) return std::get<core::PlantConfig>(std::move(loaded));
+  auto cfg = std::get<core::PlantConfig>(std::move(loaded));
+  cfg.posts = *o.posts;
+  auto checked = core::validate(std::move(cfg));
+  if (auto* err = std::get_if<core::ConfigError>(&checked)) return err->message() + " (with --posts)";
+  return std::get<core::PlantConfig>(std::move(checked));
 }
 
 }  // namespace mhm::wire

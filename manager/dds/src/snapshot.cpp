@@ -29,6 +29,7 @@ wire::PlantSnapshot make_snapshot(const core::Manager& manager, core::TimeUs now
   const core::PlantState& state = manager.current_state();
   s.disc_place().reserve(static_cast<std::size_t>(state.discs()));
   for (core::DiscId d = 0; d < state.discs(); ++d) s.disc_place().push_back(wire::to_wire(state.where(d)));
+  s.posts(manager.config().posts);
   return s;
 }
 

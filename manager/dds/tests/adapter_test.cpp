@@ -128,11 +128,12 @@ TEST_F(AdapterTest, FinalStatusesAreForgottenAfterAWhile) {
   EXPECT_EQ(sink_.forgotten.front(), played.request_id());
 }
 
-TEST_F(AdapterTest, SnapshotsCarryEveryDiscAndWhoIsOutOfService) {
+TEST_F(AdapterTest, SnapshotsCarryThePlantsSizeAndWhoIsOutOfService) {
   advance(0);
   ASSERT_FALSE(sink_.snapshots.empty());
   const auto& s = sink_.snapshots.back();
   EXPECT_EQ(s.disc_place().size(), static_cast<std::size_t>(core::PlantConfig{}.discs));
+  EXPECT_EQ(s.posts(), core::PlantConfig{}.posts) << "a client without the plant file learns the posts here";
   EXPECT_EQ(s.out_of_service().size(), all_agents(core::PlantConfig{}).size()) << "none seen yet";
 }
 

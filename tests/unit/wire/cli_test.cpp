@@ -1,4 +1,5 @@
-// The shared flags: domain from --domain or MHM_DOMAIN, validated; transport choice.
+// The shared flags: domain from --domain or MHM_DOMAIN, validated; transport
+// choice; --posts replacing the plant file's.
 #include <cstdlib>
 
 #include <gtest/gtest.h>
@@ -13,10 +14,11 @@ struct Parsed {
   CommonOptions options;
 };
 
-Parsed parse(std::vector<std::string> args) {
+Parsed parse(std::vector<std::string> args,
+             unsigned which = static_cast<unsigned>(CommonFlag::Dds) | static_cast<unsigned>(CommonFlag::TimeScale)) {
   CLI::App app("test");
   CommonOptions o;
-  add_common_options(app, o, static_cast<unsigned>(CommonFlag::Dds) | static_cast<unsigned>(CommonFlag::TimeScale));
+  add_common_options(app, o, which, false);
   args.insert(args.begin(), "prog");
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());
@@ -57,6 +59,23 @@ TEST(Cli, TimeScaleMustBePositive) {
   EXPECT_DOUBLE_EQ(parse({"--time-scale", "50"}).options.time_scale, 50.0);
   EXPECT_FALSE(parse({"--time-scale", "0"}).ok);
   EXPECT_FALSE(parse({"--time-scale", "-2"}).ok);
+}
+
+TEST(Cli, PostsReplaceThePlantFilesAndAreValidated) {
+  const auto plain = parse({"--config", MHM_PLANT_YAML}, kAllFlags);
+  ASSERT_TRUE(plain.ok);
+  auto loaded = load_config(plain.options);
+  ASSERT_TRUE(std::holds_alternative<core::PlantConfig>(loaded)) << std::get<std::string>(loaded);
+  EXPECT_EQ(std::get<core::PlantConfig>(loaded).posts, 30) << "launch/plant.yaml's";
+
+  const auto more = parse({"--config", MHM_PLANT_YAML, "--posts", "200"}, kAllFlags);
+  ASSERT_TRUE(more.ok);
+  loaded = load_config(more.options);
+  ASSERT_TRUE(std::holds_alternative<core::PlantConfig>(loaded)) << std::get<std::string>(loaded);
+  EXPECT_EQ(std::get<core::PlantConfig>(loaded).posts, 200);
+
+  EXPECT_FALSE(parse({"--config", MHM_PLANT_YAML, "--posts", "0"}, kAllFlags).ok);
+  EXPECT_FALSE(parse({"--posts", "2"}).ok) << "only where the plant is read";
 }
 
 }  // namespace

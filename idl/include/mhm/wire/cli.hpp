@@ -4,8 +4,11 @@
 //   --transport T     udp (default) | shm | default
 //   --peer ADDR       unicast initial peer (repeatable)
 //   --config FILE     the plant (launch/plant.yaml)
+//   --posts N         listening posts, replacing the plant file's (a
+//                     workload's posts: mhm_launch --workload passes them)
 //   --time-scale X    simulated devices run X times faster than real
 
+#include <optional>
 #include <string>
 #include <variant>
 #include <vector>
@@ -27,6 +30,7 @@ struct CommonOptions {
   std::string transport{"udp"};
   std::vector<std::string> peers;
   std::string config;
+  std::optional<int> posts;  // replaces the plant file's
   double time_scale{1.0};
 };
 
@@ -40,7 +44,8 @@ void add_common_options(CLI::App& app, CommonOptions& o, unsigned which = kAllFl
 // CLI11 already.
 NodeOptions node_options(const CommonOptions& o, const std::string& participant_name);
 
-// Loads --config; the error names the file, key and problem.
+// Loads --config with --posts applied; the error names the file, key and
+// problem.
 std::variant<core::PlantConfig, std::string> load_config(const CommonOptions& o);
 
 }  // namespace mhm::wire
