@@ -1,29 +1,13 @@
 // mhm_manager: the Motion and Housekeeping Manager as a DDS process.
 //   mhm_manager --config FILE [--domain N] [--transport udp|shm|default]
-//               [--time-scale X] [--db FILE]
-
-#include <csignal>
-#include <thread>
+//               [--posts N] [--time-scale X] [--db FILE]
 
 #include <spdlog/spdlog.h>
 
 #include "mhm/manager_dds/manager_node.hpp"
 #include "mhm/manager_dds/manager_service.hpp"
 #include "mhm/wire/cli.hpp"
-
-namespace {
-
-// Signals are blocked in every thread (Fast DDS's included) and taken here,
-// so a Ctrl-C becomes an ordinary Shutdown event on the manager's queue.
-sigset_t shutdown_signals() {
-  sigset_t set;
-  sigemptyset(&set);
-  sigaddset(&set, SIGINT);
-  sigaddset(&set, SIGTERM);
-  return set;
-}
-
-}  // namespace
+#include "mhm/wire/signals.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"mhm_manager: the Motion and Housekeeping Manager over DDS"};
@@ -52,8 +36,10 @@ int main(int argc, char** argv) {
     store = std::move(std::get<mhm::manager_dds::StoreStart>(opened));
   }
 
-  const sigset_t signals = shutdown_signals();
-  pthread_sigmask(SIG_BLOCK, &signals, nullptr);
+  // Blocked in every thread (Fast DDS's included) and taken on a thread of
+  // their own, so a Ctrl-C becomes an ordinary Shutdown event on the
+  // manager's queue.
+  mhm::wire::ShutdownSignals signals;
 
   auto made = mhm::manager_dds::ManagerNode::create(mhm::wire::node_options(common, "mhm_manager"), cfg);
   if (const auto* err = std::get_if<mhm::wire::NodeError>(&made)) {
@@ -68,17 +54,13 @@ int main(int argc, char** argv) {
   mhm::manager_dds::ManagerService service(cfg, node, options, std::move(store));
   node.listen([&service](mhm::manager_dds::ManagerEvent e) { service.post(std::move(e)); });
 
-  std::thread signal_waiter([&] {
-    int sig = 0;
-    sigwait(&signals, &sig);
+  signals.on_signal([&service](int sig) {
     spdlog::info("signal {}: stopping", sig);
     service.post(mhm::manager_dds::Shutdown{});
   });
   spdlog::info("mhm_manager: {} columns, {} discs, domain {}, transport {}, time scale {}", cfg.columns, cfg.discs,
                common.domain, common.transport, common.time_scale);
   service.run();
-  // The waiter may still be blocked if the loop ended otherwise; wake it.
-  pthread_kill(signal_waiter.native_handle(), SIGTERM);
-  signal_waiter.join();
+  signals.stop_waiting();  // before the service it posts to goes
   return 0;
 }
