@@ -29,6 +29,7 @@ if(TARGET mhm_manager AND TARGET mhm_linear_element)
     mhm_gtest(loadgen_test LABEL integration SOURCES loadgen_test.cpp LIBS mhm_it_support TIMEOUT 180
       PROPERTIES ${MHM_PLANT_LOCK})
     target_compile_definitions(loadgen_test PRIVATE MHM_LOADGEN_BIN="$<TARGET_FILE:mhm_loadgen>")
+    target_link_libraries(loadgen_test PRIVATE nlohmann_json::nlohmann_json)
     add_dependencies(loadgen_test ${MHM_PLANT_BINARIES} mhm_loadgen)
   endif()
 endif()

@@ -1,20 +1,26 @@
 // mhm_loadgen, the real binary, against the whole plant (23 processes over
 // loopback UDP on a domain of the test's own). A few plant minutes of kiosk
 // customers end in the summary the issue asks for ("what it saw: served,
-// abandoned, mean and p99 wait"), with counts that add up; and a run as long
-// as a year makes its first request at once, because arrivals are drawn as
-// the run goes rather than all before the first request.
+// abandoned, mean and p99 wait"), with counts that add up, from the
+// workload's people at the workload's posts; a run as long as a year makes
+// its first request at once, because arrivals are drawn as the run goes
+// rather than all before the first request; and a run without an end,
+// stopped by SIGTERM or SIGINT, still ends in its summary and exit 0.
 
 #include <algorithm>
 #include <condition_variable>
+#include <csignal>
+#include <cstring>
 #include <fstream>
 #include <iostream>
 #include <mutex>
 #include <regex>
+#include <set>
 #include <sstream>
 #include <thread>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "plant_fixture.hpp"
 
@@ -28,14 +34,71 @@ constexpr double kTimeScale = 10.0;
 constexpr double kRunS = 24.0;
 const std::string kKiosk = MHM_SOURCE_DIR "/sim/workloads/kiosk.yaml";
 
-std::vector<std::string> loadgen_args(const Plant& plant, const std::string& duration_s) {
+constexpr int kKioskPosts = 200;  // the kiosk workload's headphones
+constexpr int kKioskPopulation = 400;
+
+// The plant the kiosk workload runs on: its posts (mhm_launch --workload
+// would pass them as --posts; here the test's plant file has them).
+PlantOptions kiosk_plant() {
+  PlantOptions options;
+  options.time_scale = kTimeScale;
+  options.edit_config = [](YAML::Node& plant) { plant["posts"] = kKioskPosts; };
+  return options;
+}
+
+// Without a duration the run lasts until it is stopped.
+std::vector<std::string> loadgen_args(const Plant& plant, const std::optional<std::string>& duration_s) {
   std::ostringstream scale;
   scale << kTimeScale;
   // 12 a minute is half what the kiosk's grippers can serve: requests are
   // served, and a few wait long.
-  return {"--domain", std::to_string(plant.domain()), "--transport", "udp", "--time-scale", scale.str(),
-          "--rate", "12", "--duration", duration_s, "--seed", "3", "--workload", kKiosk};
+  std::vector<std::string> args{"--domain", std::to_string(plant.domain()), "--transport", "udp", "--time-scale",
+                                scale.str(), "--rate", "12", "--seed", "3", "--workload", kKiosk};
+  if (duration_s) args.insert(args.end(), {"--duration", *duration_s});
+  return args;
 }
+
+// What the test's own client hears of the loadgen's requests.
+class Heard {
+ public:
+  explicit Heard(Plant& plant) {
+    plant.client().on_status([this](const wire::RequestStatus& s) {
+      std::lock_guard lock(mutex_);
+      users_.insert(s.user().to_string());
+      posts_.insert(s.post());
+      ids_.insert(s.id());
+      if (s.state() == static_cast<std::uint8_t>(core::RequestState::Playing)) playing_.insert(s.id());
+      changed_.notify_all();
+    });
+  }
+  bool wait_playing(std::size_t n, std::chrono::seconds within) {
+    std::unique_lock lock(mutex_);
+    return changed_.wait_for(lock, within, [&] { return playing_.size() >= n; });
+  }
+  std::set<std::string> users() {
+    std::lock_guard lock(mutex_);
+    return users_;
+  }
+  std::set<int> posts() {
+    std::lock_guard lock(mutex_);
+    return posts_;
+  }
+  std::size_t requests() {
+    std::lock_guard lock(mutex_);
+    return ids_.size();
+  }
+  std::size_t playing() {
+    std::lock_guard lock(mutex_);
+    return playing_.size();
+  }
+
+ private:
+  std::mutex mutex_;
+  std::condition_variable changed_;
+  std::set<std::string> users_;
+  std::set<int> posts_;
+  std::set<std::uint64_t> ids_, playing_;
+};
 
 std::string slurp(const std::string& path) {
   std::ifstream in(path);
@@ -76,11 +139,22 @@ std::optional<Summary> parse_summary(const std::string& out) {
   return Summary{n(1), n(2), n(3), n(4), n(5), n(6), n(7), x(1), x(2), x(3), x(4)};
 }
 
+// The counts of a summary add up: a user who got no post or was refused has
+// no request; the others were accepted, and each ends at most one way.
+void expect_counts_add_up(const Summary& s) {
+  ASSERT_LE(s.rejected + s.no_free_post, s.requests);
+  const std::uint64_t accepted_at_most = s.requests - s.rejected - s.no_free_post;
+  EXPECT_LE(s.served, accepted_at_most);
+  EXPECT_LE(s.abandoned + s.failed + s.cut_off, accepted_at_most);
+  EXPECT_LE(s.wait_p50_s, s.wait_p99_s);
+  EXPECT_LE(s.wait_p99_s, s.wait_max_s);
+  EXPECT_LE(s.wait_mean_s, s.wait_max_s);
+}
+
 TEST(Loadgen, AFewPlantMinutesEndInASummaryOfWhatItSaw) {
-  PlantOptions options;
-  options.time_scale = kTimeScale;
-  Plant plant("Loadgen.Summary", options);
+  Plant plant("Loadgen.Summary", kiosk_plant());
   ASSERT_EQ(plant.start(), "");
+  Heard heard(plant);
   auto args = loadgen_args(plant, std::to_string(static_cast<int>(kRunS)));
   args.insert(args.end(), {"--config", plant.dir() + "/plant.yaml"});
   // The run, then up to 5 s for the cut-off users' ends, on a slow machine.
@@ -95,19 +169,29 @@ TEST(Loadgen, AFewPlantMinutesEndInASummaryOfWhatItSaw) {
   // 12 a minute for 4 plant minutes: about 48 users, most of them served.
   EXPECT_GT(s->requests, 10u);
   EXPECT_GT(s->served, 0u);
-  // The counts add up: a user who got no post or was refused has no request;
-  // the others were accepted, and each ends at most one way.
-  ASSERT_LE(s->rejected + s->no_free_post, s->requests);
-  const std::uint64_t accepted_at_most = s->requests - s->rejected - s->no_free_post;
-  EXPECT_LE(s->served, accepted_at_most);
-  EXPECT_LE(s->abandoned + s->failed + s->cut_off, accepted_at_most);
+  expect_counts_add_up(*s);
   // Waits are of the served, in plant seconds: positive (a disc must at
-  // least be fetched and loaded), ordered, and no longer than the run.
+  // least be fetched and loaded) and no longer than the run.
   EXPECT_GT(s->wait_mean_s, 0.0);
-  EXPECT_LE(s->wait_p50_s, s->wait_p99_s);
-  EXPECT_LE(s->wait_p99_s, s->wait_max_s);
-  EXPECT_LE(s->wait_mean_s, s->wait_max_s);
   EXPECT_LE(s->wait_max_s, kRunS * kTimeScale);
+  // The workload's people: members of its population of 400 (or its few
+  // regulars and over-requesting users), not a new name per arrival.
+  const std::regex person(R"(u(\d+)|regular\d+-\d+|greedy\d+)");
+  for (const auto& user : heard.users()) {
+    std::smatch m;
+    ASSERT_TRUE(std::regex_match(user, m, person)) << user;
+    if (m[1].matched) {
+      EXPECT_LT(std::stoi(m[1].str()), kKioskPopulation) << user;
+    }
+  }
+  // At the workload's posts: a free post is taken least recently freed
+  // first, so past 30 requests the plant file's 30 posts would not do.
+  const auto posts = heard.posts();
+  ASSERT_FALSE(posts.empty());
+  EXPECT_LT(*posts.rbegin(), kKioskPosts);
+  if (heard.requests() > 30) {
+    EXPECT_GE(*posts.rbegin(), 30) << heard.requests() << " requests";
+  }
   // What it saw is what the manager did: it served at least those.
   const auto snapshot = plant.fresh_snapshot();
   ASSERT_TRUE(snapshot.has_value());
@@ -115,9 +199,7 @@ TEST(Loadgen, AFewPlantMinutesEndInASummaryOfWhatItSaw) {
 }
 
 TEST(Loadgen, AYearLongRunMakesItsFirstRequestAtOnce) {
-  PlantOptions options;
-  options.time_scale = kTimeScale;
-  Plant plant("Loadgen.Year", options);
+  Plant plant("Loadgen.Year", kiosk_plant());
   ASSERT_EQ(plant.start(), "");
   std::mutex mutex;
   std::condition_variable changed;
@@ -133,7 +215,8 @@ TEST(Loadgen, AYearLongRunMakesItsFirstRequestAtOnce) {
   };
 
   // A year of wall time, ten years of plant time: some 63 million arrivals.
-  // No --config: the plant's size comes from the manager's snapshot.
+  // No --config: the plant's size (its 200 posts too) comes from the
+  // manager's snapshot.
   const auto launched = Clock::now();
   const pid_t pid = plant.processes().start("loadgen", MHM_LOADGEN_BIN, loadgen_args(plant, "31536000"));
   // Generous for a noisy machine: the loadgen's own discovery of the
@@ -162,6 +245,67 @@ TEST(Loadgen, AYearLongRunMakesItsFirstRequestAtOnce) {
   std::cout << "[ loadgen  ] resident " << rss << " MB\n";
   RecordProperty("loadgen_rss_mb", std::to_string(rss));
   EXPECT_LT(rss, 200.0);
+}
+
+// mhm_launch stops its loadgen with SIGTERM, a terminal with SIGINT: either
+// ends an open-ended run as its duration would, with the summary of what it
+// saw (text, or --json) and exit 0. Two runs on one plant, one per signal.
+TEST(Loadgen, ASignalMidRunEndsInTheSummaryOfWhatItSaw) {
+  Plant plant("Loadgen.Signal", kiosk_plant());
+  ASSERT_EQ(plant.start(), "");
+  Heard heard(plant);
+  for (const int sig : {SIGTERM, SIGINT}) {
+    const bool json = sig == SIGINT;
+    const std::string name = json ? "loadgen_sigint" : "loadgen_sigterm";
+    auto args = loadgen_args(plant, std::nullopt);
+    if (json) args.push_back("--json");
+    const std::size_t before = heard.playing();
+    plant.processes().start(name, MHM_LOADGEN_BIN, args);
+    // Mid-run: a few of its users are listening (ids are the manager's,
+    // so the second run's are new ones).
+    ASSERT_TRUE(heard.wait_playing(before + 3, 60s)) << slurp(plant.processes().log_path(name));
+    plant.processes().signal(name, sig);
+    // Its finish is bounded (5 s for the cut-off users), then DDS goes.
+    const auto exit = plant.processes().wait_exit(name, 30s);
+    const std::string log = slurp(plant.processes().log_path(name));
+    std::cout << log;
+    ASSERT_TRUE(exit.has_value()) << "still running 30 s after " << ::strsignal(sig) << ":\n" << log;
+    EXPECT_EQ(exit->signal, 0) << "killed by the signal instead of stopping:\n" << log;
+    EXPECT_EQ(exit->code, 0) << log;
+    if (!json) {
+      EXPECT_NE(log.find("mhm_loadgen: stopped by SIGTERM\n"), std::string::npos) << log;
+      const auto s = parse_summary(log);
+      ASSERT_TRUE(s.has_value()) << "no summary in:\n" << log;
+      EXPECT_GE(s->served, 3u);
+      EXPECT_GT(s->cut_off, 0u) << "users in flight at the signal are cut off";
+      expect_counts_add_up(*s);
+      continue;
+    }
+    // The JSON object is the line that starts with '{' (stderr shares the log).
+    const auto at = log.find("\n{");
+    ASSERT_NE(at, std::string::npos) << log;
+    const auto s = nlohmann::json::parse(log.substr(at + 1, log.find('\n', at + 1) - at - 1));
+    EXPECT_EQ(s["ended_by"], "SIGINT");
+    EXPECT_GE(s["served"].get<std::uint64_t>(), 3u);
+    EXPECT_LE(s["wait_p99_s"].get<double>(), s["wait_max_s"].get<double>());
+  }
+}
+
+// A workload whose posts the plant does not have is refused before a
+// request is made, saying how to start the plant (no plant needed).
+TEST(Loadgen, AWorkloadWithMorePostsThanThePlantIsRefused) {
+  const std::string dir = ::testing::TempDir();
+  const auto r = run_command(MHM_LOADGEN_BIN,
+                             {"--domain", "231", "--config", MHM_SOURCE_DIR "/launch/plant.yaml", "--workload", kKiosk,
+                              "--duration", "1"},
+                             dir, 30s);
+  EXPECT_EQ(r.code, 2) << r.out << r.err;
+  EXPECT_NE(r.err.find("--posts 200"), std::string::npos) << r.err;
+  const auto ok = run_command(MHM_LOADGEN_BIN,
+                              {"--domain", "231", "--config", MHM_SOURCE_DIR "/launch/plant.yaml", "--posts", "200",
+                               "--workload", kKiosk, "--duration", "1", "--timeout", "0.5"},
+                              dir, 30s);
+  EXPECT_EQ(ok.code, 0) << "with --posts the plant has them: it runs (and no manager answers)\n" << ok.out << ok.err;
 }
 
 }  // namespace

@@ -1,30 +1,41 @@
 // mhm_loadgen: simulated users over DDS. Arrivals, discs, listening times,
 // patience and priorities come from a workload (sim/workloads, the same
-// generator mhm_sim uses); every user is a real request to mhm_manager.
-//   mhm_loadgen --rate R --duration S --seed N [--workload FILE] [--config FILE]
-//               [--time-scale X] [--domain N] [--transport T] [--json]
+// generator mhm_sim uses), and so do the people (its population, its
+// regulars: sim::Clientele) and the posts they sit at; every user is a real
+// request to mhm_manager.
+//   mhm_loadgen --rate R [--duration S] --seed N [--workload FILE] [--config FILE]
+//               [--posts N] [--time-scale X] [--domain N] [--transport T] [--json]
 // Times in the workload are plant times; with --time-scale X they pass X
 // times faster (run the manager and the agents with the same X). --duration
-// is wall seconds. Waiting times are the manager's (accepted to playing).
-// Arrivals are drawn one ahead as the run goes, so the first request comes
-// within one inter-arrival time however long the run, and the memory held is
-// that of the users in flight, not of the whole trace.
+// is wall seconds; without it the run lasts until SIGINT or SIGTERM, which
+// end it as its duration would: no more requests, the users in flight cut
+// off, the summary of what it saw. Waiting times are the manager's (accepted
+// to playing). Arrivals are drawn one ahead as the run goes, so the first
+// request comes within one inter-arrival time however long the run, and the
+// memory held is that of the users in flight (and a fixed histogram of the
+// waits), not of the whole trace.
 
 #include <algorithm>
 #include <cmath>
+#include <csignal>
 #include <deque>
 #include <iostream>
 #include <map>
 #include <optional>
 #include <utility>
+#include <variant>
 
 #include <nlohmann/json.hpp>
 
+#include "mhm/clients/load_setup.hpp"
 #include "mhm/clients/manager_client.hpp"
+#include "mhm/clients/wait_histogram.hpp"
 #include "mhm/core/requests.hpp"
 #include "mhm/manager_dds/event_queue.hpp"
+#include "mhm/sim/clientele.hpp"
 #include "mhm/sim/workload.hpp"
 #include "mhm/wire/cli.hpp"
+#include "mhm/wire/signals.hpp"
 
 namespace {
 
@@ -35,10 +46,15 @@ using mhm::clients::ManagerClient;
 using Clock = std::chrono::steady_clock;
 using core::TimeUs;
 
+// Once the run ends, how long the cut-off users' cancels and stops, and
+// their ends, may take in all: a manager gone already must not hold the
+// summary for a timeout per user.
+constexpr auto kFinishWall = std::chrono::seconds(5);
+
 struct Options {
   wire::CommonOptions common;
   double rate_per_min{-1.0};
-  double duration_s{60.0};
+  std::optional<double> duration_s;  // none: until SIGINT or SIGTERM
   std::uint64_t seed{1};
   std::string workload;
   bool json{false};
@@ -71,27 +87,50 @@ struct Visit {
 struct Tally {
   std::uint64_t requests{0}, accepted{0}, served{0}, done{0}, abandoned{0}, failed{0}, cut_off{0}, no_post{0};
   std::map<std::string, std::uint64_t> rejected;  // by reason code
-  std::vector<double> waits_s;
+  mhm::clients::WaitHistogram waits;             // of the served, plant seconds
+  int stopped_by{0};  // the signal that ended the run; 0 when its duration did
+};
+
+// What the run's thread waits for: a request status (from a DDS thread) or
+// a shutdown signal (from the signal thread).
+struct Stop {
+  int signal;
+};
+using Event = std::variant<wire::RequestStatus, Stop>;
+using Events = mhm::manager_dds::EventQueue<Event>;
+
+const char* signal_name(int sig) {
+  if (sig == SIGINT) return "SIGINT";
+  if (sig == SIGTERM) return "SIGTERM";
+  return "signal";
+}
+
+// What the run needs to know of the plant.
+struct PlantSize {
+  int discs{0};
+  int posts{0};
+  double default_priority{core::PlantConfig{}.users.default_priority};
 };
 
 class LoadGenerator {
  public:
-  LoadGenerator(ManagerClient& client, const Options& o, sim::Workload w, int discs, int posts)
+  LoadGenerator(ManagerClient& client, Events& events, const Options& o, sim::Workload w, const PlantSize& plant,
+                int posts)
       : client_(client),
+        events_(events),
         options_(o),
         workload_(std::move(w)),
-        popularity_(workload_, discs, o.seed),
-        posts_(posts),
+        popularity_(workload_, plant.discs, o.seed),
+        clientele_(workload_, plant.default_priority),
         arrivals_(workload_, popularity_, o.rate_per_min > 0 ? o.rate_per_min : workload_.rate_per_min, o.seed),
         next_arrival_(arrivals_.next()) {
-    for (int p = 0; p < posts_; ++p) free_posts_.push_back(p);
-    client_.on_status([this](const wire::RequestStatus& s) { statuses_.push(s); });
+    for (int p = 0; p < posts; ++p) free_posts_.push_back(p);
   }
 
   Tally run() {
     start_ = Clock::now();
-    const TimeUs end = plant(static_cast<TimeUs>(options_.duration_s * 1e6));
-    while (now() < end) step(end);
+    const TimeUs end = options_.duration_s ? plant(static_cast<TimeUs>(*options_.duration_s * 1e6)) : core::kNever;
+    while (!tally_.stopped_by && now() < end) step(end);
     finish();
     return tally_;
   }
@@ -108,14 +147,17 @@ class LoadGenerator {
   // Handles the statuses that came in, then whatever is due, until `limit`.
   void step(TimeUs limit) {
     const TimeUs next = std::min({limit, next_arrival_.at, due_.empty() ? limit : due_.begin()->first});
-    if (auto s = statuses_.pop_until(wall_at(next))) {
-      on_status(*s);
+    if (auto e = events_.pop_until(wall_at(next))) {
+      handle(*e);
       return;
     }
     // In time order; an arrival first when it ties with a request's due.
     // Only the arrivals before `limit` (the end of the run): the stream has
-    // no end, and a generator that has fallen behind must still stop.
-    for (TimeUs t = now();; t = now()) {
+    // no end, and a generator that has fallen behind must still stop. Such
+    // a generator also goes back to its events now and then, or it would
+    // hear neither the statuses nor a signal.
+    const auto back_to_events = Clock::now() + std::chrono::milliseconds(100);
+    for (TimeUs t = now(); Clock::now() < back_to_events; t = now()) {
       const bool request_due = !due_.empty() && due_.begin()->first <= t;
       const bool arrival_due = next_arrival_.at <= t && next_arrival_.at < limit;
       if (arrival_due && (!request_due || next_arrival_.at <= due_.begin()->first)) {
@@ -131,8 +173,22 @@ class LoadGenerator {
     }
   }
 
+  void handle(const Event& e) {
+    if (const auto* s = std::get_if<wire::RequestStatus>(&e)) return on_status(*s);
+    const int sig = std::get<Stop>(e).signal;
+    if (tally_.stopped_by) {
+      second_signal_ = true;  // in finish(): give up waiting for the ends
+      return;
+    }
+    tally_.stopped_by = sig;
+    std::cerr << "mhm_loadgen: " << signal_name(sig) << ": stopping\n";
+  }
+
   std::optional<wire::UserReply> call(const wire::UserRequest& r) {
-    auto answer = client_.call(r, std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options_.timeout_s)));
+    return call(r, std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options_.timeout_s)));
+  }
+  std::optional<wire::UserReply> call(const wire::UserRequest& r, Clock::duration timeout) {
+    auto answer = client_.call(r, timeout);
     if (auto* reply = std::get_if<wire::UserReply>(&answer)) return *reply;
     std::cerr << "mhm_loadgen: " << std::get<mhm::clients::NoAnswer>(answer).what << "\n";
     return std::nullopt;
@@ -145,7 +201,9 @@ class LoadGenerator {
       return;
     }
     const int post = free_posts_.front();
-    if (a.priority != 1.0) call(mhm::clients::priority_request(a.user, a.priority));
+    const sim::Clientele::Person person = clientele_.who(a);
+    a.user = person.user;
+    if (person.set_priority) call(mhm::clients::priority_request(a.user, a.priority));
     auto reply = call(mhm::clients::play_request(a.user, post, a.disc));
     // A kiosk that greys out discs in use: the user picks another.
     for (int retry = 0; reply && !reply->ok() && workload_.resample_busy_discs && retry < 5 &&
@@ -161,6 +219,7 @@ class LoadGenerator {
     }
     ++tally_.accepted;
     free_posts_.pop_front();
+    clientele_.came(a.user);
     const std::uint64_t id = reply->request_id();
     Visit& v = visits_[id] = Visit{a, post};
     if (a.patience != core::kNever) v.give_up_due = due_.emplace(now() + a.patience, Timed{Due::GiveUp, id});
@@ -179,7 +238,7 @@ class LoadGenerator {
     if (state == core::RequestState::Playing && !v.playing) {
       v.playing = true;
       ++tally_.served;
-      tally_.waits_s.push_back(core::to_seconds(s.playing_at_us() - s.accepted_at_us()));
+      tally_.waits.add(core::to_seconds(s.playing_at_us() - s.accepted_at_us()));
       forget_due(v.give_up_due);
       v.stop_due = due_.emplace(now() + v.arrival.listening, Timed{Due::Stop, s.id()});
     }
@@ -201,6 +260,7 @@ class LoadGenerator {
     }
     // To the back: the manager disconnects a post a little after the end.
     free_posts_.push_back(v.post);
+    clientele_.left(v.arrival.user);
     visits_.erase(it);
   }
 
@@ -227,47 +287,41 @@ class LoadGenerator {
     call(mhm::clients::cancel_request(id));
   }
 
-  // The run is over: waiting users leave, listeners stop; their ends are
-  // awaited a little so the counts add up.
+  // The run is over (its duration, or a signal): waiting users leave,
+  // listeners stop; their ends are awaited a little so the counts add up.
+  // All of it within kFinishWall, less on a second signal; a user whose
+  // end did not come is cut off all the same.
   void finish() {
+    const auto deadline = Clock::now() + kFinishWall;
     for (auto& [id, v] : visits_) {
       v.cut_off = true;
-      call(v.playing ? mhm::clients::stop_request(v.arrival.user) : mhm::clients::cancel_request(id));
+      const auto left = deadline - Clock::now();
+      if (left <= Clock::duration::zero()) break;
+      call(v.playing ? mhm::clients::stop_request(v.arrival.user) : mhm::clients::cancel_request(id),
+           std::min(left, std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options_.timeout_s))));
     }
-    const auto deadline = Clock::now() + std::chrono::seconds(5);
-    while (!visits_.empty() && Clock::now() < deadline) {
-      if (auto s = statuses_.pop_until(Clock::now() + std::chrono::milliseconds(100))) on_status(*s);
+    while (!visits_.empty() && !second_signal_ && Clock::now() < deadline) {
+      if (auto e = events_.pop_until(std::min(deadline, Clock::now() + std::chrono::milliseconds(100)))) handle(*e);
     }
+    tally_.cut_off += visits_.size();
   }
 
   ManagerClient& client_;
+  Events& events_;
   Options options_;
   sim::Workload workload_;
   sim::Popularity popularity_;
-  int posts_;
+  sim::Clientele clientele_;  // who the arrivals are, and who is here
   sim::Rng rng_{12345};
   sim::ArrivalStream arrivals_;
   sim::Arrival next_arrival_;  // the one look-ahead
   DueList due_;                // stops and give-ups of the users in flight
   std::deque<int> free_posts_;  // least recently freed first
   std::map<std::uint64_t, Visit> visits_;
-  mhm::manager_dds::EventQueue<wire::RequestStatus> statuses_;
   Clock::time_point start_;
   Tally tally_;
+  bool second_signal_{false};
 };
-
-double percentile(std::vector<double> v, double q) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  const auto i = static_cast<std::size_t>(std::ceil(q * static_cast<double>(v.size()))) - 1;
-  return v[std::min(i, v.size() - 1)];
-}
-
-double mean(const std::vector<double>& v) {
-  double sum = 0;
-  for (double x : v) sum += x;
-  return v.empty() ? 0.0 : sum / static_cast<double>(v.size());
-}
 
 nlohmann::json summary(const Tally& t) {
   std::uint64_t rejected = 0;
@@ -275,12 +329,14 @@ nlohmann::json summary(const Tally& t) {
   return {{"requests", t.requests}, {"accepted", t.accepted},   {"served", t.served},
           {"done", t.done},         {"abandoned", t.abandoned}, {"rejected", rejected},
           {"rejected_by_reason", t.rejected}, {"failed", t.failed}, {"cut_off", t.cut_off},
-          {"no_free_post", t.no_post},        {"wait_mean_s", mean(t.waits_s)},
-          {"wait_p50_s", percentile(t.waits_s, 0.50)}, {"wait_p99_s", percentile(t.waits_s, 0.99)},
-          {"wait_max_s", percentile(t.waits_s, 1.0)}};
+          {"no_free_post", t.no_post},        {"wait_mean_s", t.waits.mean_s()},
+          {"wait_p50_s", t.waits.percentile(0.50)}, {"wait_p99_s", t.waits.percentile(0.99)},
+          {"wait_max_s", t.waits.max_s()},
+          {"ended_by", t.stopped_by ? signal_name(t.stopped_by) : "duration"}};
 }
 
 void print_text(const nlohmann::json& s) {
+  if (s["ended_by"] != "duration") std::cout << "mhm_loadgen: stopped by " << s["ended_by"].get<std::string>() << "\n";
   std::cout << "mhm_loadgen: requests " << s["requests"] << ", served " << s["served"] << ", abandoned "
             << s["abandoned"] << ", rejected " << s["rejected"];
   if (!s["rejected_by_reason"].empty()) std::cout << " " << s["rejected_by_reason"].dump();
@@ -291,23 +347,26 @@ void print_text(const nlohmann::json& s) {
             << s["wait_max_s"].get<double>() << " s (plant time)\n";
 }
 
-// The plant's discs and posts: from --config, else from the manager's snapshot.
-std::optional<std::pair<int, int>> plant_size(ManagerClient& client, const Options& o) {
-  if (!o.common.config.empty()) {
-    auto cfg = wire::load_config(o.common);
-    if (auto* err = std::get_if<std::string>(&cfg)) {
-      std::cerr << "mhm_loadgen: " << *err << "\n";
-      return std::nullopt;
-    }
-    const auto& c = std::get<core::PlantConfig>(cfg);
-    return std::pair{c.discs, c.posts};
-  }
+// The plant's file, when given (--posts applied); no file is no error.
+std::variant<std::optional<core::PlantConfig>, std::string> plant_file(const Options& o) {
+  if (o.common.config.empty()) return std::optional<core::PlantConfig>{};
+  auto cfg = wire::load_config(o.common);
+  if (auto* err = std::get_if<std::string>(&cfg)) return *err;
+  return std::optional<core::PlantConfig>(std::get<core::PlantConfig>(std::move(cfg)));
+}
+
+// The plant's discs and posts: from its file, else from the manager's snapshot.
+std::optional<PlantSize> plant_size(ManagerClient& client, const std::optional<core::PlantConfig>& file,
+                                    const Options& o) {
+  if (file) return PlantSize{file->discs, file->posts, file->users.default_priority};
   const auto s = client.snapshot(std::chrono::seconds(static_cast<int>(o.timeout_s)));
   if (!s) {
     std::cerr << "mhm_loadgen: no manager answered (no plant snapshot); give --config or check --domain\n";
     return std::nullopt;
   }
-  return std::pair{static_cast<int>(s->disc_place().size()), core::PlantConfig{}.posts};
+  // The default priority factor is not in the snapshot: the built-in one is
+  // assumed (a plant file with another makes regulars of other arrivals).
+  return PlantSize{static_cast<int>(s->disc_place().size()), static_cast<int>(s->posts())};
 }
 
 std::optional<sim::Workload> workload_of(const Options& o) {
@@ -327,7 +386,8 @@ int main(int argc, char** argv) {
   Options o;
   wire::add_common_options(app, o.common, wire::kAllFlags, false);
   app.add_option("--rate", o.rate_per_min, "arrivals per (plant) minute; default: the workload's")->check(CLI::PositiveNumber);
-  app.add_option("--duration", o.duration_s, "wall seconds")->check(CLI::PositiveNumber)->capture_default_str();
+  app.add_option("--duration", o.duration_s, "wall seconds; default: until SIGINT or SIGTERM")
+      ->check(CLI::PositiveNumber);
   app.add_option("--seed", o.seed)->capture_default_str();
   app.add_option("--workload", o.workload, "sim/workloads/*.yaml; default: Poisson, Zipf 0.8, 60 s listening")
       ->check(CLI::ExistingFile);
@@ -337,15 +397,32 @@ int main(int argc, char** argv) {
 
   const auto workload = workload_of(o);
   if (!workload) return 2;
+  const auto file = plant_file(o);
+  if (const auto* err = std::get_if<std::string>(&file)) {
+    std::cerr << "mhm_loadgen: " << *err << "\n";
+    return 2;
+  }
+  // Statuses and signals meet on one queue, which outlives both sources.
+  Events events;
+  // Before the participant: its threads inherit the blocked signals. A
+  // signal before the run starts ends it at once, with its (empty) summary.
+  wire::ShutdownSignals signals;
+  signals.on_signal([&events](int sig) { events.push(Stop{sig}); });
   auto made = ManagerClient::create(wire::node_options(o.common, "mhm_loadgen"));
   if (const auto* err = std::get_if<wire::NodeError>(&made)) {
     std::cerr << "mhm_loadgen: " << err->message << "\n";
     return 3;
   }
   ManagerClient& client = *std::get<std::unique_ptr<ManagerClient>>(made);
-  const auto size = plant_size(client, o);
+  client.on_status([&events](const wire::RequestStatus& s) { events.push(s); });
+  const auto size = plant_size(client, std::get<std::optional<core::PlantConfig>>(file), o);
   if (!size) return 3;
-  LoadGenerator generator(client, o, *workload, size->first, size->second);
+  const auto posts = mhm::clients::load_posts(size->posts, *workload);
+  if (const auto* err = std::get_if<std::string>(&posts)) {
+    std::cerr << "mhm_loadgen: " << *err << "\n";
+    return 2;
+  }
+  LoadGenerator generator(client, events, o, *workload, *size, std::get<int>(posts));
   const auto s = summary(generator.run());
   if (o.json) {
     std::cout << s.dump() << "\n";

@@ -73,8 +73,21 @@ ProcessGroup::Child* ProcessGroup::find(const std::string& name) {
 bool ProcessGroup::reap(Child& c, bool block) {
   if (c.reaped) return true;
   int status = 0;
-  if (::waitpid(c.pid, &status, block ? 0 : WNOHANG) == c.pid) c.reaped = true;
-  return c.reaped;
+  if (::waitpid(c.pid, &status, block ? 0 : WNOHANG) != c.pid) return false;
+  c.reaped = true;
+  c.exit = WIFEXITED(status) ? ChildExit{WEXITSTATUS(status), 0} : ChildExit{-1, WTERMSIG(status)};
+  return true;
+}
+
+std::optional<ChildExit> ProcessGroup::wait_exit(const std::string& name, std::chrono::milliseconds within) {
+  Child* c = find(name);
+  if (c == nullptr) return std::nullopt;
+  const auto deadline = Clock::now() + within;
+  while (!reap(*c, false)) {
+    if (Clock::now() >= deadline) return std::nullopt;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return c->exit;
 }
 
 bool ProcessGroup::running(const std::string& name) {

@@ -31,6 +31,8 @@ class ProcessGroup {
   bool running(const std::string& name);
   // Sends `sig` to one process.
   void signal(const std::string& name, int sig);
+  // How the named process ended, once it has, within `within`.
+  std::optional<ChildExit> wait_exit(const std::string& name, std::chrono::milliseconds within);
   // SIGTERM to the group, SIGKILL to what is left after `grace`, reap all.
   void stop_all(std::chrono::milliseconds grace = std::chrono::milliseconds(2000));
 
@@ -42,6 +44,7 @@ class ProcessGroup {
     std::string name;
     pid_t pid{-1};
     bool reaped{false};
+    ChildExit exit{};  // once reaped
   };
   Child* find(const std::string& name);
   bool reap(Child& c, bool block);
