@@ -7,6 +7,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <thread>
@@ -144,21 +145,28 @@ bool Children::all_gone() const {
   return true;
 }
 
-std::vector<Line> Children::stop_all(std::chrono::milliseconds grace) {
+std::vector<Line> Children::stop(std::chrono::milliseconds grace, const std::function<bool(const Child&)>& which) {
   std::vector<Line> out;
+  const auto running = [&](const Child& c) { return !c.wait_status && which(c); };
+  const auto none_left = [&] { return std::none_of(children_.begin(), children_.end(), running); };
   for (const auto& c : children_)
-    if (!c.wait_status) ::kill(c.pid, SIGTERM);
+    if (running(c)) ::kill(c.pid, SIGTERM);
   const auto deadline = std::chrono::steady_clock::now() + grace;
-  while (!all_gone() && std::chrono::steady_clock::now() < deadline) {
+  while (!none_left() && std::chrono::steady_clock::now() < deadline) {
     auto lines = poll(std::chrono::milliseconds(20));
     out.insert(out.end(), lines.begin(), lines.end());
   }
   for (const auto& c : children_)
-    if (!c.wait_status) ::kill(c.pid, SIGKILL);
-  while (!all_gone()) {
+    if (running(c)) ::kill(c.pid, SIGKILL);
+  while (!none_left()) {
     auto lines = poll(std::chrono::milliseconds(20));
     out.insert(out.end(), lines.begin(), lines.end());
   }
+  return out;
+}
+
+std::vector<Line> Children::stop_all(std::chrono::milliseconds grace) {
+  auto out = stop(grace, [](const Child&) { return true; });
   for (auto& c : children_) {
     if (c.out_fd >= 0) {
       ::close(c.out_fd);

@@ -6,6 +6,7 @@
 #include <sys/types.h>
 
 #include <chrono>
+#include <functional>
 #include <optional>
 #include <string>
 #include <variant>
@@ -49,7 +50,10 @@ class Children {
   // Children reaped since the last call.
   std::vector<const Child*> exited();
 
-  // SIGTERM to all, SIGKILL after `grace` to what is left; reaps every one.
+  // SIGTERM to the children `which` selects, SIGKILL after `grace` to what
+  // is left of them; reaps them. Meanwhile every child's lines are read.
+  std::vector<Line> stop(std::chrono::milliseconds grace, const std::function<bool(const Child&)>& which);
+  // stop() for all; closes every pipe.
   std::vector<Line> stop_all(std::chrono::milliseconds grace);
   bool all_gone() const;
   const std::vector<Child>& all() const { return children_; }

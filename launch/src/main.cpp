@@ -1,9 +1,12 @@
-// mhm_launch FILE [--domain N] [--time-scale X] [--load R] [--transport T] [--bin-dir DIR]
+// mhm_launch FILE [--domain N] [--time-scale X] [--load R [--load-duration S]]
+//                  [--workload FILE] [--transport T] [--bin-dir DIR]
 // Starts the manager and every agent of the plant in FILE as separate
 // processes, prefixes their lines with their names, keeps a one-line summary
-// from mhm/plant_state, and stops them all on Ctrl-C or SIGTERM.
+// from mhm/plant_state, and stops them all on Ctrl-C or SIGTERM: the load
+// generator first, so that it can still cut its users off at the manager
+// and print its summary, then the others.
 // Exit: 0 after a requested stop, 1 when a process failed to start or ended
-// early (or the manager ended), 2 on bad arguments or config.
+// early (or the manager ended), 2 on bad arguments, config or workload.
 
 #include <signal.h>
 #include <sys/signalfd.h>
@@ -15,6 +18,7 @@
 #include <sstream>
 
 #include "children.hpp"
+#include "mhm/sim/workload.hpp"
 #include "mhm/wire/cli.hpp"
 #include "mhm/wire/qos.hpp"
 #include "mhm/wire/topics.hpp"
@@ -25,6 +29,11 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 namespace fs = std::filesystem;
+
+// The load generator's time to stop: a call to the manager under way (its
+// --timeout, 5 s) and then its finish (cancels, stops and their ends, 5 s
+// at most), with some room for a slow machine. It usually takes a second.
+constexpr std::chrono::milliseconds kLoadgenGrace{12000};
 
 std::string own_dir() {
   std::error_code ec;
@@ -122,7 +131,9 @@ bool Launcher::start_all() {
   }
   std::ostringstream o;
   o << "started " << children.all().size() << " processes on domain " << options.domain << " (" << options.transport
-    << ", time scale " << options.time_scale << ")";
+    << ", time scale " << options.time_scale;
+  if (options.posts) o << ", " << *options.posts << " posts from the workload";
+  o << ")";
   console.note(o.str());
   return true;
 }
@@ -130,7 +141,7 @@ bool Launcher::start_all() {
 bool Launcher::on_exit(const Child& c, bool starting) {
   const std::string how = describe_wait_status(*c.wait_status);
   const bool clean = WIFEXITED(*c.wait_status) && WEXITSTATUS(*c.wait_status) == 0;
-  if (c.spec.name == "loadgen" && clean && !starting) {
+  if (c.spec.name == kLoadgenName && clean && !starting) {
     console.note("the load generator finished");
     return true;
   }
@@ -181,6 +192,7 @@ int Launcher::run(int signal_fd, const wire::NodeOptions& node_options) {
     if (children.all_gone()) stop = true;
   }
   node.reset();
+  show(children.stop(kLoadgenGrace, [](const Child& c) { return c.spec.name == kLoadgenName; }));
   show(children.stop_all(std::chrono::milliseconds(3000)));
   int clean = 0;
   for (const Child* c : children.exited()) {
@@ -208,10 +220,12 @@ int main(int argc, char** argv) {
   auto* load_opt = app.add_option("--load", load, "start mhm_loadgen with this many requests per minute")
                        ->check(CLI::PositiveNumber);
   double load_duration = 0.0;
-  auto* duration_opt = app.add_option("--load-duration", load_duration, "seconds of load (mhm_loadgen --duration)")
+  auto* duration_opt = app.add_option("--load-duration", load_duration,
+                                      "wall seconds of load (mhm_loadgen --duration); default: as long as the launch")
                            ->check(CLI::PositiveNumber);
   std::string workload;
-  auto* workload_opt = app.add_option("--workload", workload, "mhm_loadgen --workload FILE")->check(CLI::ExistingFile);
+  auto* workload_opt = app.add_option("--workload", workload, "mhm_loadgen --workload FILE; its posts are the plant's")
+                           ->check(CLI::ExistingFile);
   options.bin_dir = launch::own_dir();
   app.add_option("--bin-dir", options.bin_dir, "where the mhm binaries are")->capture_default_str();
   bool no_manager = false;
@@ -226,6 +240,22 @@ int main(int argc, char** argv) {
   if (auto* err = std::get_if<core::ConfigError>(&loaded)) {
     std::cerr << "config refused: " << err->message() << "\n";
     return 2;
+  }
+  if (workload_opt->count()) {
+    // Read here too, for its posts: the whole plant gets them (--posts),
+    // as mhm_sim's plant does; a bad file stops the launch before anything starts.
+    auto w = sim::load_workload(workload);
+    if (auto* err = std::get_if<sim::WorkloadError>(&w)) {
+      std::cerr << "workload refused: " << err->message() << "\n";
+      return 2;
+    }
+    auto with_posts = sim::plant_for(std::get<core::PlantConfig>(loaded), std::get<sim::Workload>(w));
+    if (auto* err = std::get_if<std::string>(&with_posts)) {
+      std::cerr << "config refused: " << *err << "\n";
+      return 2;
+    }
+    loaded = std::get<core::PlantConfig>(std::move(with_posts));
+    if (std::get<sim::Workload>(w).posts) options.posts = std::get<core::PlantConfig>(loaded).posts;
   }
   options.domain = common.domain;
   options.transport = common.transport;

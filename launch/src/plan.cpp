@@ -21,6 +21,7 @@ std::vector<ProcessSpec> plant_processes(const core::PlantConfig& cfg, const Lau
     ProcessSpec p{std::move(name), o.bin_dir + "/" + binary, std::move(args)};
     if (with_plant) {
       p.args.insert(p.args.end(), {"--config", o.plant_file, "--time-scale", number(o.time_scale)});
+      if (o.posts) p.args.insert(p.args.end(), {"--posts", std::to_string(*o.posts)});
     }
     p.args.insert(p.args.end(), dds.begin(), dds.end());
     return p;
@@ -35,13 +36,13 @@ std::vector<ProcessSpec> plant_processes(const core::PlantConfig& cfg, const Lau
   out.push_back(spec(core::to_string(core::switching_matrix()), "mhm_switching_matrix", {}, true));
   if (o.load_rate_per_min) {
     std::vector<std::string> args{"--rate", number(*o.load_rate_per_min)};
-    // Without a duration the load lasts a day of wall time. (The day was
-    // chosen when the load generator drew its whole trace before its first
-    // request; it now draws as it goes, so a longer default would cost
-    // nothing up front.)
-    args.insert(args.end(), {"--duration", number(o.load_duration_s.value_or(24.0 * 3600))});
+    // Without a duration the load lasts as long as the launch: the load
+    // generator runs until it is stopped (it draws its arrivals as it goes
+    // and keeps its waits in fixed memory, so an open end costs nothing),
+    // and then prints its summary.
+    if (o.load_duration_s) args.insert(args.end(), {"--duration", number(*o.load_duration_s)});
     if (o.workload) args.insert(args.end(), {"--workload", *o.workload});
-    out.push_back(spec("loadgen", "mhm_loadgen", args, true));
+    out.push_back(spec(kLoadgenName, "mhm_loadgen", args, true));
   }
   return out;
 }

@@ -38,7 +38,7 @@ endif()
 if(TARGET mhm_linear_element AND TARGET mhm_launch)
   set(MHM_AGENT_BINARIES mhm_linear_element mhm_carousel mhm_player mhm_switching_matrix)
   mhm_gtest(mhm_agents_test LABEL integration TIMEOUT 60 SOURCES agents_test.cpp LIBS mhm_wire)
-  mhm_gtest(mhm_agents_launch_test LABEL integration TIMEOUT 90 SOURCES agents_launch_test.cpp LIBS mhm_wire
+  mhm_gtest(mhm_agents_launch_test LABEL integration TIMEOUT 120 SOURCES agents_launch_test.cpp LIBS mhm_wire
     PROPERTIES RESOURCE_LOCK mhm_whole_plant)
   foreach(t mhm_agents_test mhm_agents_launch_test)
     target_compile_definitions(${t} PRIVATE
@@ -47,4 +47,8 @@ if(TARGET mhm_linear_element AND TARGET mhm_launch)
       MHM_PLANT_YAML="${PROJECT_SOURCE_DIR}/launch/plant.yaml")
     add_dependencies(${t} ${MHM_AGENT_BINARIES} mhm_launch)
   endforeach()
+  # The launcher's whole plant with a load: the manager and the loadgen too.
+  if(TARGET mhm_manager AND TARGET mhm_loadgen)
+    add_dependencies(mhm_agents_launch_test mhm_manager mhm_loadgen)
+  endif()
 endif()

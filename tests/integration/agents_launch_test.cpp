@@ -1,6 +1,8 @@
 // mhm_launch over loopback DDS, each test on its own domain: it starts every
 // agent the plant implies, stops them all on SIGTERM, fails when a process
 // cannot start or ends early, and leaves nothing behind, even when killed.
+// With a load and no --load-duration, the load generator runs until the
+// launch stops, and its summary is in the launch's output.
 #include <dirent.h>
 #include <fcntl.h>
 #include <signal.h>
@@ -14,6 +16,7 @@
 #include <fstream>
 #include <functional>
 #include <optional>
+#include <regex>
 #include <set>
 #include <string>
 #include <thread>
@@ -169,6 +172,40 @@ TEST(Launch, FailsWhenAProcessEndsWhileStarting) {
   EXPECT_NE(text.find("player refuses to start"), std::string::npos) << "its output, prefixed:\n" << text;
   EXPECT_NE(text.find("ended (exit code 3) while starting"), std::string::npos) << text;
   fs::remove_all(dir);
+}
+
+std::string slurp(const std::string& path) {
+  std::ifstream in(path);
+  std::string text;
+  for (std::string line; std::getline(in, line);) text += line + "\n";
+  return text;
+}
+
+TEST(Launch, StopsTheLoadGeneratorFirstAndShowsItsSummary) {
+  const int domain = 209;
+  const std::string log = "/tmp/mhm_launch_test_209.log";
+  // The launch truncates it only once started: a previous run's lines must
+  // not pass for this one's.
+  fs::remove(log);
+  // The whole plant and an open-ended load: the launch's default.
+  Launch launch({MHM_PLANT_YAML, "--domain", std::to_string(domain), "--time-scale", "10", "--load", "12"}, log);
+  // Not a terminal: a "summary" line every 5 s once it changed. A user
+  // served shows the load is on.
+  const std::regex served(R"(summary +\| .*served [1-9])");
+  ASSERT_TRUE(eventually([&] { return std::regex_search(slurp(log), served); }, 60s)) << slurp(log);
+  launch.signal(SIGTERM);
+  EXPECT_EQ(launch.wait_exit(30s), 0) << slurp(log);
+  const std::string text = slurp(log);
+  const auto summary = text.find("loadgen           | mhm_loadgen: requests ");
+  ASSERT_NE(summary, std::string::npos) << "no loadgen summary in:\n" << text;
+  EXPECT_NE(text.find("loadgen           | mhm_loadgen: wait mean "), std::string::npos) << text;
+  EXPECT_NE(text.find("loadgen           | mhm_loadgen: stopped by SIGTERM"), std::string::npos) << text;
+  // Stopped first: the manager was still there for its cancels.
+  const auto manager_stopping = text.find("signal 15: stopping");
+  ASSERT_NE(manager_stopping, std::string::npos) << text;
+  EXPECT_LT(summary, manager_stopping) << text;
+  EXPECT_EQ(text.find("loadgen stopped ("), std::string::npos) << "it exits 0 on SIGTERM:\n" << text;
+  EXPECT_EQ(processes_on_domain(domain), 0);
 }
 
 TEST(Launch, NothingOutlivesAKilledLauncher) {
