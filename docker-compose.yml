@@ -114,7 +114,7 @@ services:
   loadgen:
     <<: *mhm
     hostname: loadgen
-    command: ["mhm_loadgen", "--config", "/opt/mhm/plant.yaml", "--transport", "udp", "--time-scale", "${MHM_TIME_SCALE:-50}", "--rate", "${MHM_LOAD:-2}", "--duration", "31536000"]
+    command: ["mhm_loadgen", "--config", "/opt/mhm/plant.yaml", "--transport", "udp", "--time-scale", "${MHM_TIME_SCALE:-50}", "--rate", "${MHM_LOAD:-2}"]
     depends_on: [manager]
   # mhmctl for operators: docker-compose run --rm ctl play --user u --post 1 --disc 5
   ctl:
