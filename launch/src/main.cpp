@@ -228,6 +228,10 @@ int main(int argc, char** argv) {
                            ->check(CLI::ExistingFile);
   options.bin_dir = launch::own_dir();
   app.add_option("--bin-dir", options.bin_dir, "where the mhm binaries are")->capture_default_str();
+  std::string state_dir;
+  auto* state_opt = app.add_option("--state-dir", state_dir,
+                                   "keep the manager's store (mhm.db) and the devices' state files here, "
+                                   "so the next launch resumes the library as it was");
   bool no_manager = false;
   app.add_flag("--no-manager", no_manager, "agents only (tests, or a manager run elsewhere)");
   double startup_s = 3.0;
@@ -264,6 +268,15 @@ int main(int argc, char** argv) {
   if (duration_opt->count()) options.load_duration_s = load_duration;
   if (workload_opt->count()) options.workload = workload;
   options.with_manager = !no_manager;
+  if (state_opt->count()) {
+    std::error_code made;
+    std::filesystem::create_directories(state_dir, made);
+    if (made) {
+      std::cerr << "state directory " << state_dir << " cannot be made: " << made.message() << "\n";
+      return 2;
+    }
+    options.state_dir = state_dir;
+  }
 
   // Signals become readable on a descriptor, handled in the main loop.
   sigset_t set;

@@ -1,5 +1,7 @@
 #include "plan.hpp"
 
+#include <algorithm>
+
 #include "mhm/wire/qos.hpp"
 
 namespace mhm::launch {
@@ -15,6 +17,12 @@ std::string number(double v) {
 
 }  // namespace
 
+std::string state_file(const std::string& state_dir, const std::string& process_name) {
+  std::string name = process_name;
+  std::replace(name.begin(), name.end(), '/', '_');
+  return state_dir + "/" + name + ".state";
+}
+
 std::vector<ProcessSpec> plant_processes(const core::PlantConfig& cfg, const LaunchOptions& o) {
   const std::vector<std::string> dds{"--domain", std::to_string(o.domain), "--transport", o.transport};
   auto spec = [&](std::string name, const std::string& binary, std::vector<std::string> args, bool with_plant) {
@@ -24,6 +32,9 @@ std::vector<ProcessSpec> plant_processes(const core::PlantConfig& cfg, const Lau
       if (o.posts) p.args.insert(p.args.end(), {"--posts", std::to_string(*o.posts)});
     }
     p.args.insert(p.args.end(), dds.begin(), dds.end());
+    if (o.state_dir && p.name == "manager") p.args.insert(p.args.end(), {"--db", *o.state_dir + "/mhm.db"});
+    else if (o.state_dir && with_plant && p.name != kLoadgenName)
+      p.args.insert(p.args.end(), {"--state-file", state_file(*o.state_dir, p.name)});
     return p;
   };
   std::vector<ProcessSpec> out;

@@ -24,10 +24,16 @@ struct LaunchOptions {
   std::optional<double> load_duration_s;     // mhm_loadgen --duration; none: as long as the launch
   std::optional<std::string> workload;       // mhm_loadgen --workload
   std::optional<int> posts;                  // --posts for every process (the workload's)
+  // Where the plant keeps its state between launches: the manager's store
+  // (--db DIR/mhm.db) and each simulated device's own record (--state-file),
+  // so a new launch finds every disc where the last one left it.
+  std::optional<std::string> state_dir;
   bool with_manager{true};
 };
 
 std::vector<ProcessSpec> plant_processes(const core::PlantConfig& cfg, const LaunchOptions& o);
+// The state file of an agent process in `state_dir` ("linear_element/2" -> linear_element_2.state).
+std::string state_file(const std::string& state_dir, const std::string& process_name);
 
 // The name plant_processes gives the load generator: it is stopped first,
 // while the manager can still answer its cancels.

@@ -49,6 +49,7 @@ if(TARGET mhm_linear_element AND TARGET mhm_launch)
   endforeach()
   # The launcher's whole plant with a load: the manager and the loadgen too.
   if(TARGET mhm_manager AND TARGET mhm_loadgen)
-    add_dependencies(mhm_agents_launch_test mhm_manager mhm_loadgen)
+    add_dependencies(mhm_agents_launch_test mhm_manager mhm_loadgen mhmctl)
+    target_compile_definitions(mhm_agents_launch_test PRIVATE MHM_MHMCTL_BIN="$<TARGET_FILE:mhmctl>")
   endif()
 endif()

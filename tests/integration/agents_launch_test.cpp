@@ -220,3 +220,60 @@ TEST(Launch, NothingOutlivesAKilledLauncher) {
 
 }  // namespace
 }  // namespace mhm
+
+namespace mhm::testing {
+namespace {
+
+// mhmctl's exit code and standard output.
+std::pair<int, std::string> mhmctl(int domain, const std::string& args) {
+  const std::string cmd = std::string(MHM_MHMCTL_BIN) + " --domain " + std::to_string(domain) + " " + args + " 2>&1";
+  std::string out;
+  FILE* p = ::popen(cmd.c_str(), "r");
+  if (!p) return {-1, "popen failed"};
+  char buf[512];
+  while (std::fgets(buf, sizeof buf, p)) out += buf;
+  const int status = ::pclose(p);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+TEST(Launch, WithAStateDirTheNextLaunchResumesTheLibraryAsItWas) {
+  const int domain = 210;
+  const fs::path dir = fs::temp_directory_path() / "mhm_launch_test_state_210";
+  fs::remove_all(dir);
+  const std::vector<std::string> args{MHM_PLANT_YAML, "--domain", std::to_string(domain), "--time-scale", "50",
+                                      "--state-dir", dir.string()};
+  std::string where_before;
+  {
+    Launch launch(args, "/tmp/mhm_launch_test_210a.log");
+    ASSERT_TRUE(eventually([&] { return mhmctl(domain, "status").second.find("out of service: none") != std::string::npos; },
+                           30s))
+        << slurp("/tmp/mhm_launch_test_210a.log");
+    const auto played = mhmctl(domain, "play --user ana --post 3 --disc 117 --wait 60");
+    ASSERT_EQ(played.first, 0) << played.second;
+    where_before = mhmctl(domain, "where --disc 117").second;
+    ASSERT_NE(where_before.find("player"), std::string::npos) << where_before;
+    launch.signal(SIGTERM);  // stopped while the disc plays
+    ASSERT_EQ(launch.wait_exit(30s), 0) << slurp("/tmp/mhm_launch_test_210a.log");
+  }
+  EXPECT_TRUE(fs::exists(dir / "mhm.db"));
+  EXPECT_TRUE(fs::exists(dir / "linear_element_0.state"));
+  EXPECT_TRUE(fs::exists(dir / "switching_matrix.state"));
+  {
+    Launch launch(args, "/tmp/mhm_launch_test_210b.log");
+    ASSERT_TRUE(eventually([&] { return mhmctl(domain, "where --disc 117").second == where_before; }, 30s))
+        << "the disc is not where the last launch left it: " << mhmctl(domain, "where --disc 117").second
+        << slurp("/tmp/mhm_launch_test_210b.log");
+    EXPECT_NE(slurp("/tmp/mhm_launch_test_210b.log").find("restarting with 1 request(s) in progress"),
+              std::string::npos);
+    // The listener of the last launch is still there: she stops, the disc goes home.
+    const auto stopped = mhmctl(domain, "stop --user ana");
+    EXPECT_EQ(stopped.first, 0) << stopped.second;
+    launch.signal(SIGTERM);
+    EXPECT_EQ(launch.wait_exit(30s), 0);
+  }
+  EXPECT_EQ(processes_on_domain(domain), 0);
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace mhm::testing
