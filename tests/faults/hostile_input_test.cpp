@@ -99,16 +99,18 @@ TEST_F(Hostile, GarbageOnTheAgentTopicsIsIgnoredAndServingGoesOn) {
   ASSERT_TRUE(std::holds_alternative<std::unique_ptr<wire::Node>>(made));
   auto node = std::get<std::unique_ptr<wire::Node>>(std::move(made));
   const auto limits = wire::limits_for(plant.config());
-  // In a partition of no agent: the manager hears every partition.
-  const wire::Node::Partitions forged{"forged"};
+  // In the carousel's partition, which the manager and every linear element
+  // hear, and in one of no agent.
+  const wire::Node::Partitions forged{"carousel", "forged"};
   auto reports = node->writer<wire::Report>(wire::topics::kReport, wire::qos::stream_writer(), nullptr, forged);
   auto statuses = node->writer<wire::AgentStatus>(wire::topics::kAgentStatus, wire::qos::agent_status_writer(limits),
                                                   nullptr, forged);
   // Matched first: a volatile sample written before would simply be lost.
-  const auto matched = [](eprosima::fastdds::dds::DataWriter* w) {
+  const int hearers = 1 + plant.config().columns;  // the manager and every linear element
+  const auto matched = [&](eprosima::fastdds::dds::DataWriter* w) {
     eprosima::fastdds::dds::PublicationMatchedStatus st;
     w->get_publication_matched_status(st);
-    return st.current_count > 0;
+    return st.current_count >= hearers;
   };
   ASSERT_TRUE(eventually([&] { return matched(reports.raw()) && matched(statuses.raw()); }, 10s));
   for (int i = 0; i < 200; ++i) {
@@ -137,7 +139,8 @@ TEST_F(Hostile, GarbageOnTheAgentTopicsIsIgnoredAndServingGoesOn) {
   statuses.write(wrong_size);
   // The reports reached the manager (it hears every partition) and were
   // refused. The statuses of unknown agents never get that far: the status
-  // reader holds one instance per agent of the plant and drops other keys.
+  // reader holds one instance per agent of the plant, all taken, and drops
+  // a sample of any new key.
   const std::string log = plant.processes().log_path("manager");
   const auto since = std::chrono::system_clock::time_point{};
   EXPECT_TRUE(eventually([&] { return logged_at(log, "ignored a malformed report", since).has_value(); }, 5s)) << log;

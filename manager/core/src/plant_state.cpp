@@ -128,17 +128,24 @@ std::optional<std::string> PlantState::reachable(int column, const Place& p) con
 void PlantState::mirror(const Action& a) {
   const int c = a.agent.index;
   switch (a.kind) {
-    case ActionKind::Pick:
-      if (a.agent.kind != AgentKind::LinearElement || c < 0 || c >= columns_ || !known_disc(a.disc)) return;
-      if (a.place.kind == PlaceKind::Player && valid_place(*this, a.place))
-        player_mode_[ix(a.place.index)] = PlayerMode::Empty;
-      put(a.disc, gripper_place(c));
+    case ActionKind::Pick: {
+      if (a.agent.kind != AgentKind::LinearElement || c < 0 || c >= columns_ || !valid_place(*this, a.place)) return;
+      // The disc the report names, else what this picture had there.
+      const DiscId d = known_disc(a.disc) ? a.disc : *at(a.place);
+      if (!known_disc(d)) return;
+      if (a.place.kind == PlaceKind::Player) player_mode_[ix(a.place.index)] = PlayerMode::Empty;
+      if (DiscId* source = at(a.place); *source != d && known_disc(*source)) put(*source, Place{});  // stale: it is empty
+      put(d, gripper_place(c));
       return;
-    case ActionKind::Place:
-      if (a.agent.kind != AgentKind::LinearElement || !known_disc(a.disc) || !valid_place(*this, a.place)) return;
-      put(a.disc, a.place);
+    }
+    case ActionKind::Place: {
+      if (a.agent.kind != AgentKind::LinearElement || c < 0 || c >= columns_ || !valid_place(*this, a.place)) return;
+      const DiscId d = known_disc(a.disc) ? a.disc : gripper_[ix(c)];
+      if (!known_disc(d)) return;
+      put(d, a.place);
       if (a.place.kind == PlaceKind::Player) player_mode_[ix(a.place.index)] = PlayerMode::Tray;
       return;
+    }
     case ActionKind::Load:
     case ActionKind::Play:
     case ActionKind::Eject:

@@ -2,6 +2,8 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
+
 #include "mhm/manager_dds/protocol.hpp"
 #include "mhm/wire/convert.hpp"
 #include "mhm/manager_dds/snapshot.hpp"
@@ -19,8 +21,11 @@ eprosima::fastrtps::rtps::GuidPrefix_t participant_of(const dds::InstanceHandle_
 }  // namespace
 
 std::vector<AgentLiveliness> AgentDirectory::saw_status(const dds::InstanceHandle_t& writer, core::AgentId agent) {
+  return saw_status(participant_of(writer), agent);
+}
+
+std::vector<AgentLiveliness> AgentDirectory::saw_status(const Participant& p, core::AgentId agent) {
   std::lock_guard lock(mutex_);
-  const Participant p = participant_of(writer);
   if (const auto old = participant_of_.find(agent); old != participant_of_.end() && old->second != p) {
     agent_of_.erase(old->second);  // the agent restarted as a new participant
   }
@@ -38,22 +43,25 @@ std::vector<AgentLiveliness> AgentDirectory::status_lost(const dds::InstanceHand
 
 std::vector<AgentLiveliness> AgentDirectory::command_reader(const dds::InstanceHandle_t& reader,
                                                             core::AgentId partition, bool matched) {
+  return command_reader(participant_of(reader), partition, matched);
+}
+
+std::vector<AgentLiveliness> AgentDirectory::command_reader(const Participant& p, core::AgentId partition,
+                                                            bool matched) {
   std::lock_guard lock(mutex_);
-  if (matched) {
-    command_readers_.insert({participant_of(reader), partition});
-  } else {
-    command_readers_.erase({participant_of(reader), partition});
-  }
+  if (matched) command_readers_.insert({p, core::to_string(partition)});
+  else command_readers_.erase({p, core::to_string(partition)});
   return changes();
 }
 
 std::vector<AgentLiveliness> AgentDirectory::report_writer(const dds::InstanceHandle_t& writer, bool matched) {
+  return report_writer(participant_of(writer), matched);
+}
+
+std::vector<AgentLiveliness> AgentDirectory::report_writer(const Participant& p, bool matched) {
   std::lock_guard lock(mutex_);
-  if (matched) {
-    report_writers_.insert(participant_of(writer));
-  } else {
-    report_writers_.erase(participant_of(writer));
-  }
+  if (matched) report_writers_.insert(p);
+  else report_writers_.erase(p);
   return changes();
 }
 
@@ -61,7 +69,10 @@ std::vector<AgentLiveliness> AgentDirectory::changes() {
   std::vector<AgentLiveliness> changed;
   for (const auto& [agent, alive] : status_alive_) {
     const Participant& p = participant_of_.at(agent);
-    const bool ready = alive && command_readers_.count({p, agent}) > 0 && report_writers_.count(p) > 0;
+    const auto partitions = wire::command_partitions(agent, config_);
+    const bool hears_all = std::all_of(partitions.begin(), partitions.end(),
+                                       [&](const std::string& w) { return command_readers_.count({p, w}) > 0; });
+    const bool ready = alive && hears_all && report_writers_.count(p) > 0;
     bool& was = ready_[agent];
     if (ready != was) changed.push_back({agent, ready});
     was = ready;
@@ -169,7 +180,7 @@ std::variant<std::unique_ptr<ManagerNode>, wire::NodeError> ManagerNode::create(
 }
 
 ManagerNode::ManagerNode(std::unique_ptr<wire::Node> node, const core::PlantConfig& cfg)
-    : node_(std::move(node)), config_(cfg), limits_(wire::limits_for(cfg)) {
+    : node_(std::move(node)), config_(cfg), limits_(wire::limits_for(cfg)), agents_(cfg) {
   statuses_ = node_->writer<wire::RequestStatus>(wire::topics::kRequestStatus,
                                                  wire::qos::request_status_writer(limits_));
   replies_ = node_->writer<wire::UserReply>(wire::topics::kUserReply, reply_writer_qos(limits_));

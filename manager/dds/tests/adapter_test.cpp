@@ -177,3 +177,44 @@ TEST_F(AdapterTest, ARequestThatLeadsToACommandCountsInTheDispatchLatency) {
 
 }  // namespace
 }  // namespace mhm::manager_dds
+
+#include "mhm/manager_dds/manager_node.hpp"
+
+namespace mhm::manager_dds {
+namespace {
+
+AgentDirectory::Participant participant(std::uint8_t n) {
+  AgentDirectory::Participant p;
+  p.value[0] = n;
+  return p;
+}
+
+bool became(const std::vector<AgentLiveliness>& changes, core::AgentId a, bool ready) {
+  return std::any_of(changes.begin(), changes.end(),
+                     [&](const AgentLiveliness& l) { return l.agent == a && l.alive == ready; });
+}
+
+TEST(AgentDirectory, AnAgentIsReadyOnlyOnceItHearsEveryPartitionItReadsCommandsIn) {
+  AgentDirectory d{core::PlantConfig{}};
+  const auto le = core::linear_element(2);
+  const auto p = participant(1);
+  EXPECT_TRUE(d.saw_status(p, le).empty());
+  EXPECT_TRUE(d.report_writer(p, true).empty());
+  EXPECT_TRUE(d.command_reader(p, le, true).empty()) << "not yet: the carousel's rotations are not heard";
+  EXPECT_TRUE(became(d.command_reader(p, core::carousel(), true), le, true));
+  EXPECT_TRUE(became(d.command_reader(p, core::carousel(), false), le, false));
+
+  const auto player = core::player(4);
+  const auto q = participant(2);
+  (void)d.saw_status(q, player);
+  (void)d.report_writer(q, true);
+  EXPECT_TRUE(became(d.command_reader(q, player, true), player, true)) << "a player hears its own commands only";
+  // Another partition's match is not its own.
+  const auto r = participant(3);
+  (void)d.saw_status(r, core::player(5));
+  (void)d.report_writer(r, true);
+  EXPECT_TRUE(d.command_reader(r, player, true).empty());
+}
+
+}  // namespace
+}  // namespace mhm::manager_dds

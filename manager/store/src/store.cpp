@@ -105,8 +105,13 @@ std::variant<std::unique_ptr<Store>, StoreError> Store::open(const std::string& 
   if (auto e = s->check_shape()) return *e;
   s->prepare();
   std::string ignored;
+  // SQLite's own checkpoint stays as a backstop at 10x its default (a
+  // PASSIVE checkpoint may stop short while an operator's sqlite3 reads), so
+  // the WAL stays bounded even if the background one keeps falling behind;
+  // journal_size_limit shrinks the file back after such a burst.
   if (auto second = Database::open(path, ignored); second && !second->exec("PRAGMA synchronous=NORMAL") &&
-                                                   !s->db_.exec("PRAGMA wal_autocheckpoint=0")) {
+                                                   !s->db_.exec("PRAGMA wal_autocheckpoint=10000;"
+                                                                " PRAGMA journal_size_limit=67108864")) {
     s->checkpointer_ = std::make_unique<Checkpointer>(std::move(*second), options.checkpoint_period);
   }  // else SQLite checkpoints on the committing thread, as by default
   return s;

@@ -58,5 +58,22 @@ TEST(Mirror, IgnoresWhatNoPlantCouldDo) {
   EXPECT_EQ(s, before);
 }
 
+TEST(Mirror, APickEmptiesItsSourceAndAReportWithoutADiscUsesThePicture) {
+  const PlantConfig cfg;
+  PlantState s = PlantState::initial(cfg);
+  const Place shelf{PlaceKind::Shelf, 0, 0};
+  const DiscId stale = s.shelf(0, 0);
+  const DiscId real = s.shelf(1, 0);  // the picture was wrong about shelf (0, 0)
+  s.mirror(act(ActionKind::Pick, linear_element(0), real, shelf));
+  EXPECT_EQ(s.gripper(0), real);
+  EXPECT_EQ(s.shelf(0, 0), kNoDisc) << "the source is empty after a pick";
+  EXPECT_EQ(s.where(stale).kind, PlaceKind::None) << "what the picture had there was not there";
+  // A report that names no disc: the disc this picture has in the gripper.
+  s.mirror(act(ActionKind::Place, linear_element(0), kNoDisc, shelf));
+  EXPECT_EQ(s.shelf(0, 0), real);
+  s.mirror(act(ActionKind::Pick, linear_element(0), kNoDisc, shelf));
+  EXPECT_EQ(s.gripper(0), real);
+}
+
 }  // namespace
 }  // namespace mhm::core

@@ -25,28 +25,36 @@ using PostEvent = std::function<void(ManagerEvent)>;
 
 // Which agents are ready for commands. An agent is ready when its status
 // is alive, its participant's command reader has matched the manager's
-// command writer of its partition and its report writer the manager's report reader (a
+// command writers of every partition it reads commands in (its own and its
+// interlock peers', mhm/wire/partitions.hpp: a gripper must hear a rotation
+// before it is given work at the carousel) and its report writer the manager's report reader (a
 // reliable volatile sample written before its match is lost). Status writers and command readers are tied to their agent by
 // their participant (GUID prefix). Each update returns the agents whose
 // readiness changed.
 class AgentDirectory {
  public:
+  explicit AgentDirectory(const core::PlantConfig& cfg) : config_(cfg) {}
   std::vector<AgentLiveliness> saw_status(const dds::InstanceHandle_t& writer, core::AgentId agent);
   std::vector<AgentLiveliness> status_lost(const dds::InstanceHandle_t& writer);
   // A command reader matched (or lost) the writer of `partition`'s commands.
   std::vector<AgentLiveliness> command_reader(const dds::InstanceHandle_t& reader, core::AgentId partition,
                                               bool matched);
+  // The same by participant (a GUID prefix), for tests.
+  using Participant = eprosima::fastrtps::rtps::GuidPrefix_t;
+  std::vector<AgentLiveliness> saw_status(const Participant& p, core::AgentId agent);
+  std::vector<AgentLiveliness> command_reader(const Participant& p, core::AgentId partition, bool matched);
+  std::vector<AgentLiveliness> report_writer(const Participant& p, bool matched);
   std::vector<AgentLiveliness> report_writer(const dds::InstanceHandle_t& writer, bool matched);
 
  private:
-  using Participant = eprosima::fastrtps::rtps::GuidPrefix_t;
   std::vector<AgentLiveliness> changes();
 
+  core::PlantConfig config_;
   std::mutex mutex_;
   std::map<Participant, core::AgentId> agent_of_;
   std::map<core::AgentId, Participant> participant_of_;
   std::map<core::AgentId, bool> status_alive_;
-  std::set<std::pair<Participant, core::AgentId>> command_readers_;
+  std::set<std::pair<Participant, std::string>> command_readers_;  // reader's participant, writer's partition
   std::set<Participant> report_writers_;
   std::map<core::AgentId, bool> ready_;
 };
