@@ -254,6 +254,10 @@ TEST(Launch, WithAStateDirTheNextLaunchResumesTheLibraryAsItWas) {
     ASSERT_NE(where_before.find("player"), std::string::npos) << where_before;
     launch.signal(SIGTERM);  // stopped while the disc plays
     ASSERT_EQ(launch.wait_exit(30s), 0) << slurp("/tmp/mhm_launch_test_210a.log");
+    // The manager with its store still stops by its own handling, not by the signal's default action.
+    const std::string text = slurp("/tmp/mhm_launch_test_210a.log");
+    EXPECT_NE(text.find("signal 15: stopping"), std::string::npos) << text;
+    EXPECT_EQ(text.find("manager stopped ("), std::string::npos) << text;
   }
   EXPECT_TRUE(fs::exists(dir / "mhm.db"));
   EXPECT_TRUE(fs::exists(dir / "linear_element_0.state"));

@@ -27,6 +27,11 @@ int main(int argc, char** argv) {
   // in wall time: with a scaled plant it must stay that long in wall time.
   cfg.planner.timeout_margin_s *= common.time_scale;
   mhm::manager_dds::StoreStart store;
+  // Blocked in every thread (Fast DDS's and the store's included: so before
+  // any is made) and taken on a thread of their own, so a Ctrl-C becomes an
+  // ordinary Shutdown event on the manager's queue.
+  mhm::wire::ShutdownSignals signals;
+
   if (!db.empty()) {
     auto opened = mhm::manager_dds::open_store(db, cfg);
     if (const auto* err = std::get_if<mhm::store::StoreError>(&opened)) {
@@ -35,11 +40,6 @@ int main(int argc, char** argv) {
     }
     store = std::move(std::get<mhm::manager_dds::StoreStart>(opened));
   }
-
-  // Blocked in every thread (Fast DDS's included) and taken on a thread of
-  // their own, so a Ctrl-C becomes an ordinary Shutdown event on the
-  // manager's queue.
-  mhm::wire::ShutdownSignals signals;
 
   auto made = mhm::manager_dds::ManagerNode::create(mhm::wire::node_options(common, "mhm_manager"), cfg);
   if (const auto* err = std::get_if<mhm::wire::NodeError>(&made)) {

@@ -1,5 +1,8 @@
 #include "mhm/store/store.hpp"
 
+#include <pthread.h>
+#include <signal.h>
+
 #include <algorithm>
 #include <condition_variable>
 #include <mutex>
@@ -77,6 +80,11 @@ class Store::Checkpointer {
 
  private:
   void run(std::stop_token stop, std::chrono::milliseconds period) {
+    // A library's thread takes no process signal: a SIGTERM meant for the
+    // manager's own handling would otherwise kill it here by default action.
+    sigset_t all;
+    sigfillset(&all);
+    pthread_sigmask(SIG_BLOCK, &all, nullptr);
     std::unique_lock lock(mutex_);
     for (;;) {
       wake_.wait_for(lock, stop, period, [] { return false; });  // returns early only when stopped
