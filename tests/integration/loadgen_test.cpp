@@ -258,7 +258,13 @@ TEST(Loadgen, ASignalMidRunEndsInTheSummaryOfWhatItSaw) {
     const bool json = sig == SIGINT;
     const std::string name = json ? "loadgen_sigint" : "loadgen_sigterm";
     auto args = loadgen_args(plant, std::nullopt);
-    if (json) args.push_back("--json");
+    if (json) {
+      args.push_back("--json");
+      // Other people than the first run's: those it cut off may still be
+      // ending at the manager (a user with a request open is refused), and
+      // their attempts count against the flood limit.
+      *std::next(std::find(args.begin(), args.end(), "--seed")) = "4";
+    }
     const std::size_t before = heard.playing();
     plant.processes().start(name, MHM_LOADGEN_BIN, args);
     // Mid-run: a few of its users are listening (ids are the manager's,
