@@ -138,22 +138,30 @@ dds::Topic* Node::topic(const std::string& name, dds::TypeSupport type) {
   return t;
 }
 
-dds::Publisher* Node::publisher_in(const Partitions& partitions) {
-  if (auto it = publishers_.find(partitions); it != publishers_.end()) return it->second;
-  dds::PublisherQos qos = dds::PUBLISHER_QOS_DEFAULT;
+namespace {
+
+// The publisher or subscriber of `partitions`, made on first use: one per
+// partition set, shared by every writer or reader in it.
+template <class Entity, class Qos, class Create>
+Entity* entity_in(std::map<Node::Partitions, Entity*>& made, const Node::Partitions& partitions, Qos qos,
+                  Create create) {
+  if (auto it = made.find(partitions); it != made.end()) return it->second;
   for (const auto& p : partitions) qos.partition().push_back(p.c_str());
-  dds::Publisher* made = participant_->create_publisher(qos);
-  if (made) publishers_.emplace(partitions, made);
-  return made;
+  Entity* e = create(qos);
+  if (e) made.emplace(partitions, e);
+  return e;
+}
+
+}  // namespace
+
+dds::Publisher* Node::publisher_in(const Partitions& partitions) {
+  return entity_in(publishers_, partitions, dds::PUBLISHER_QOS_DEFAULT,
+                   [this](const dds::PublisherQos& q) { return participant_->create_publisher(q); });
 }
 
 dds::Subscriber* Node::subscriber_in(const Partitions& partitions) {
-  if (auto it = subscribers_.find(partitions); it != subscribers_.end()) return it->second;
-  dds::SubscriberQos qos = dds::SUBSCRIBER_QOS_DEFAULT;
-  for (const auto& p : partitions) qos.partition().push_back(p.c_str());
-  dds::Subscriber* made = participant_->create_subscriber(qos);
-  if (made) subscribers_.emplace(partitions, made);
-  return made;
+  return entity_in(subscribers_, partitions, dds::SUBSCRIBER_QOS_DEFAULT,
+                   [this](const dds::SubscriberQos& q) { return participant_->create_subscriber(q); });
 }
 
 dds::DataWriter* Node::make_writer(dds::Topic* t, const dds::DataWriterQos& qos, dds::DataWriterListener* l,
