@@ -122,6 +122,16 @@ AgentStatus status_of(core::AgentId agent, const core::PlantState& truth, const 
   s.current_action(activity.current_action);
   s.actions_done(activity.actions_done);
   s.actions_failed(activity.actions_failed);
+  for (const auto& [p, m] : activity.matched) {
+    // Only who commands us (a manager): peers read our reports too.
+    if (m.command_writers == 0) continue;
+    if (s.matched().size() == kMaxStatusMatched) break;  // more managers than a plant has
+    EndpointMatch e;
+    std::copy(std::begin(p.value), std::end(p.value), e.participant().begin());
+    e.command_writers(m.command_writers);
+    e.report_readers(m.report_readers);
+    s.matched().push_back(e);
+  }
   s.level(0);
   s.holding(core::kNoDisc);
   s.angle_deg(0.0);
@@ -160,6 +170,14 @@ std::optional<std::string> adopt_status(const AgentStatus& status, const core::P
     case AgentKind::SwitchingMatrix: return adopt_matrix(status, cfg, truth);
   }
   return std::nullopt;
+}
+
+Matched matched_of(const AgentStatus& status, const Participant& p) {
+  for (const EndpointMatch& e : status.matched()) {
+    if (std::equal(e.participant().begin(), e.participant().end(), std::begin(p.value)))
+      return Matched{e.command_writers(), e.report_readers()};
+  }
+  return {};
 }
 
 }  // namespace mhm::wire

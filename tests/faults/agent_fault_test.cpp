@@ -71,10 +71,8 @@ TEST(AgentKilled, EachKindIsNoticedWithinTheLeaseAndComesBackInService) {
   }
   const std::vector<Victim> victims{{"linear_element_2", "linear_element/2"},
                                     {"player_4", "player/4"},
-                                    {"carousel", "carousel"}};
-  // Not the switching matrix: with it in this list, a clean-clone run once
-  // saw the final play not playing within 30 s after the matrix's restart
-  // (its commands may be lost until its reader has matched; undiagnosed).
+                                    {"carousel", "carousel"},
+                                    {"switching_matrix", "switching_matrix"}};
   std::vector<std::string> figures;
   for (const Victim& v : victims) {
     for (int i = 0; i < 20; ++i) {  // load first

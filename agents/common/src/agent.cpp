@@ -48,13 +48,23 @@ const char* fault_name(sim::Fault f) {
 }  // namespace
 
 // Runs on Fast DDS threads: takes, hands to the agent's enqueue functions.
-class Agent::Listener : public dds::DataReaderListener {
+class Agent::Listener : public dds::DataReaderListener, public dds::DataWriterListener {
  public:
   explicit Listener(Agent& agent) : agent_(agent) {}
   void on_data_available(dds::DataReader* reader) override {
     if (reader == agent_.command_reader_.raw()) agent_.on_commands(agent_.command_reader_.take());
     else if (reader == agent_.report_reader_.raw()) agent_.on_reports(agent_.report_reader_.take());
     else if (reader == agent_.status_reader_.raw()) agent_.on_statuses(agent_.status_reader_.take());
+  }
+  // By topic, not by entity: a match may come before the constructor has
+  // stored the entity it belongs to.
+  void on_subscription_matched(dds::DataReader* reader, const dds::SubscriptionMatchedStatus& s) override {
+    if (reader->get_topicdescription()->get_name() == wire::topics::kCommand)
+      agent_.on_match(s.last_publication_handle, true, s.current_count_change);
+  }
+  void on_publication_matched(dds::DataWriter* writer, const dds::PublicationMatchedStatus& s) override {
+    if (writer->get_topic()->get_name() == wire::topics::kReport)
+      agent_.on_match(s.last_subscription_handle, false, s.current_count_change);
   }
 
  private:
@@ -79,7 +89,8 @@ Agent::Agent(core::AgentId id, const core::PlantConfig& cfg, AgentOptions option
   // Writers before readers: our first status is out before peers' arrive.
   // Each in its DDS partitions: only who needs a sample hears it.
   const auto own = wire::partition_of(id_);
-  report_writer_ = node_->writer<wire::Report>(wire::topics::kReport, wire::qos::stream_writer(), nullptr, own);
+  report_writer_ =
+      node_->writer<wire::Report>(wire::topics::kReport, wire::qos::stream_writer(), listener_.get(), own);
   status_writer_ = node_->writer<wire::AgentStatus>(wire::topics::kAgentStatus, wire::qos::agent_status_writer(limits),
                                                     nullptr, own);
   command_reader_ = node_->reader<wire::Command>(wire::topics::kCommand, wire::qos::stream_reader(), listener_.get(),
@@ -124,6 +135,11 @@ void Agent::on_statuses(std::vector<wire::AgentStatus> statuses) {
     if (s.kind() == static_cast<uint8_t>(id_.kind) && s.index() == id_.index) continue;
     enqueue(PeerStatus{std::move(s)});
   }
+}
+
+void Agent::on_match(const dds::InstanceHandle_t& remote, bool command_writer, int change) {
+  if (change != 0)
+    enqueue(Match{eprosima::fastrtps::rtps::iHandle2GUID(remote).guidPrefix, command_writer, change});
 }
 
 void Agent::enqueue(Event e) {
@@ -206,6 +222,16 @@ void Agent::handle(const PeerStatus& s) {
     log("status of " + core::to_string(*wire::value(peer)) + " refused: " + *err);
   }
   wire::adopt_status(mine, plant_.config, plant_.truth);
+  publish_status();
+}
+
+// Said in our status: the manager sends us nothing before we hear it
+// (mhm.idl EndpointMatch).
+void Agent::handle(const Match& m) {
+  wire::Matched& now = activity_.matched[m.participant];
+  std::uint16_t& count = m.command_writer ? now.command_writers : now.report_readers;
+  count = static_cast<std::uint16_t>(std::max(0, count + m.change));
+  if (now == wire::Matched{}) activity_.matched.erase(m.participant);
   publish_status();
 }
 

@@ -20,11 +20,13 @@ eprosima::fastrtps::rtps::GuidPrefix_t participant_of(const dds::InstanceHandle_
 }
 }  // namespace
 
-std::vector<AgentLiveliness> AgentDirectory::saw_status(const dds::InstanceHandle_t& writer, core::AgentId agent) {
-  return saw_status(participant_of(writer), agent);
+std::vector<AgentLiveliness> AgentDirectory::saw_status(const dds::InstanceHandle_t& writer, core::AgentId agent,
+                                                        const wire::AgentStatus& status) {
+  return saw_status(participant_of(writer), agent, wire::matched_of(status, self_));
 }
 
-std::vector<AgentLiveliness> AgentDirectory::saw_status(const Participant& p, core::AgentId agent) {
+std::vector<AgentLiveliness> AgentDirectory::saw_status(const Participant& p, core::AgentId agent,
+                                                        wire::Matched heard) {
   std::lock_guard lock(mutex_);
   if (const auto old = participant_of_.find(agent); old != participant_of_.end() && old->second != p) {
     agent_of_.erase(old->second);  // the agent restarted as a new participant
@@ -32,6 +34,7 @@ std::vector<AgentLiveliness> AgentDirectory::saw_status(const Participant& p, co
   agent_of_[p] = agent;
   participant_of_[agent] = p;
   status_alive_[agent] = true;
+  heard_[agent] = heard;
   return changes();
 }
 
@@ -72,7 +75,9 @@ std::vector<AgentLiveliness> AgentDirectory::changes() {
     const auto partitions = wire::command_partitions(agent, config_);
     const bool hears_all = std::all_of(partitions.begin(), partitions.end(),
                                        [&](const std::string& w) { return command_readers_.count({p, w}) > 0; });
-    const bool ready = alive && hears_all && report_writers_.count(p) > 0;
+    const wire::Matched& heard = heard_[agent];
+    const bool heard_by_agent = heard.command_writers >= partitions.size() && heard.report_readers > 0;
+    const bool ready = alive && hears_all && report_writers_.count(p) > 0 && heard_by_agent;
     bool& was = ready_[agent];
     if (ready != was) changed.push_back({agent, ready});
     was = ready;
@@ -158,7 +163,7 @@ class ManagerNode::StatusListener final : public dds::DataReaderListener {
     const auto agent = wire::from_wire(ref, config_);
     if (const auto* id = wire::value(agent)) {
       post_(s);  // the agent's truth, for a restart and an audit
-      for (const auto& change : agents_.saw_status(info.publication_handle, *id)) post_(change);
+      for (const auto& change : agents_.saw_status(info.publication_handle, *id, s)) post_(change);
     } else {
       spdlog::warn("ignored a malformed agent status: {}", wire::error(agent));
     }
@@ -180,7 +185,8 @@ std::variant<std::unique_ptr<ManagerNode>, wire::NodeError> ManagerNode::create(
 }
 
 ManagerNode::ManagerNode(std::unique_ptr<wire::Node> node, const core::PlantConfig& cfg)
-    : node_(std::move(node)), config_(cfg), limits_(wire::limits_for(cfg)), agents_(cfg) {
+    : node_(std::move(node)), config_(cfg), limits_(wire::limits_for(cfg)),
+      agents_(cfg, node_->participant()->guid().guidPrefix) {
   statuses_ = node_->writer<wire::RequestStatus>(wire::topics::kRequestStatus,
                                                  wire::qos::request_status_writer(limits_));
   replies_ = node_->writer<wire::UserReply>(wire::topics::kUserReply, reply_writer_qos(limits_));

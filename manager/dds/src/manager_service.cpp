@@ -99,26 +99,8 @@ void ManagerService::mark_agents_unknown(TimeUs now) {
 
 void ManagerService::on_liveliness(const AgentLiveliness& a, TimeUs wall_now) {
   spdlog::info("{} is {}", core::to_string(a.agent), a.alive ? "alive" : "gone");
-  if (a.alive && options_.agent_settle_us > 0) {
-    settling_[a.agent] = wall_now + options_.agent_settle_us;
-    return;
-  }
-  settling_.erase(a.agent);
   const TimeUs now = core_time(wall_now);
   call(now, [&] { manager_->on_agent_alive(a.agent, a.alive, now); });
-}
-
-void ManagerService::bring_in_settled(TimeUs wall_now) {
-  const TimeUs now = core_time(wall_now);
-  for (auto it = settling_.begin(); it != settling_.end();) {
-    if (it->second > wall_now) {
-      ++it;
-      continue;
-    }
-    const core::AgentId agent = it->first;
-    it = settling_.erase(it);
-    call(now, [&] { manager_->on_agent_alive(agent, true, now); });
-  }
 }
 
 void ManagerService::on_report(const wire::Report& report) {
@@ -135,7 +117,6 @@ void ManagerService::on_time(TimeUs wall_now) {
   now_wall_ = wall_now;
   const TimeUs now = core_time(wall_now);
   if (restarting()) return;
-  bring_in_settled(wall_now);
   if (manager_->next_wakeup() <= now) call(now, [&] { manager_->tick(now); });
   forget_old(wall_now);
   const bool due_on_change = changed_ && wall_now - last_snapshot_wall_ >= options_.snapshot_min_interval_us;
@@ -151,7 +132,6 @@ TimeUs ManagerService::next_deadline(TimeUs wall_now) const {
                                                                 : options_.snapshot_period_us);
   deadline = std::min(deadline, snapshot_due);
   if (!finished_.empty()) deadline = std::min(deadline, finished_.front().at_wall + options_.forget_after_us);
-  for (const auto& [agent, at] : settling_) deadline = std::min(deadline, at);
   return deadline;
 }
 

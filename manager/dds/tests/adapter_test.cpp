@@ -1,7 +1,7 @@
 // The DDS adapter without DDS: ManagerService driven by hand with a fake
 // WireSink. Every request gets one reply; a malformed sample is answered
-// Malformed and never reaches the core; agents enter service only once seen
-// and settled; final statuses are forgotten after a while.
+// Malformed and never reaches the core; agents enter service only once
+// ready; final statuses are forgotten after a while.
 
 #include <chrono>
 
@@ -99,13 +99,10 @@ TEST_F(AdapterTest, AnIdPastThePlantIsTheCoresQuestion) {
   EXPECT_EQ(reply.code(), static_cast<std::uint8_t>(core::RejectReason::UnknownDisc));
 }
 
-TEST_F(AdapterTest, AgentsEnterServiceOnlyOnceSeenAndSettled) {
+TEST_F(AdapterTest, AgentsEnterServiceOnlyOnceReady) {
   const auto first = ask(request(RequestKind::Play, "ann", 1, 2));
-  EXPECT_FALSE(first.ok()) << "no agent seen yet: disc 2's column has no gripper in service";
+  EXPECT_FALSE(first.ok()) << "no agent ready yet: disc 2's column has no gripper in service";
   every_agent_seen();
-  advance(100'000);
-  EXPECT_FALSE(ask(request(RequestKind::Play, "ann", 1, 2)).ok()) << "seen, not yet settled";
-  advance(ServiceOptions{}.agent_settle_us);
   const auto played = ask(request(RequestKind::Play, "ann", 1, 2));
   ASSERT_TRUE(played.ok()) << played.reason().to_string();
   EXPECT_GT(played.request_id(), 0u);
@@ -115,7 +112,6 @@ TEST_F(AdapterTest, AgentsEnterServiceOnlyOnceSeenAndSettled) {
 
 TEST_F(AdapterTest, FinalStatusesAreForgottenAfterAWhile) {
   every_agent_seen();
-  advance(ServiceOptions{}.agent_settle_us);
   const auto played = ask(request(RequestKind::Play, "ann", 1, 2));
   ASSERT_TRUE(played.ok());
   auto cancel = request(RequestKind::Cancel, "", -1, -1);
@@ -158,7 +154,6 @@ TEST(LatencyWindow, NearestRankPercentilesOverTheLatestSamples) {
 
 TEST_F(AdapterTest, ARequestThatLeadsToACommandCountsInTheDispatchLatency) {
   every_agent_seen();
-  advance(ServiceOptions{}.agent_settle_us);
   const auto arrived = ManagerService::Clock::now() - std::chrono::milliseconds(5);
   service_.handle(request(RequestKind::Play, "ann", 1, 2), t_, arrived);
   ASSERT_FALSE(sink_.commands.empty());
@@ -194,11 +189,14 @@ bool became(const std::vector<AgentLiveliness>& changes, core::AgentId a, bool r
                      [&](const AgentLiveliness& l) { return l.agent == a && l.alive == ready; });
 }
 
+const auto kManager = participant(100);
+constexpr wire::Matched kHearsOne{1, 1};  // the agent matched one command writer and the report reader
+
 TEST(AgentDirectory, AnAgentIsReadyOnlyOnceItHearsEveryPartitionItReadsCommandsIn) {
-  AgentDirectory d{core::PlantConfig{}};
+  AgentDirectory d{core::PlantConfig{}, kManager};
   const auto le = core::linear_element(2);
   const auto p = participant(1);
-  EXPECT_TRUE(d.saw_status(p, le).empty());
+  EXPECT_TRUE(d.saw_status(p, le, wire::Matched{2, 1}).empty());
   EXPECT_TRUE(d.report_writer(p, true).empty());
   EXPECT_TRUE(d.command_reader(p, le, true).empty()) << "not yet: the carousel's rotations are not heard";
   EXPECT_TRUE(became(d.command_reader(p, core::carousel(), true), le, true));
@@ -206,14 +204,45 @@ TEST(AgentDirectory, AnAgentIsReadyOnlyOnceItHearsEveryPartitionItReadsCommandsI
 
   const auto player = core::player(4);
   const auto q = participant(2);
-  (void)d.saw_status(q, player);
+  (void)d.saw_status(q, player, kHearsOne);
   (void)d.report_writer(q, true);
   EXPECT_TRUE(became(d.command_reader(q, player, true), player, true)) << "a player hears its own commands only";
   // Another partition's match is not its own.
   const auto r = participant(3);
-  (void)d.saw_status(r, core::player(5));
+  (void)d.saw_status(r, core::player(5), kHearsOne);
   (void)d.report_writer(r, true);
   EXPECT_TRUE(d.command_reader(r, player, true).empty());
+}
+
+// Matched on the manager's side only, a volatile reader may still drop
+// what it is sent: the agent's own status must say it hears the manager.
+TEST(AgentDirectory, AnAgentIsReadyOnlyOnceItsOwnSideHasMatchedTheManager) {
+  AgentDirectory d{core::PlantConfig{}, kManager};
+  const auto le = core::linear_element(0);
+  const auto p = participant(1);
+  (void)d.report_writer(p, true);
+  (void)d.command_reader(p, le, true);
+  (void)d.command_reader(p, core::carousel(), true);
+  EXPECT_TRUE(d.saw_status(p, le, {}).empty()) << "its reader has matched nothing of ours yet";
+  EXPECT_TRUE(d.saw_status(p, le, wire::Matched{1, 1}).empty()) << "one of the two command writers";
+  EXPECT_TRUE(d.saw_status(p, le, wire::Matched{2, 0}).empty()) << "its reports would not reach us";
+  EXPECT_TRUE(became(d.saw_status(p, le, wire::Matched{2, 1}), le, true));
+  EXPECT_TRUE(became(d.saw_status(p, le, wire::Matched{1, 1}), le, false)) << "it lost one of ours";
+}
+
+// What an agent says it matched is read for the manager's own participant
+// only: another manager (the one before a restart) or a forger does not
+// count; peers that only read the agent's reports are not in its status.
+TEST(AgentDirectory, WhatTheAgentMatchedIsReadForTheManagersOwnParticipant) {
+  wire::AgentActivity act;
+  act.matched[participant(7)] = wire::Matched{3, 1};
+  for (std::uint8_t peer = 10; peer < 20; ++peer) act.matched[participant(peer)] = wire::Matched{0, 1};
+  act.matched[kManager] = wire::Matched{2, 1};  // after ten peers that read its reports
+  const auto status = wire::status_of(core::player(1), core::PlantState::initial(core::PlantConfig{}), act);
+  EXPECT_EQ(wire::matched_of(status, participant(7)), (wire::Matched{3, 1}));
+  EXPECT_EQ(wire::matched_of(status, kManager), (wire::Matched{2, 1})) << "peers do not crowd it out";
+  EXPECT_EQ(wire::matched_of(status, participant(11)), wire::Matched{}) << "a peer commands nothing";
+  EXPECT_EQ(status.matched().size(), 2u);
 }
 
 }  // namespace

@@ -9,6 +9,9 @@
 // starts late reads its peers' to learn the plant.
 
 #include <cstdint>
+#include <map>
+
+#include <fastdds/rtps/common/GuidPrefix_t.hpp>
 
 #include "mhm/core/plant_state.hpp"
 #include "mhm/core/types.hpp"
@@ -20,12 +23,26 @@ enum class AgentState : std::uint8_t { Idle, Busy, Jammed, OutOfService };
 
 inline constexpr std::size_t kMaxStatusContents = 1024;  // the IDL's sequence bound
 
+// What the agent's endpoints matched of one participant (mhm.idl EndpointMatch).
+struct Matched {
+  std::uint16_t command_writers{0};
+  std::uint16_t report_readers{0};
+  bool operator==(const Matched&) const = default;
+};
+using Participant = eprosima::fastrtps::rtps::GuidPrefix_t;
+inline constexpr std::size_t kMaxStatusMatched = 8;  // the IDL's sequence bound
+
 struct AgentActivity {
   AgentState state{AgentState::Idle};
   core::ActionId current_action{0};
   std::uint64_t actions_done{0};
   std::uint64_t actions_failed{0};
+  // By participant; a status carries those with command writers (managers) only.
+  std::map<Participant, Matched> matched;
 };
+
+// What `status` says its agent matched of participant `p` (nothing if absent).
+Matched matched_of(const AgentStatus& status, const Participant& p);
 
 AgentStatus status_of(core::AgentId agent, const core::PlantState& truth, const AgentActivity& activity);
 

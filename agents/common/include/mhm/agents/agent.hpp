@@ -25,6 +25,8 @@
 #include <string>
 #include <variant>
 
+#include <fastdds/dds/common/InstanceHandle.hpp>
+
 #include "mhm/sim/devices.hpp"
 #include "mhm/wire/agent_status.hpp"
 #include "mhm/wire/node.hpp"
@@ -62,6 +64,7 @@ class Agent {
   void on_commands(std::vector<wire::Command> commands);
   void on_reports(std::vector<wire::Report> reports);
   void on_statuses(std::vector<wire::AgentStatus> statuses);
+  void on_match(const eprosima::fastdds::dds::InstanceHandle_t& remote, bool command_writer, int change);
 
  private:
   struct Malformed {
@@ -81,7 +84,14 @@ class Agent {
   struct PeerStatus {
     wire::AgentStatus status;
   };
-  using Event = std::variant<Malformed, OwnCommand, PeerCommand, PeerReport, PeerStatus>;
+  // Our command reader matched (+1) or lost (-1) a command writer of a
+  // participant, or our report writer one of its report readers.
+  struct Match {
+    wire::Participant participant;
+    bool command_writer;  // else a report reader
+    int change;
+  };
+  using Event = std::variant<Malformed, OwnCommand, PeerCommand, PeerReport, PeerStatus, Match>;
 
   struct Pending {
     core::Action action;
@@ -102,6 +112,7 @@ class Agent {
   void handle(const PeerCommand& c);
   void handle(const PeerReport& r);
   void handle(const PeerStatus& s);
+  void handle(const Match& m);
   void start_next();
   void finish_current();
   void arm_from(AgentSignals& signals);

@@ -15,6 +15,7 @@
 
 #include "mhm/core/config.hpp"
 #include "mhm/manager_dds/manager_service.hpp"
+#include "mhm/wire/agent_status.hpp"
 #include "mhm/wire/node.hpp"
 #include "mhm/wire/qos.hpp"
 
@@ -23,25 +24,30 @@ namespace mhm::manager_dds {
 namespace dds = eprosima::fastdds::dds;
 using PostEvent = std::function<void(ManagerEvent)>;
 
-// Which agents are ready for commands. An agent is ready when its status
-// is alive, its participant's command reader has matched the manager's
-// command writers of every partition it reads commands in (its own and its
-// interlock peers', mhm/wire/partitions.hpp: a gripper must hear a rotation
-// before it is given work at the carousel) and its report writer the manager's report reader (a
-// reliable volatile sample written before its match is lost). Status writers and command readers are tied to their agent by
-// their participant (GUID prefix). Each update returns the agents whose
-// readiness changed.
+// Which agents are ready for commands. A reliable volatile sample written
+// before both sides of its match exist is lost, so an agent is ready only
+// when, on the manager's side, its status is alive, its participant's command
+// reader has matched the manager's command writers of every partition it
+// reads commands in (its own and its interlock peers',
+// mhm/wire/partitions.hpp: a gripper must hear a rotation before it is given
+// work at the carousel) and its report writer the manager's report reader;
+// and, on its own side (its status says, mhm.idl EndpointMatch), it has
+// matched as many of the manager's command writers and the report reader.
+// Endpoints are tied to their agent by their participant (GUID prefix).
+// Each update returns the agents whose readiness changed.
 class AgentDirectory {
  public:
-  explicit AgentDirectory(const core::PlantConfig& cfg) : config_(cfg) {}
-  std::vector<AgentLiveliness> saw_status(const dds::InstanceHandle_t& writer, core::AgentId agent);
+  using Participant = eprosima::fastrtps::rtps::GuidPrefix_t;
+  // `self`: the manager's own participant, whose endpoints the agents must have matched.
+  AgentDirectory(const core::PlantConfig& cfg, const Participant& self) : config_(cfg), self_(self) {}
+  std::vector<AgentLiveliness> saw_status(const dds::InstanceHandle_t& writer, core::AgentId agent,
+                                          const wire::AgentStatus& status);
   std::vector<AgentLiveliness> status_lost(const dds::InstanceHandle_t& writer);
   // A command reader matched (or lost) the writer of `partition`'s commands.
   std::vector<AgentLiveliness> command_reader(const dds::InstanceHandle_t& reader, core::AgentId partition,
                                               bool matched);
-  // The same by participant (a GUID prefix), for tests.
-  using Participant = eprosima::fastrtps::rtps::GuidPrefix_t;
-  std::vector<AgentLiveliness> saw_status(const Participant& p, core::AgentId agent);
+  // The same by participant, for tests. `heard`: what the agent matched of ours.
+  std::vector<AgentLiveliness> saw_status(const Participant& p, core::AgentId agent, wire::Matched heard);
   std::vector<AgentLiveliness> command_reader(const Participant& p, core::AgentId partition, bool matched);
   std::vector<AgentLiveliness> report_writer(const Participant& p, bool matched);
   std::vector<AgentLiveliness> report_writer(const dds::InstanceHandle_t& writer, bool matched);
@@ -50,10 +56,12 @@ class AgentDirectory {
   std::vector<AgentLiveliness> changes();
 
   core::PlantConfig config_;
+  Participant self_;
   std::mutex mutex_;
   std::map<Participant, core::AgentId> agent_of_;
   std::map<core::AgentId, Participant> participant_of_;
   std::map<core::AgentId, bool> status_alive_;
+  std::map<core::AgentId, wire::Matched> heard_;  // the agent's side, from its latest status
   std::set<std::pair<Participant, std::string>> command_readers_;  // reader's participant, writer's partition
   std::set<Participant> report_writers_;
   std::map<core::AgentId, bool> ready_;

@@ -57,13 +57,10 @@ struct ServiceOptions {
   TimeUs snapshot_period_us{1'000'000};      // and at 1 Hz regardless
   TimeUs forget_after_us{30'000'000};        // a final status stays this long
   std::size_t max_remembered{2048};          // and at most this many (QosLimits::requests)
-  // Live, an agent is in service only once it has been seen (its status and
-  // its command reader matched): a command sent before would be lost.
+  // Live, an agent is in service only once it is ready for commands, both
+  // sides of its matches with the manager seen (AgentDirectory): a command
+  // sent before would be lost.
   bool agents_start_unknown{true};
-  // Matched on the manager's side, an agent's command reader may not have
-  // matched on its own side yet (a volatile reader drops what came first):
-  // it is brought into service this long after it was seen.
-  TimeUs agent_settle_us{500'000};
   TimeUs restart_wait_us{3'000'000};         // a restart waits this long at most for every agent's status
 };
 
@@ -107,7 +104,6 @@ class ManagerService : private core::ManagerOutputs {
 
   void on_report(const wire::Report& report);
   void on_liveliness(const AgentLiveliness& a, TimeUs wall_now);
-  void bring_in_settled(TimeUs wall_now);
   void mark_agents_unknown(TimeUs now);
   void handle_request_event(const wire::UserRequest& request, TimeUs now);
   wire::UserReply audit(const wire::UserRequest& request, TimeUs now);
@@ -152,7 +148,6 @@ class ManagerService : private core::ManagerOutputs {
   std::unique_ptr<store::StoreOutputs> store_outputs_;
   AgentTruth truth_;
   std::deque<ManagerEvent> deferred_;  // arrived while restarting
-  std::map<core::AgentId, TimeUs> settling_;  // seen agents, and when they enter service (wall)
   std::unique_ptr<core::Manager> manager_;
   std::deque<Finished> finished_;
   std::optional<core::ManagerSnapshot> last_snapshot_;
