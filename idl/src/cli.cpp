@@ -1,5 +1,10 @@
 #include "mhm/wire/cli.hpp"
 
+#include <sched.h>
+
+#include <cerrno>
+#include <cstring>
+
 namespace mhm::wire {
 
 void add_common_options(CLI::App& app, CommonOptions& o, unsigned which, bool config_required) {
@@ -21,11 +26,29 @@ void add_common_options(CLI::App& app, CommonOptions& o, unsigned which, bool co
     // a workload's posts reach them all as this flag, not as a second file.
     app.add_option("--posts", o.posts, "listening posts, replacing the plant file's")->check(CLI::PositiveNumber);
   }
+  if (which & static_cast<unsigned>(CommonFlag::Realtime)) {
+    // On a host shared with other processes a device waits for the
+    // manager's time slice, a manager for an agent's (docs/DEPLOY.md).
+    app.add_option("--rt-priority", o.rt_priority,
+                   "run every thread SCHED_FIFO at this priority (needs root or CAP_SYS_NICE)")
+        ->check(CLI::Range(1, 99))
+        ->each([](const std::string& value) {
+          if (auto err = enter_realtime(std::stoi(value))) throw CLI::ValidationError("--rt-priority", *err);
+        });
+  }
   if (which & static_cast<unsigned>(CommonFlag::TimeScale)) {
     app.add_option("--time-scale", o.time_scale, "run simulated devices X times faster (50 = fifty times)")
         ->check(CLI::PositiveNumber)
         ->capture_default_str();
   }
+}
+
+std::optional<std::string> enter_realtime(int priority) {
+  sched_param param{};
+  param.sched_priority = priority;
+  if (sched_setscheduler(0, SCHED_FIFO, &param) == 0) return std::nullopt;
+  return "cannot run SCHED_FIFO at priority " + std::to_string(priority) + ": " + std::strerror(errno) +
+         " (needs root or CAP_SYS_NICE)";
 }
 
 NodeOptions node_options(const CommonOptions& o, const std::string& participant_name) {

@@ -1,6 +1,7 @@
 #include "mhm/wire/qos.hpp"
 
 #include <algorithm>
+#include <type_traits>
 
 namespace mhm::wire {
 
@@ -39,11 +40,20 @@ void keyed_last(Qos& q, int instances, int depth) {
 // Data sharing (on by default in 2.9 for bounded types on one host) keeps
 // segments in /dev/shm that a killed process leaves behind: off, so a crash
 // leaves nothing, whatever the transport.
+//
+// A lost sample (a full socket buffer on a loaded host: the whole plant
+// starts at once) is repaired at the writer's next heartbeat, 3 s by
+// default in 2.9: a command, a report or a status then waits that long.
+// 100 ms instead; a writer sends periodic heartbeats only while a reader
+// has not acknowledged everything, so an idle plant pays nothing for it.
 template <class Qos>
 void reliable(Qos& q, dds::DurabilityQosPolicyKind durability) {
   q.reliability().kind = dds::RELIABLE_RELIABILITY_QOS;
   q.durability().kind = durability;
   q.data_sharing().off();
+  if constexpr (std::is_same_v<Qos, dds::DataWriterQos>) {
+    q.reliable_writer_qos().times.heartbeatPeriod = Duration_t(0, 100'000'000);
+  }
 }
 
 template <class Qos>

@@ -2,10 +2,18 @@
 // loopback UDP: request -> first command and report -> next command
 // latency (p50, p99), resident memory per process kind, and the time from
 // launch until the plant is discovered and serving. A probe participant
-// hears every command and report and stamps them on arrival, so both
-// latencies include the DDS hops on loopback, not only the manager's work.
-// The housekeeper is off so that every command follows from the probe's
-// own requests; the manager runs with its store (--db), as deployed.
+// hears every request, command and report. Each latency runs from the
+// moment the cause was written (its DDS source timestamp: the client's or
+// the agent's write) to the moment the manager wrote the command: the hop
+// into the manager, its queue, the core, the store's commit and the write.
+// The hop out to the agent is measured on its own (command written ->
+// heard by the probe): it is the transport's, and the probe's own
+// scheduling would hide the manager's figure in it. All processes share
+// the host's clock. The housekeeper is off so that every command follows
+// from the probe's own requests; the manager runs with its store (--db), as
+// deployed; when the test may (root), the manager and the agents run at
+// real-time priority (--rt-priority), as docs/DEPLOY.md advises for a host
+// they share.
 
 #include <dirent.h>
 #include <unistd.h>
@@ -21,6 +29,7 @@
 
 #include <gtest/gtest.h>
 
+#include "mhm/wire/cli.hpp"
 #include "mhm/wire/partitions.hpp"
 #include "mhm/wire/topics.hpp"
 #include "plant_fixture.hpp"
@@ -30,13 +39,25 @@ namespace {
 
 using namespace std::chrono_literals;
 namespace dds = eprosima::fastdds::dds;
+using Wall = std::chrono::system_clock;
 
 enum class Heard : std::uint8_t { Request, Command, Report };
 
-// Every command and report as it arrives, and the probe's own requests, in one timeline.
+struct Sample {
+  Wall::time_point written;  // the writer's source timestamp
+  Wall::time_point heard;    // arrival at the probe
+  Heard kind;
+};
+
+template <class Time>  // Fast DDS's Time_t (SampleInfo::source_timestamp)
+Wall::time_point wall_of(const Time& t) {
+  return Wall::time_point(std::chrono::duration_cast<Wall::duration>(std::chrono::nanoseconds(t.to_ns())));
+}
+
+// Every request, command and report as it arrives, in one timeline.
 class Timeline final : public dds::DataReaderListener {
  public:
-  Timeline(int domain, const core::PlantConfig& cfg) {
+  explicit Timeline(int domain) {
     wire::NodeOptions o;
     o.name = "it_probe";
     o.domain = domain;
@@ -44,60 +65,73 @@ class Timeline final : public dds::DataReaderListener {
     auto made = wire::Node::create(o);
     if (auto* err = std::get_if<wire::NodeError>(&made)) throw std::runtime_error(err->message);
     node_ = std::get<std::unique_ptr<wire::Node>>(std::move(made));
-    (void)cfg;
     node_->reader<wire::Command>(wire::topics::kCommand, wire::qos::stream_reader(), this, wire::kEveryAgent);
     node_->reader<wire::Report>(wire::topics::kReport, wire::qos::stream_reader(), this, wire::kEveryAgent);
+    node_->reader<wire::UserRequest>(wire::topics::kUserRequest, wire::qos::stream_reader(), this);
   }
   ~Timeline() override { node_.reset(); }
 
   void on_data_available(dds::DataReader* reader) override {
-    const auto at = Clock::now();
-    const bool command = reader->get_topicdescription()->get_name() == wire::topics::kCommand;
-    const std::size_t n = command ? wire::Reader<wire::Command>(reader).take().size()
-                                  : wire::Reader<wire::Report>(reader).take().size();
-    std::lock_guard lock(mutex_);
-    for (std::size_t i = 0; i < n; ++i) events_.emplace_back(at, command ? Heard::Command : Heard::Report);
-  }
-  void mark_request() {
-    std::lock_guard lock(mutex_);
-    events_.emplace_back(Clock::now(), Heard::Request);
+    const auto at = Wall::now();
+    const std::string topic = reader->get_topicdescription()->get_name();
+    if (topic == wire::topics::kCommand) take<wire::Command>(reader, at, Heard::Command);
+    else if (topic == wire::topics::kReport) take<wire::Report>(reader, at, Heard::Report);
+    else take<wire::UserRequest>(reader, at, Heard::Request);
   }
   // Waits until nothing has been heard for `quiet` (the plant is at rest).
-  void wait_quiet(Clock::duration quiet, Clock::duration at_most) {
-    const auto deadline = Clock::now() + at_most;
-    while (Clock::now() < deadline) {
+  void wait_quiet(Wall::duration quiet, Wall::duration at_most) {
+    const auto deadline = Wall::now() + at_most;
+    while (Wall::now() < deadline) {
       {
         std::lock_guard lock(mutex_);
-        if (events_.empty() || Clock::now() - events_.back().first > quiet) return;
+        if (samples_.empty() || Wall::now() - samples_.back().heard > quiet) return;
       }
       std::this_thread::sleep_for(20ms);
     }
   }
-  std::vector<std::pair<Clock::time_point, Heard>> events() {
+  // In the order they were written.
+  std::vector<Sample> samples() {
     std::lock_guard lock(mutex_);
-    auto copy = events_;
-    std::stable_sort(copy.begin(), copy.end(), [](auto& a, auto& b) { return a.first < b.first; });
+    auto copy = samples_;
+    std::stable_sort(copy.begin(), copy.end(), [](auto& a, auto& b) { return a.written < b.written; });
     return copy;
   }
 
  private:
+  template <class T>
+  void take(dds::DataReader* reader, Wall::time_point at, Heard kind) {
+    T sample;
+    dds::SampleInfo info;
+    while (reader->take_next_sample(&sample, &info) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+      if (!info.valid_data) continue;
+      std::lock_guard lock(mutex_);
+      samples_.push_back({wall_of(info.source_timestamp), at, kind});
+    }
+  }
   std::unique_ptr<wire::Node> node_;
   std::mutex mutex_;
-  std::vector<std::pair<Clock::time_point, Heard>> events_;
+  std::vector<Sample> samples_;
 };
 
-double ms(Clock::duration d) { return std::chrono::duration<double, std::milli>(d).count(); }
+double ms(Wall::duration d) { return std::chrono::duration<double, std::milli>(d).count(); }
 
-// The latency from each event of kind `from` to the command right after it,
-// when nothing else came between and it came within `window`.
-std::vector<double> next_command_after(const std::vector<std::pair<Clock::time_point, Heard>>& events, Heard from,
-                                       Clock::duration window) {
+// From each sample of kind `from` to the command written right after it,
+// when nothing else was written between and it came within `window`.
+std::vector<double> next_command_after(const std::vector<Sample>& samples, Heard from, Wall::duration window) {
   std::vector<double> out;
-  for (std::size_t i = 0; i + 1 < events.size(); ++i) {
-    if (events[i].second != from || events[i + 1].second != Heard::Command) continue;
-    const auto d = events[i + 1].first - events[i].first;
+  for (std::size_t i = 0; i + 1 < samples.size(); ++i) {
+    if (samples[i].kind != from || samples[i + 1].kind != Heard::Command) continue;
+    const auto d = samples[i + 1].written - samples[i].written;
     if (d <= window) out.push_back(ms(d));
   }
+  return out;
+}
+
+// The hop out: each command from its write to the probe.
+std::vector<double> command_hops(const std::vector<Sample>& samples) {
+  std::vector<double> out;
+  for (const Sample& s : samples)
+    if (s.kind == Heard::Command) out.push_back(ms(s.heard - s.written));
   return out;
 }
 
@@ -146,9 +180,20 @@ TEST(OverDds, LatencyMemoryAndDiscoveryOfTheWholePlant) {
     }
   } cleanup{db};
   if (!std::getenv("MHM_LATENCY_NO_DB")) options.manager_args = {"--db", db};
+  // Real-time when allowed (root), unless told not to (MHM_LATENCY_NO_RT).
+  const bool realtime = !std::getenv("MHM_LATENCY_NO_RT") && ::geteuid() == 0;
+  if (realtime) {  // the manager above the agents, the agents above the rest of the host
+    options.manager_args.insert(options.manager_args.end(), {"--rt-priority", "50"});
+    options.agent_args = {"--rt-priority", "40"};
+  }
   Plant plant("OverDds.Latency", options);
   ASSERT_EQ(plant.start(), "");
-  Timeline timeline(plant.domain(), plant.config());
+  // The kiosk (this thread writes the requests) and the probe's threads, made
+  // next, at the agents' level: on their own hosts they would wait for nobody.
+  if (realtime) {
+    ASSERT_EQ(wire::enter_realtime(40), std::nullopt);
+  }
+  Timeline timeline(plant.domain());
   std::this_thread::sleep_for(500ms);  // the probe's readers matched
 
   std::mt19937 rng(7);
@@ -156,7 +201,6 @@ TEST(OverDds, LatencyMemoryAndDiscoveryOfTheWholePlant) {
   for (int i = 0; i < requests; ++i) {
     const int disc = static_cast<int>(rng() % static_cast<unsigned>(plant.config().discs));
     const std::string user = "probe" + std::to_string(i);
-    timeline.mark_request();
     const auto played = plant.play(user, i % plant.config().posts, disc);
     ASSERT_TRUE(std::holds_alternative<std::uint64_t>(played)) << std::get<core::Rejection>(played).reason;
     const auto id = std::get<std::uint64_t>(played);
@@ -165,18 +209,23 @@ TEST(OverDds, LatencyMemoryAndDiscoveryOfTheWholePlant) {
     ASSERT_TRUE(plant.wait_for(id, core::RequestState::Done, 30s));
     timeline.wait_quiet(300ms, 10s);  // the disc's return ends before the next request
   }
-  const auto events = timeline.events();
-  const auto request_to_command = next_command_after(events, Heard::Request, 500ms);
-  const auto report_to_command = next_command_after(events, Heard::Report, 50ms);
+  const auto samples = timeline.samples();
+  const auto request_to_command = next_command_after(samples, Heard::Request, 500ms);
+  const auto report_to_command = next_command_after(samples, Heard::Report, 50ms);
+  const auto hop_out = command_hops(samples);
   const auto rss = rss_by_kind();
   const auto own = plant.fresh_snapshot();
   ASSERT_TRUE(own.has_value());
 
+  std::cout << "[ over dds ] " << (realtime ? "manager SCHED_FIFO 50, agents and probe 40" : "normal priority")
+            << (std::getenv("MHM_LATENCY_NO_DB") ? ", no store" : ", with its store") << "\n";
   std::cout << "[ over dds ] plant discovered and serving " << plant.discovery_s() << " s after launch\n";
-  std::cout << "[ over dds ] request -> first command: n " << request_to_command.size() << ", p50 "
+  std::cout << "[ over dds ] written -> written: request -> first command: n " << request_to_command.size() << ", p50 "
             << percentile(request_to_command, 0.5) << " ms, p99 " << percentile(request_to_command, 0.99) << " ms\n";
-  std::cout << "[ over dds ] report -> next command:   n " << report_to_command.size() << ", p50 "
+  std::cout << "[ over dds ] written -> written: report -> next command:   n " << report_to_command.size() << ", p50 "
             << percentile(report_to_command, 0.5) << " ms, p99 " << percentile(report_to_command, 0.99) << " ms\n";
+  std::cout << "[ over dds ] hop out, command written -> heard by the probe: n " << hop_out.size() << ", p50 "
+            << percentile(hop_out, 0.5) << " ms, p99 " << percentile(hop_out, 0.99) << " ms\n";
   std::cout << "[ over dds ] the manager's own, arrival -> command written: request p50 "
             << own->request_to_command().p50_us() << " us, p99 " << own->request_to_command().p99_us()
             << " us (n " << own->request_to_command().samples() << "); report p50 " << own->report_to_command().p50_us()

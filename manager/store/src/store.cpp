@@ -1,5 +1,7 @@
 #include "mhm/store/store.hpp"
 
+#include <atomic>
+
 #include <pthread.h>
 #include <signal.h>
 
@@ -68,17 +70,33 @@ Store::Store(Database db, std::string path, const core::PlantConfig& cfg, StoreO
 // Checkpoints the WAL from its own connection and thread, PASSIVE: it never
 // waits for, nor blocks, the manager's writes (https://sqlite.org/wal.html,
 // "Checkpointing"). A crash mid-checkpoint is safe: the WAL still holds
-// every committed frame.
+// every committed frame. It waits for a quiet moment (no commit for
+// `kQuiet`, for at most one more period): commits come in bursts, and one
+// that meets the checkpoint's fsyncs may wait for the file system.
+//
+// The first write after a complete checkpoint restarts the WAL from its
+// start and syncs the new WAL header (SQLite does so even with
+// synchronous=NORMAL): 0.5-1 ms here, measured as one request in four
+// taking a millisecond more when the manager's own commit paid it. So the
+// checkpointer makes that write itself, in the quiet moment it chose.
 class Store::Checkpointer {
  public:
+  using Clock = std::chrono::steady_clock;
+  static constexpr auto kQuiet = std::chrono::milliseconds(50);
+
   Checkpointer(Database db, std::chrono::milliseconds period)
       : db_(std::move(db)), thread_([this, period](std::stop_token stop) { run(stop, period); }) {}
   ~Checkpointer() {
     thread_.request_stop();
     wake_.notify_all();
   }
+  // Called by the committing thread after each commit.
+  void committed() { last_commit_.store(Clock::now().time_since_epoch().count(), std::memory_order_relaxed); }
 
  private:
+  Clock::duration since_commit() const {
+    return Clock::now() - Clock::time_point(Clock::duration(last_commit_.load(std::memory_order_relaxed)));
+  }
   void run(std::stop_token stop, std::chrono::milliseconds period) {
     // A library's thread takes no process signal: a SIGTERM meant for the
     // manager's own handling would otherwise kill it here by default action.
@@ -86,13 +104,37 @@ class Store::Checkpointer {
     sigfillset(&all);
     pthread_sigmask(SIG_BLOCK, &all, nullptr);
     std::unique_lock lock(mutex_);
+    const auto sleep = [&](Clock::duration d) { wake_.wait_for(lock, stop, d, [] { return false; }); };
+    Clock::rep checkpointed = 0;  // the last commit already checkpointed
     for (;;) {
-      wake_.wait_for(lock, stop, period, [] { return false; });  // returns early only when stopped
+      sleep(period);
       if (stop.stop_requested()) return;
-      db_.exec("PRAGMA wal_checkpoint(PASSIVE)");
+      if (last_commit_.load(std::memory_order_relaxed) == checkpointed) continue;  // nothing new
+      for (const auto give_up = Clock::now() + period;
+           !stop.stop_requested() && since_commit() < kQuiet && Clock::now() < give_up;) {
+        sleep(kQuiet - since_commit());
+      }
+      if (stop.stop_requested()) return;
+      const Clock::rep upto = last_commit_.load(std::memory_order_relaxed);
+      if (checkpoint_all()) {
+        restart_log();
+        checkpointed = upto;
+      }
     }
   }
+  // True when every frame of the WAL is now in the database.
+  bool checkpoint_all() {
+    Statement c = db_.prepare("PRAGMA wal_checkpoint(PASSIVE)");  // busy, frames in the log, frames checkpointed
+    return c.step() && c.integer(0) == 0 && c.integer(1) > 0 && c.integer(1) == c.integer(2);
+  }
+  void restart_log() {
+    if (db_.exec("BEGIN IMMEDIATE")) return;  // the manager is writing: it restarts the log itself
+    // Never left open: an open write transaction here would hold off the manager's commits.
+    if (db_.exec("INSERT OR REPLACE INTO meta(key, value) VALUES('wal_restarted', 1)") || db_.exec("COMMIT"))
+      db_.exec("ROLLBACK");
+  }
   Database db_;
+  std::atomic<Clock::rep> last_commit_{0};
   std::mutex mutex_;
   std::condition_variable_any wake_;
   std::jthread thread_;  // last: it stops and joins before the connection closes
@@ -203,6 +245,7 @@ std::optional<StoreError> Store::commit(const PersistedState& state) {
   if (auto e = db_.exec("COMMIT")) return failed("commit");
   open_ = false;
   ++commits_;
+  if (checkpointer_) checkpointer_->committed();
   last_ = state;
   ended_.clear();
   users_.clear();

@@ -37,9 +37,13 @@ void StoreOutputs::release() {
   // into a new transaction (a test harness does).
   auto held = std::move(held_);
   held_.clear();
+  // Commands first: a device waits for its command, a listener's screen
+  // does not wait for "executing" (each write costs a DDS send).
   for (const auto& h : held) {
     if (const auto* a = std::get_if<core::Action>(&h)) inner_.send(*a);
-    else inner_.publish(std::get<core::RequestStatus>(h));
+  }
+  for (const auto& h : held) {
+    if (const auto* s = std::get_if<core::RequestStatus>(&h)) inner_.publish(*s);
   }
 }
 

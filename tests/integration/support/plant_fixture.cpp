@@ -133,6 +133,7 @@ std::string Plant::start(std::chrono::seconds timeout) {
   for (const auto& a : agent_processes(config_)) {
     auto args = a.args;
     args.insert(args.end(), common.begin(), common.end());
+    args.insert(args.end(), options_.agent_args.begin(), options_.agent_args.end());
     if (options_.agent_state_files) args.insert(args.end(), {"--state-file", dir_ + "/" + a.name + ".state"});
     launched_[a.name] = {a.binary, args};
     processes_.start(a.name, a.binary, args);

@@ -28,8 +28,9 @@ struct PlantOptions {
   double time_scale{50.0};
   // Changes to launch/plant.yaml for this test (limits, housekeeper...).
   std::function<void(YAML::Node&)> edit_config;
-  // Extra arguments of mhm_manager (e.g. --db FILE).
+  // Extra arguments of mhm_manager (e.g. --db FILE), and of every agent.
   std::vector<std::string> manager_args;
+  std::vector<std::string> agent_args;
   // Each agent keeps its own record in a --state-file in the test's folder,
   // so a killed agent restarts knowing what it holds.
   bool agent_state_files{false};

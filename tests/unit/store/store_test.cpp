@@ -11,6 +11,7 @@
 
 #include <chrono>
 #include <random>
+#include <fstream>
 #include <thread>
 
 #include "library.hpp"
@@ -83,19 +84,28 @@ TEST(Store, ARunningManagersStateSurvivesTheRoundTripAtEveryStep) {
   EXPECT_GT(lib.store().commits(), 40u);
 }
 
-TEST(Store, TheWalIsCheckpointedOffTheCommittingThread) {
+// A store whose checkpointer runs every 20 ms, with the factory layout committed.
+struct CheckpointedStore {
   TempDir dir;
-  const PlantConfig cfg = small_config();
-  const std::string path = dir.file("mhm.db");
-  store::StoreOptions options;
-  options.checkpoint_period = std::chrono::milliseconds(20);
-  auto s = open_store(path, cfg, options);
-  ASSERT_TRUE(s);
+  PlantConfig cfg = small_config();
+  std::string path = dir.file("mhm.db");
+  PersistedState state;
+  std::unique_ptr<store::Store> s;
+  CheckpointedStore() {
+    store::StoreOptions options;
+    options.checkpoint_period = std::chrono::milliseconds(20);
+    s = open_store(path, cfg, options);
+    state.plant = PlantState::initial(cfg);
+    if (s && s->commit(state)) ADD_FAILURE() << "the first commit failed";
+  }
+};
+
+TEST(Store, TheWalIsCheckpointedOffTheCommittingThread) {
+  CheckpointedStore c;
+  ASSERT_TRUE(c.s);
+  auto& [dir, cfg, path, state, s] = c;
   // The committing connection never checkpoints itself (that fsync would
   // sit before the commands of the call that filled the WAL).
-  PersistedState state;
-  state.plant = PlantState::initial(cfg);
-  ASSERT_FALSE(s->commit(state).has_value());
   // The background connection copies the committed frames into the main file.
   const auto in_main_file = [&] {
     sqlite3_stmt* st = nullptr;
@@ -119,6 +129,34 @@ TEST(Store, TheWalIsCheckpointedOffTheCommittingThread) {
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   EXPECT_EQ(in_main_file(), cfg.discs);
   s.reset();  // stops the checkpointer; returns at once
+}
+
+// The WAL header's checkpoint sequence number (https://sqlite.org/fileformat.html,
+// "WAL File Format": big-endian, bytes 12-15) changes each time the log restarts.
+std::uint32_t wal_restarts(const std::string& db_path) {
+  std::ifstream wal(db_path + "-wal", std::ios::binary);
+  unsigned char h[16] = {};
+  if (!wal.read(reinterpret_cast<char*>(h), sizeof h)) return 0;
+  return (std::uint32_t{h[12]} << 24) | (std::uint32_t{h[13]} << 16) | (std::uint32_t{h[14]} << 8) | h[15];
+}
+
+TEST(Store, TheCheckpointerRestartsTheLogSoTheManagersCommitDoesNot) {
+  CheckpointedStore c;
+  ASSERT_TRUE(c.s);
+  auto& [dir, cfg, path, state, s] = c;
+  const std::uint32_t before = wal_restarts(path);
+  // A complete checkpoint, then the checkpointer's own write restarts the
+  // log (and pays for syncing its new header).
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+  while (wal_restarts(path) == before && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  const std::uint32_t restarted = wal_restarts(path);
+  ASSERT_NE(restarted, before) << "the checkpointer never restarted the log";
+  // The manager's next commit appends to the restarted log: no new header.
+  // (The checkpointer waits for 50 ms without a commit before its next turn.)
+  state.plant.set_carousel_angle(72.0);
+  ASSERT_FALSE(s->commit(state).has_value());
+  EXPECT_EQ(wal_restarts(path), restarted);
 }
 
 TEST(Store, EndedRequestsStayAsHistoryButAreNotRestarted) {

@@ -30,6 +30,14 @@ Parsed parse(std::vector<std::string> args,
   }
 }
 
+TEST(Cli, ARealTimePriorityOutsideOneTo99IsRefused) {
+  const unsigned rt = static_cast<unsigned>(CommonFlag::Realtime);
+  EXPECT_FALSE(parse({"--rt-priority", "0"}, rt).ok);
+  EXPECT_FALSE(parse({"--rt-priority", "100"}, rt).ok);
+  EXPECT_FALSE(parse({"--rt-priority", "10"}).ok) << "not a flag of this set";
+  EXPECT_EQ(parse({}, rt).options.rt_priority, 0) << "the default scheduling unless asked";
+}
+
 TEST(Cli, DomainFromFlagThenEnvironment) {
   ::unsetenv("MHM_DOMAIN");
   EXPECT_EQ(parse({}).options.domain, 0);

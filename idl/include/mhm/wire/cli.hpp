@@ -32,10 +32,16 @@ struct CommonOptions {
   std::string config;
   std::optional<int> posts;  // replaces the plant file's
   double time_scale{1.0};
+  int rt_priority{0};  // SCHED_FIFO priority, 0: the default scheduling
 };
 
-enum class CommonFlag : std::uint8_t { Dds = 1, Config = 2, TimeScale = 4 };
-inline constexpr unsigned kAllFlags = 7;
+enum class CommonFlag : std::uint8_t { Dds = 1, Config = 2, TimeScale = 4, Realtime = 8 };
+inline constexpr unsigned kAllFlags = 15;
+
+// Makes the calling thread SCHED_FIFO at `priority`, and so every thread it
+// makes later (Fast DDS's, a store's): `--rt-priority` calls it while the
+// command line is parsed, before any thread exists. Error text on failure.
+std::optional<std::string> enter_realtime(int priority);
 
 // Adds the shared flags (the set `which` asks for) to `app`.
 void add_common_options(CLI::App& app, CommonOptions& o, unsigned which = kAllFlags, bool config_required = true);

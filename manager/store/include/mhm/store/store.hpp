@@ -40,8 +40,11 @@ struct StoreOptions {
   // How often a background connection copies the WAL into the database
   // (a checkpoint, which fsyncs). On the committing thread, SQLite's own
   // automatic checkpoint put that fsync, 10-30 ms on a busy disk, before
-  // the commands of whichever Manager call filled the WAL.
-  std::chrono::milliseconds checkpoint_period{1000};
+  // the commands of whichever Manager call filled the WAL. Each complete
+  // checkpoint also costs a restart of the log (a synced header) and may
+  // meet a commit: rarely, so its cost is shared by many commits; the WAL
+  // grows some 10-20 KB a commit meanwhile.
+  std::chrono::milliseconds checkpoint_period{10'000};
 };
 
 class Store {
