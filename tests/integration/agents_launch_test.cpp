@@ -255,10 +255,12 @@ TEST(Launch, WithAStateDirTheNextLaunchResumesTheLibraryAsItWas) {
     launch.signal(SIGTERM);  // stopped while the disc plays
     ASSERT_EQ(launch.wait_exit(30s), 0) << slurp("/tmp/mhm_launch_test_210a.log");
     // The manager with its store takes the signal on its own thread (not by
-    // the default action). Its exit afterwards is not checked: a clean-clone
-    // run once saw it abort after "stopping" (open defect, see RESULTS.md).
+    // the default action) and exits 0: the launcher names every process
+    // that did not ("manager stopped (killed by signal 6 ...)" once, when
+    // its DDS listeners outlived its service).
     const std::string text = slurp("/tmp/mhm_launch_test_210a.log");
     EXPECT_NE(text.find("signal 15: stopping"), std::string::npos) << text;
+    EXPECT_EQ(text.find("manager stopped ("), std::string::npos) << text;
   }
   EXPECT_TRUE(fs::exists(dir / "mhm.db"));
   EXPECT_TRUE(fs::exists(dir / "linear_element_0.state"));

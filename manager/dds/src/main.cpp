@@ -62,5 +62,9 @@ int main(int argc, char** argv) {
                common.domain, common.transport, common.time_scale);
   service.run();
   signals.stop_waiting();  // before the service it posts to goes
+  // The same for the DDS listeners: a late sample (an agent stopping with
+  // us) would otherwise be posted to a service already destroyed, which
+  // aborted one manager after "signal 15: stopping" (docs/RESULTS.md).
+  std::get<std::unique_ptr<mhm::manager_dds::ManagerNode>>(made).reset();
   return 0;
 }
