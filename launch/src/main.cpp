@@ -259,7 +259,7 @@ int main(int argc, char** argv) {
       return 2;
     }
     loaded = std::get<core::PlantConfig>(std::move(with_posts));
-    if (std::get<sim::Workload>(w).posts) options.posts = std::get<core::PlantConfig>(loaded).posts;
+    options.posts = std::get<sim::Workload>(w).posts;
   }
   options.domain = common.domain;
   options.transport = common.transport;

@@ -25,26 +25,31 @@ std::string state_file(const std::string& state_dir, const std::string& process_
 
 std::vector<ProcessSpec> plant_processes(const core::PlantConfig& cfg, const LaunchOptions& o) {
   const std::vector<std::string> dds{"--domain", std::to_string(o.domain), "--transport", o.transport};
-  auto spec = [&](std::string name, const std::string& binary, std::vector<std::string> args, bool with_plant) {
+  // Every process reads the plant and joins the domain.
+  auto spec = [&](std::string name, const std::string& binary, std::vector<std::string> args) {
     ProcessSpec p{std::move(name), o.bin_dir + "/" + binary, std::move(args)};
-    if (with_plant) {
-      p.args.insert(p.args.end(), {"--config", o.plant_file, "--time-scale", number(o.time_scale)});
-      if (o.posts) p.args.insert(p.args.end(), {"--posts", std::to_string(*o.posts)});
-    }
+    p.args.insert(p.args.end(), {"--config", o.plant_file, "--time-scale", number(o.time_scale)});
+    if (o.posts) p.args.insert(p.args.end(), {"--posts", std::to_string(*o.posts)});
     p.args.insert(p.args.end(), dds.begin(), dds.end());
-    if (o.state_dir && p.name == "manager") p.args.insert(p.args.end(), {"--db", *o.state_dir + "/mhm.db"});
-    else if (o.state_dir && with_plant && p.name != kLoadgenName)
-      p.args.insert(p.args.end(), {"--state-file", state_file(*o.state_dir, p.name)});
+    return p;
+  };
+  // A device keeps its own record in the state directory.
+  auto device = [&](std::string name, const std::string& binary, std::vector<std::string> args) {
+    ProcessSpec p = spec(std::move(name), binary, std::move(args));
+    if (o.state_dir) p.args.insert(p.args.end(), {"--state-file", state_file(*o.state_dir, p.name)});
     return p;
   };
   std::vector<ProcessSpec> out;
-  if (o.with_manager) out.push_back(spec("manager", "mhm_manager", {}, true));
+  if (o.with_manager) {
+    out.push_back(spec("manager", "mhm_manager", {}));
+    if (o.state_dir) out.back().args.insert(out.back().args.end(), {"--db", *o.state_dir + "/mhm.db"});
+  }
   for (int c = 0; c < cfg.columns; ++c)
-    out.push_back(spec(core::to_string(core::linear_element(c)), "mhm_linear_element", {"--id", std::to_string(c)}, true));
-  out.push_back(spec(core::to_string(core::carousel()), "mhm_carousel", {}, true));
+    out.push_back(device(core::to_string(core::linear_element(c)), "mhm_linear_element", {"--id", std::to_string(c)}));
+  out.push_back(device(core::to_string(core::carousel()), "mhm_carousel", {}));
   for (int p = 0; p < cfg.players(); ++p)
-    out.push_back(spec(core::to_string(core::player(p)), "mhm_player", {"--id", std::to_string(p)}, true));
-  out.push_back(spec(core::to_string(core::switching_matrix()), "mhm_switching_matrix", {}, true));
+    out.push_back(device(core::to_string(core::player(p)), "mhm_player", {"--id", std::to_string(p)}));
+  out.push_back(device(core::to_string(core::switching_matrix()), "mhm_switching_matrix", {}));
   if (o.load_rate_per_min) {
     std::vector<std::string> args{"--rate", number(*o.load_rate_per_min)};
     // Without a duration the load lasts as long as the launch: the load
@@ -53,7 +58,7 @@ std::vector<ProcessSpec> plant_processes(const core::PlantConfig& cfg, const Lau
     // and then prints its summary.
     if (o.load_duration_s) args.insert(args.end(), {"--duration", number(*o.load_duration_s)});
     if (o.workload) args.insert(args.end(), {"--workload", *o.workload});
-    out.push_back(spec(kLoadgenName, "mhm_loadgen", args, true));
+    out.push_back(spec(kLoadgenName, "mhm_loadgen", args));
   }
   return out;
 }

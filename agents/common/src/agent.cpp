@@ -301,8 +301,10 @@ void Agent::publish_status(bool force) {
                                                  : wire::AgentState::Idle;
   const wire::AgentStatus s = wire::status_of(id_, plant_.truth, act);
   if (!force && last_status_ && s == *last_status_) return;
-  if (!options_.state_file.empty() && !save_state(options_.state_file, s))
-    log("state file " + options_.state_file + " could not be written");
+  if (!options_.state_file.empty() && !(last_saved_ && same_record(s, *last_saved_))) {
+    if (save_state(options_.state_file, s)) last_saved_ = s;
+    else log("state file " + options_.state_file + " could not be written");
+  }
   if (!status_writer_.write(s)) log("status could not be written");
   last_status_ = s;
 }

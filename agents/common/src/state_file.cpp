@@ -25,6 +25,11 @@ bool save_state(const std::string& path, const wire::AgentStatus& status) {
   return std::rename(tmp.c_str(), path.c_str()) == 0;  // atomic: a reader sees one whole file
 }
 
+bool same_record(const wire::AgentStatus& a, const wire::AgentStatus& b) {
+  return a.level() == b.level() && a.holding() == b.holding() && a.angle_deg() == b.angle_deg() &&
+         a.contents() == b.contents();
+}
+
 std::optional<std::string> load_state(const std::string& path, core::AgentId agent, const core::PlantConfig& cfg,
                                       core::PlantState& truth, bool& loaded) {
   loaded = false;

@@ -114,8 +114,8 @@ struct PlantSize {
 
 class LoadGenerator {
  public:
-  LoadGenerator(ManagerClient& client, Events& events, const Options& o, sim::Workload w, const PlantSize& plant,
-                int posts)
+  // `plant.posts`: the posts the listeners take (mhm::clients::load_posts).
+  LoadGenerator(ManagerClient& client, Events& events, const Options& o, sim::Workload w, const PlantSize& plant)
       : client_(client),
         events_(events),
         options_(o),
@@ -124,7 +124,7 @@ class LoadGenerator {
         clientele_(workload_, plant.default_priority),
         arrivals_(workload_, popularity_, o.rate_per_min > 0 ? o.rate_per_min : workload_.rate_per_min, o.seed),
         next_arrival_(arrivals_.next()) {
-    for (int p = 0; p < posts; ++p) free_posts_.push_back(p);
+    for (int p = 0; p < plant.posts; ++p) free_posts_.push_back(p);
   }
 
   Tally run() {
@@ -415,14 +415,15 @@ int main(int argc, char** argv) {
   }
   ManagerClient& client = *std::get<std::unique_ptr<ManagerClient>>(made);
   client.on_status([&events](const wire::RequestStatus& s) { events.push(s); });
-  const auto size = plant_size(client, std::get<std::optional<core::PlantConfig>>(file), o);
+  auto size = plant_size(client, std::get<std::optional<core::PlantConfig>>(file), o);
   if (!size) return 3;
   const auto posts = mhm::clients::load_posts(size->posts, *workload);
   if (const auto* err = std::get_if<std::string>(&posts)) {
     std::cerr << "mhm_loadgen: " << *err << "\n";
     return 2;
   }
-  LoadGenerator generator(client, events, o, *workload, *size, std::get<int>(posts));
+  size->posts = std::get<int>(posts);
+  LoadGenerator generator(client, events, o, *workload, *size);
   const auto s = summary(generator.run());
   if (o.json) {
     std::cout << s.dump() << "\n";

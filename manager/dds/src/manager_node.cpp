@@ -20,6 +20,10 @@ eprosima::fastrtps::rtps::GuidPrefix_t participant_of(const dds::InstanceHandle_
 }
 }  // namespace
 
+AgentDirectory::AgentDirectory(const core::PlantConfig& cfg, const Participant& self) : self_(self) {
+  for (const core::AgentId a : all_agents(cfg)) partitions_[a] = wire::command_partitions(a, cfg);
+}
+
 std::vector<AgentLiveliness> AgentDirectory::saw_status(const dds::InstanceHandle_t& writer, core::AgentId agent,
                                                         const wire::AgentStatus& status) {
   return saw_status(participant_of(writer), agent, wire::matched_of(status, self_));
@@ -72,7 +76,7 @@ std::vector<AgentLiveliness> AgentDirectory::changes() {
   std::vector<AgentLiveliness> changed;
   for (const auto& [agent, alive] : status_alive_) {
     const Participant& p = participant_of_.at(agent);
-    const auto partitions = wire::command_partitions(agent, config_);
+    const auto& partitions = partitions_.at(agent);
     const bool hears_all = std::all_of(partitions.begin(), partitions.end(),
                                        [&](const std::string& w) { return command_readers_.count({p, w}) > 0; });
     const wire::Matched& heard = heard_[agent];

@@ -128,7 +128,8 @@ class Store::Checkpointer {
     return c.step() && c.integer(0) == 0 && c.integer(1) > 0 && c.integer(1) == c.integer(2);
   }
   void restart_log() {
-    if (db_.exec("BEGIN IMMEDIATE")) return;  // the manager is writing: it restarts the log itself
+    // Busy past the timeout (the manager is writing): its own commit restarts the log then.
+    if (db_.exec("BEGIN IMMEDIATE")) return;
     // Never left open: an open write transaction here would hold off the manager's commits.
     if (db_.exec("INSERT OR REPLACE INTO meta(key, value) VALUES('wal_restarted', 1)") || db_.exec("COMMIT"))
       db_.exec("ROLLBACK");

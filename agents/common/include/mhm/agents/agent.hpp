@@ -139,6 +139,7 @@ class Agent {
   std::set<core::AgentId> synced_peers_;      // peers whose first status was adopted
   wire::AgentActivity activity_;
   std::optional<wire::AgentStatus> last_status_;
+  std::optional<wire::AgentStatus> last_saved_;  // what the --state-file holds
 
   std::unique_ptr<Listener> listener_;
   wire::Writer<wire::Report> report_writer_;

@@ -17,6 +17,10 @@ namespace mhm::agents {
 // or the previous one). False when it cannot be written.
 bool save_state(const std::string& path, const wire::AgentStatus& status);
 
+// True when the two statuses hold the same record (what save_state writes):
+// a status that changed only in its activity or matches needs no new file.
+bool same_record(const wire::AgentStatus& a, const wire::AgentStatus& b);
+
 // Reads the file back into `truth`. nullopt when there is no file (a first
 // start); an error text when it cannot be used (then `truth` is unchanged).
 std::optional<std::string> load_state(const std::string& path, core::AgentId agent, const core::PlantConfig& cfg,

@@ -39,7 +39,7 @@ class AgentDirectory {
  public:
   using Participant = eprosima::fastrtps::rtps::GuidPrefix_t;
   // `self`: the manager's own participant, whose endpoints the agents must have matched.
-  AgentDirectory(const core::PlantConfig& cfg, const Participant& self) : config_(cfg), self_(self) {}
+  AgentDirectory(const core::PlantConfig& cfg, const Participant& self);
   std::vector<AgentLiveliness> saw_status(const dds::InstanceHandle_t& writer, core::AgentId agent,
                                           const wire::AgentStatus& status);
   std::vector<AgentLiveliness> status_lost(const dds::InstanceHandle_t& writer);
@@ -55,8 +55,8 @@ class AgentDirectory {
  private:
   std::vector<AgentLiveliness> changes();
 
-  core::PlantConfig config_;
   Participant self_;
+  std::map<core::AgentId, std::vector<std::string>> partitions_;  // each agent's command partitions
   std::mutex mutex_;
   std::map<Participant, core::AgentId> agent_of_;
   std::map<core::AgentId, Participant> participant_of_;
