@@ -125,7 +125,7 @@ AgentStatus status_of(core::AgentId agent, const core::PlantState& truth, const 
   for (const auto& [p, m] : activity.matched) {
     // Only who commands us (a manager): peers read our reports too.
     if (m.command_writers == 0) continue;
-    if (s.matched().size() == kMaxStatusMatched) break;  // more managers than a plant has
+    if (s.matched().size() == kMaxStatusMatched) break;  // more than the managers killed within a participant lease
     EndpointMatch e;
     std::copy(std::begin(p.value), std::end(p.value), e.participant().begin());
     e.command_writers(m.command_writers);

@@ -89,16 +89,16 @@ std::optional<NodeError> Node::start() {
   auto& announcements = qos.wire_protocol().builtin.discovery_config.initial_announcements;
   announcements.count = 10;
   announcements.period = eprosima::fastrtps::Duration_t(0, 100'000'000);
-  // A killed process must be noticed within the 1.5 s of issue 5. Writer
-  // liveliness alone missed it when several agents share the status topic
-  // (seen with Fast DDS 2.9); the participant lease always catches it. The
-  // lease expires 0.85-1.0 s after the death (the last announcement came up
-  // to one period before it), which leaves half a second for a loaded host
-  // to act on it; a live participant must miss six announcements in a row
-  // to be taken for dead.
-  qos.wire_protocol().builtin.discovery_config.leaseDuration = eprosima::fastrtps::Duration_t(1, 0);
+  // Not how a dead agent is noticed: its statuses stop, and the manager
+  // tells it from that within the agent's 1 s lease (AgentDirectory). The
+  // participant lease is long because a lease that expires on one side only
+  // (a process stalled longer than it, a link lost one way) leaves Fast DDS
+  // 2.9 with writers that lost their remote readers and never match them
+  // again (seen: tests/faults AgentStalled). A peer must be silent for ten
+  // announcements in a row to be dropped; a killed one is cleaned up 10 s on.
+  qos.wire_protocol().builtin.discovery_config.leaseDuration = eprosima::fastrtps::Duration_t(10, 0);
   qos.wire_protocol().builtin.discovery_config.leaseDuration_announcementperiod =
-      eprosima::fastrtps::Duration_t(0, 150'000'000);
+      eprosima::fastrtps::Duration_t(1, 0);
   for (const auto& peer : options_.initial_peers) {
     auto loc = peer_locator(peer);
     if (!loc) return NodeError{"initial peer '" + peer + "' is neither an IPv4 address nor a known host"};

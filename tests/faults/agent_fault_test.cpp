@@ -135,6 +135,50 @@ TEST(AgentKilled, EachKindIsNoticedWithinTheLeaseAndComesBackInService) {
   for (const auto& f : figures) std::cout << "[ figures  ] " << f << "\n";
 }
 
+// A board that stalls (or a link that drops) past the lease is taken for dead
+// by the manager while the agent itself may never notice: often only one
+// side's participant lease expires, so the agent sees no change and sends
+// nothing new. It must come back in service by itself once it runs again,
+// with no restart and no operator. SIGSTOP freezes the whole process.
+TEST(AgentStalled, AnAgentFrozenPastItsLeaseComesBackInServiceByItself) {
+  Plant plant(test_name(), quiet_plant());
+  ASSERT_EQ(plant.start(), "");
+  const std::string manager_log = plant.processes().log_path("manager");
+  const std::vector<Victim> victims{{"linear_element_1", "linear_element/1"},
+                                    {"player_7", "player/7"},
+                                    {"carousel", "carousel"},
+                                    {"linear_element_3", "linear_element/3"},
+                                    {"switching_matrix", "switching_matrix"}};
+  std::vector<std::string> figures;
+  for (const Victim& v : victims) {
+    const auto frozen = SysClock::now() - 1ms;
+    plant.processes().signal(v.process, SIGSTOP);
+    const bool noticed = eventually([&] { return logged_at(manager_log, v.agent + " is gone", frozen).has_value(); },
+                                    5s, 50ms);
+    std::this_thread::sleep_for(500ms);  // well past the lease on both sides
+    plant.processes().signal(v.process, SIGCONT);
+    ASSERT_TRUE(noticed) << v.agent << " frozen, never taken for dead; see " << manager_log;
+    const auto resumed = SysClock::now();
+    EXPECT_TRUE(eventually([&] { return !listed_out_of_service(plant, v.agent); }, 10s))
+        << v.agent << " runs again but is not back in service; see " << manager_log;
+    figures.push_back(v.agent + " back in service " +
+                      std::to_string(std::chrono::duration<double>(SysClock::now() - resumed).count()) +
+                      " s after it resumed");
+  }
+  for (const int column : {1, 3}) {  // back in service means serving, through the carousel's column too
+    const int disc = disc_in_column(plant, column);
+    ASSERT_GE(disc, 0);
+    const std::string user = "thawed" + std::to_string(column);
+    const auto r = plant.play(user, column, disc);
+    ASSERT_TRUE(std::holds_alternative<std::uint64_t>(r)) << reason_of(r, plant);
+    const auto s = plant.wait_for(std::get<std::uint64_t>(r), RequestState::Playing, 30s);
+    ASSERT_TRUE(s.has_value());
+    EXPECT_EQ(static_cast<RequestState>(s->state()), RequestState::Playing) << s->reason().to_string();
+    plant.stop(user);
+  }
+  for (const auto& f : figures) std::cout << "[ figures  ] " << f << "\n";
+}
+
 TEST(InjectedFault, FailHangAndJamAreDetectedAndTheUsersTold) {
   Plant plant(test_name(), quiet_plant());
   ASSERT_EQ(plant.start(), "");

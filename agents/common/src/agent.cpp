@@ -170,9 +170,13 @@ int Agent::run(AgentSignals& signals) {
     Clock::time_point until = Clock::now() + kPollPeriod;
     if (current_) until = std::min(until, current_->ends);
     if (retry_at_) until = std::min(until, *retry_at_);
+    until = std::min(until, status_written_ + status_refresh());
     for (const auto& e : wait_events(until)) handle(e);
     if (current_ && Clock::now() >= current_->ends) finish_current();
     if (!current_) start_next();
+    // A status every fifth of the lease, changed or not: the manager takes
+    // us for alive while they come (AgentDirectory in manager_node.hpp).
+    if (Clock::now() >= status_written_ + status_refresh()) publish_status(true);
   }
   log("stopping");
   return 0;
@@ -307,7 +311,10 @@ void Agent::publish_status(bool force) {
   }
   if (!status_writer_.write(s)) log("status could not be written");
   last_status_ = s;
+  status_written_ = Clock::now();
 }
+
+Clock::duration Agent::status_refresh() const { return options_.lease / 5; }
 
 Clock::duration Agent::scaled(core::TimeUs duration) const {
   const double us = static_cast<double>(duration) / options_.time_scale;

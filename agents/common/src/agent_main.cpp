@@ -51,7 +51,9 @@ int agent_main(int argc, char** argv, core::AgentKind kind) {
       ->check(CLI::IsMember({"none", "fail-next", "hang-next", "jam"}))
       ->capture_default_str();
   int lease_ms = 1000;
-  app.add_option("--lease-ms", lease_ms, "liveliness lease of the status")->check(CLI::Range(50, 60000))->capture_default_str();
+  app.add_option("--lease-ms", lease_ms,
+                 "liveliness lease of the status, refreshed every fifth of it (the manager's is 1000)")
+      ->check(CLI::Range(50, 1000))->capture_default_str();
   std::string state_file;
   app.add_option("--state-file", state_file, "the simulated hardware's own record: written after every change, read at start");
   CLI11_PARSE(app, argc, argv);

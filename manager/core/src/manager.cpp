@@ -78,6 +78,11 @@ struct Route {
 
 constexpr int kMaxAttempts = 2;         // a request is tried again once after a fault
 constexpr int kFailuresOutOfService = 3;  // consecutive failed actions take an agent out
+// Consecutive failed actions on one disc (by any agents) make it uncertain:
+// the devices disagree with where the manager believes it is (a gripper
+// finds a player empty that should hold it), and retrying the same plan
+// would go on for ever. An audit finds it.
+constexpr int kFailuresUncertain = 3;
 constexpr std::size_t kFinalKept = 2048;  // ended requests still answered by request()
 
 double normalize_deg(double a) {
@@ -137,6 +142,7 @@ struct Manager::Impl {
   std::unordered_map<TaskId, Task> tasks;
   std::map<AgentId, Service> service;
   std::map<AgentId, int> failures;
+  std::map<DiscId, int> disc_failures;  // failed actions on a disc since its last success
   std::set<AgentId> busy;
   std::vector<TimeUs> idle_since;
   std::vector<bool> settled;
@@ -622,6 +628,7 @@ struct Manager::Impl {
       fault(n, r.reason.empty() ? "failed" : r.reason, false, now);
     } else {
       failures[n.action.agent] = 0;
+      if (n.action.disc != kNoDisc) disc_failures.erase(n.action.disc);
       if (auto err = current.apply(n.action))
         note(now, "report of " + to_string(n.action.agent) + " contradicts the manager's state: " + *err);
       else if (n.action.disc != kNoDisc &&
@@ -694,8 +701,16 @@ struct Manager::Impl {
       if (n.action.disc != kNoDisc && current.known_disc(n.action.disc)) uncertain[ix(n.action.disc)] = true;
       fail_waiting_for_uncertain(now);
       take_out(agent, "faulted", "no end-of-action report for action " + std::to_string(n.action.id), now);
-    } else if (++failures[agent] >= kFailuresOutOfService) {
-      take_out(agent, "faulted", std::to_string(failures[agent]) + " failed actions in a row", now);
+    } else {
+      if (++failures[agent] >= kFailuresOutOfService)
+        take_out(agent, "faulted", std::to_string(failures[agent]) + " failed actions in a row", now);
+      const DiscId d = n.action.disc;
+      if (d != kNoDisc && current.known_disc(d) && ++disc_failures[d] >= kFailuresUncertain && !uncertain[ix(d)]) {
+        note(now, "disc " + std::to_string(d) + ": " + std::to_string(disc_failures[d]) +
+                      " failed actions in a row: its whereabouts are uncertain until an audit");
+        uncertain[ix(d)] = true;
+        fail_waiting_for_uncertain(now);
+      }
     }
     const Task task = task_copy(n.task);
     net.remove(n.action.id);
@@ -1249,6 +1264,7 @@ struct Manager::Impl {
         out.disc_moved(d, a);
       }
       uncertain[ix(d)] = a.kind == PlaceKind::None;
+      disc_failures.erase(d);
       if (a.kind == PlaceKind::Player && !player_has_work(a.index))
         current.set_player_mode(a.index, truth.player_mode(a.index));
     }

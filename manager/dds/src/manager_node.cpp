@@ -20,17 +20,18 @@ eprosima::fastrtps::rtps::GuidPrefix_t participant_of(const dds::InstanceHandle_
 }
 }  // namespace
 
-AgentDirectory::AgentDirectory(const core::PlantConfig& cfg, const Participant& self) : self_(self) {
+AgentDirectory::AgentDirectory(const core::PlantConfig& cfg, const Participant& self, std::chrono::milliseconds lease)
+    : self_(self), lease_(lease) {
   for (const core::AgentId a : all_agents(cfg)) partitions_[a] = wire::command_partitions(a, cfg);
 }
 
 std::vector<AgentLiveliness> AgentDirectory::saw_status(const dds::InstanceHandle_t& writer, core::AgentId agent,
-                                                        const wire::AgentStatus& status) {
-  return saw_status(participant_of(writer), agent, wire::matched_of(status, self_));
+                                                        const wire::AgentStatus& status, Clock::time_point at) {
+  return saw_status(participant_of(writer), agent, wire::matched_of(status, self_), at);
 }
 
 std::vector<AgentLiveliness> AgentDirectory::saw_status(const Participant& p, core::AgentId agent,
-                                                        wire::Matched heard) {
+                                                        wire::Matched heard, Clock::time_point at) {
   std::lock_guard lock(mutex_);
   if (const auto old = participant_of_.find(agent); old != participant_of_.end() && old->second != p) {
     agent_of_.erase(old->second);  // the agent restarted as a new participant
@@ -38,7 +39,16 @@ std::vector<AgentLiveliness> AgentDirectory::saw_status(const Participant& p, co
   agent_of_[p] = agent;
   participant_of_[agent] = p;
   status_alive_[agent] = true;
+  status_at_[agent] = at;
   heard_[agent] = heard;
+  return changes();
+}
+
+std::vector<AgentLiveliness> AgentDirectory::expire(Clock::time_point now) {
+  std::lock_guard lock(mutex_);
+  for (auto& [agent, alive] : status_alive_) {
+    if (alive && now - status_at_.at(agent) > lease_) alive = false;
+  }
   return changes();
 }
 
@@ -167,7 +177,8 @@ class ManagerNode::StatusListener final : public dds::DataReaderListener {
     const auto agent = wire::from_wire(ref, config_);
     if (const auto* id = wire::value(agent)) {
       post_(s);  // the agent's truth, for a restart and an audit
-      for (const auto& change : agents_.saw_status(info.publication_handle, *id, s)) post_(change);
+      for (const auto& change : agents_.saw_status(info.publication_handle, *id, s, AgentDirectory::Clock::now()))
+        post_(change);
     } else {
       spdlog::warn("ignored a malformed agent status: {}", wire::error(agent));
     }
@@ -190,15 +201,18 @@ std::variant<std::unique_ptr<ManagerNode>, wire::NodeError> ManagerNode::create(
 
 ManagerNode::ManagerNode(std::unique_ptr<wire::Node> node, const core::PlantConfig& cfg)
     : node_(std::move(node)), config_(cfg), limits_(wire::limits_for(cfg)),
-      agents_(cfg, node_->participant()->guid().guidPrefix) {
+      agents_(cfg, node_->participant()->guid().guidPrefix, limits_.liveliness_lease) {
   statuses_ = node_->writer<wire::RequestStatus>(wire::topics::kRequestStatus,
                                                  wire::qos::request_status_writer(limits_));
   replies_ = node_->writer<wire::UserReply>(wire::topics::kUserReply, reply_writer_qos(limits_));
   snapshots_ = node_->writer<wire::PlantSnapshot>(wire::topics::kPlantState, wire::qos::snapshot_writer());
 }
 
-// The Node deletes the readers; the listeners must outlive them.
-ManagerNode::~ManagerNode() { node_.reset(); }
+// The watchdog posts too; the Node deletes the readers, the listeners must outlive them.
+ManagerNode::~ManagerNode() {
+  watchdog_ = {};
+  node_.reset();
+}
 
 void ManagerNode::listen(PostEvent post) {
   // A writer per agent partition: a command reaches its agent (and the
@@ -216,6 +230,14 @@ void ManagerNode::listen(PostEvent post) {
                                    status.get(), wire::kEveryAgent);
   listeners_.push_back(std::move(streams));
   listeners_.push_back(std::move(status));
+  // A fortieth of the lease: a death is told at most that late.
+  const auto every = std::max<std::chrono::milliseconds>(limits_.liveliness_lease / 40, std::chrono::milliseconds(5));
+  watchdog_ = std::jthread([this, post, every](std::stop_token stop) {
+    while (!stop.stop_requested()) {
+      std::this_thread::sleep_for(every);
+      for (const auto& change : agents_.expire(AgentDirectory::Clock::now())) post(change);
+    }
+  });
 }
 
 void ManagerNode::command(const wire::Command& c) {

@@ -75,12 +75,16 @@ bool ManagerService::handle(const ManagerEvent& event, TimeUs wall_now, Clock::t
 
 bool ManagerService::handle(const ManagerEvent& event, TimeUs wall_now) {
   now_wall_ = wall_now;
-  changed_ = true;
   const TimeUs now = core_time(wall_now);
   if (std::holds_alternative<Shutdown>(event)) return false;
   if (const auto* status = std::get_if<wire::AgentStatus>(&event)) {
+    // Kept for a restart and an audit; not in the snapshot, so no new one
+    // for it (every agent refreshes its status once a lease).
     if (auto why = truth_.saw(*status)) spdlog::warn("ignored an agent status: {}", *why);
-  } else if (restarting()) {
+    return true;
+  }
+  changed_ = true;
+  if (restarting()) {
     deferred_.push_back(event);
   } else if (const auto* request = std::get_if<wire::UserRequest>(&event)) {
     handle_request_event(*request, now);

@@ -177,6 +177,7 @@ TEST_F(AdapterTest, ARequestThatLeadsToACommandCountsInTheDispatchLatency) {
 
 namespace mhm::manager_dds {
 namespace {
+using namespace std::chrono_literals;
 
 AgentDirectory::Participant participant(std::uint8_t n) {
   AgentDirectory::Participant p;
@@ -191,12 +192,14 @@ bool became(const std::vector<AgentLiveliness>& changes, core::AgentId a, bool r
 
 const auto kManager = participant(100);
 constexpr wire::Matched kHearsOne{1, 1};  // the agent matched one command writer and the report reader
+constexpr std::chrono::milliseconds kLease{1000};
+const AgentDirectory::Clock::time_point kT0{};
 
 TEST(AgentDirectory, AnAgentIsReadyOnlyOnceItHearsEveryPartitionItReadsCommandsIn) {
-  AgentDirectory d{core::PlantConfig{}, kManager};
+  AgentDirectory d{core::PlantConfig{}, kManager, kLease};
   const auto le = core::linear_element(2);
   const auto p = participant(1);
-  EXPECT_TRUE(d.saw_status(p, le, wire::Matched{2, 1}).empty());
+  EXPECT_TRUE(d.saw_status(p, le, wire::Matched{2, 1}, kT0).empty());
   EXPECT_TRUE(d.report_writer(p, true).empty());
   EXPECT_TRUE(d.command_reader(p, le, true).empty()) << "not yet: the carousel's rotations are not heard";
   EXPECT_TRUE(became(d.command_reader(p, core::carousel(), true), le, true));
@@ -204,12 +207,12 @@ TEST(AgentDirectory, AnAgentIsReadyOnlyOnceItHearsEveryPartitionItReadsCommandsI
 
   const auto player = core::player(4);
   const auto q = participant(2);
-  (void)d.saw_status(q, player, kHearsOne);
+  (void)d.saw_status(q, player, kHearsOne, kT0);
   (void)d.report_writer(q, true);
   EXPECT_TRUE(became(d.command_reader(q, player, true), player, true)) << "a player hears its own commands only";
   // Another partition's match is not its own.
   const auto r = participant(3);
-  (void)d.saw_status(r, core::player(5), kHearsOne);
+  (void)d.saw_status(r, core::player(5), kHearsOne, kT0);
   (void)d.report_writer(r, true);
   EXPECT_TRUE(d.command_reader(r, player, true).empty());
 }
@@ -217,17 +220,35 @@ TEST(AgentDirectory, AnAgentIsReadyOnlyOnceItHearsEveryPartitionItReadsCommandsI
 // Matched on the manager's side only, a volatile reader may still drop
 // what it is sent: the agent's own status must say it hears the manager.
 TEST(AgentDirectory, AnAgentIsReadyOnlyOnceItsOwnSideHasMatchedTheManager) {
-  AgentDirectory d{core::PlantConfig{}, kManager};
+  AgentDirectory d{core::PlantConfig{}, kManager, kLease};
   const auto le = core::linear_element(0);
   const auto p = participant(1);
   (void)d.report_writer(p, true);
   (void)d.command_reader(p, le, true);
   (void)d.command_reader(p, core::carousel(), true);
-  EXPECT_TRUE(d.saw_status(p, le, {}).empty()) << "its reader has matched nothing of ours yet";
-  EXPECT_TRUE(d.saw_status(p, le, wire::Matched{1, 1}).empty()) << "one of the two command writers";
-  EXPECT_TRUE(d.saw_status(p, le, wire::Matched{2, 0}).empty()) << "its reports would not reach us";
-  EXPECT_TRUE(became(d.saw_status(p, le, wire::Matched{2, 1}), le, true));
-  EXPECT_TRUE(became(d.saw_status(p, le, wire::Matched{1, 1}), le, false)) << "it lost one of ours";
+  EXPECT_TRUE(d.saw_status(p, le, {}, kT0).empty()) << "its reader has matched nothing of ours yet";
+  EXPECT_TRUE(d.saw_status(p, le, wire::Matched{1, 1}, kT0).empty()) << "one of the two command writers";
+  EXPECT_TRUE(d.saw_status(p, le, wire::Matched{2, 0}, kT0).empty()) << "its reports would not reach us";
+  EXPECT_TRUE(became(d.saw_status(p, le, wire::Matched{2, 1}, kT0), le, true));
+  EXPECT_TRUE(became(d.saw_status(p, le, wire::Matched{1, 1}, kT0), le, false)) << "it lost one of ours";
+}
+
+// Alive while its statuses come: a pause longer than the lease is a death,
+// and the next status (same participant, same matches) a return.
+TEST(AgentDirectory, AnAgentWhoseStatusesStopIsGoneAfterTheLeaseAndBackWithTheNextOne) {
+  AgentDirectory d{core::PlantConfig{}, kManager, kLease};
+  const auto player = core::player(3);
+  const auto p = participant(1);
+  (void)d.report_writer(p, true);
+  (void)d.command_reader(p, player, true);
+  EXPECT_TRUE(became(d.saw_status(p, player, kHearsOne, kT0), player, true));
+  EXPECT_TRUE(d.expire(kT0 + kLease).empty()) << "a status a lease old still counts";
+  EXPECT_TRUE(d.saw_status(p, player, kHearsOne, kT0 + 900ms).empty()) << "renewed";
+  EXPECT_TRUE(d.expire(kT0 + 1800ms).empty());
+  EXPECT_TRUE(became(d.expire(kT0 + 1901ms), player, false));
+  EXPECT_TRUE(d.expire(kT0 + 5s).empty()) << "told once";
+  EXPECT_TRUE(became(d.saw_status(p, player, kHearsOne, kT0 + 6s), player, true))
+      << "its matches were kept: back with its next status";
 }
 
 // What an agent says it matched is read for the manager's own participant

@@ -90,6 +90,9 @@ class FakePlant : public ManagerOutputs {
   }
   // Makes the next action of `agent` fail.
   void fail_next(AgentId agent) { fail_.insert(agent); }
+  // Makes every action on disc `d` fail, as when the devices disagree with
+  // the manager about where it is.
+  void refuse_disc(DiscId d) { refused_disc_ = d; }
   // Makes the next action of `agent` never end.
   void hang_next(AgentId agent) { hang_.insert(agent); }
   // The next action of `kind` to end does so in the truth, but its report is
@@ -112,7 +115,7 @@ class FakePlant : public ManagerOutputs {
     if (a.agent.kind == AgentKind::LinearElement) engaged_.erase(a.agent.index);
     ActionReport r{a.id, a.agent, true, ""};
     if (hang_.erase(a.agent) > 0) return;
-    if (fail_.erase(a.agent) > 0) {
+    if (fail_.erase(a.agent) > 0 || (a.disc == refused_disc_ && a.disc != kNoDisc)) {
       r.ok = false;
       r.reason = "injected failure";
     } else if (auto err = truth_.apply(a)) {
@@ -143,6 +146,7 @@ class FakePlant : public ManagerOutputs {
   std::set<AgentId> busy_;
   std::set<int> engaged_;
   std::set<AgentId> fail_;
+  DiscId refused_disc_{kNoDisc};
   std::set<AgentId> hang_;
   std::set<ActionKind> lose_;
   int reports_lost_{0};

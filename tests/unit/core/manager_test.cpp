@@ -338,6 +338,29 @@ TEST(Manager, AMissingReportTimesOutTakesTheAgentOutAndFailsTheRequest) {
   EXPECT_NE(r.manager.request(other)->player, 3);
 }
 
+// Devices that keep refusing a disc (they disagree with the manager about
+// where it is: a gripper finds empty the player that should hold it) do not
+// get the same recovery for ever: after a few failures the disc is
+// uncertain until an audit, and the column serves others.
+TEST(Manager, ADiscWhoseActionsKeepFailingBecomesUncertainInsteadOfRetriedForEver) {
+  Rig r;
+  const DiscId d = disc_in(2, 7);
+  const RequestId id = r.play("a", 0, d);
+  r.plant.run_all();
+  ASSERT_EQ(r.state(id), RequestState::Playing);
+  r.plant.refuse_disc(d);
+  accepted(r.manager.stop("a", r.plant.now()));
+  const std::size_t sent_before = r.plant.sent().size();
+  r.plant.run_all();  // ends: the disc's recovery is not planned again and again
+  EXPECT_LT(r.plant.sent().size() - sent_before, 12u);
+  const auto again = r.manager.play({"b", 1, d}, r.plant.now());
+  ASSERT_TRUE(std::holds_alternative<Rejection>(again));
+  EXPECT_EQ(std::get<Rejection>(again).code, RejectReason::DiscUnavailable);
+  const RequestId other = r.play("c", 2, disc_in(2, 8));
+  r.plant.run_all();
+  EXPECT_EQ(r.state(other), RequestState::Playing);
+}
+
 TEST(Manager, ADeadGripperMakesItsColumnUnavailable) {
   Rig r;
   r.manager.on_agent_alive(linear_element(2), false, r.plant.now());

@@ -30,7 +30,7 @@ struct Matched {
   bool operator==(const Matched&) const = default;
 };
 using Participant = eprosima::fastrtps::rtps::GuidPrefix_t;
-inline constexpr std::size_t kMaxStatusMatched = 8;  // the IDL's sequence bound
+inline constexpr std::size_t kMaxStatusMatched = 16;  // the IDL's sequence bound
 
 struct AgentActivity {
   AgentState state{AgentState::Idle};

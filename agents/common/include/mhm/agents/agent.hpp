@@ -38,7 +38,7 @@ using Clock = std::chrono::steady_clock;
 
 struct AgentOptions {
   double time_scale{1.0};               // 50: actions take a fiftieth of their real time
-  std::chrono::milliseconds lease{1000};  // liveliness lease of the status writer
+  std::chrono::milliseconds lease{1000};  // liveliness lease of the status: refreshed every fifth of it
   sim::Fault inject{sim::Fault::None};  // armed at start
   std::string state_file;               // the hardware's own record (state_file.hpp); empty: none
 };
@@ -120,6 +120,7 @@ class Agent {
   void publish_status(bool force = false);
   void interlock(const core::Action& peer_action, bool on);
   Clock::duration scaled(core::TimeUs duration) const;
+  Clock::duration status_refresh() const;
   void log(const std::string& line) const;
 
   core::AgentId id_;
@@ -139,6 +140,7 @@ class Agent {
   std::set<core::AgentId> synced_peers_;      // peers whose first status was adopted
   wire::AgentActivity activity_;
   std::optional<wire::AgentStatus> last_status_;
+  Clock::time_point status_written_{};         // refreshed every status_refresh()
   std::optional<wire::AgentStatus> last_saved_;  // what the --state-file holds
 
   std::unique_ptr<Listener> listener_;

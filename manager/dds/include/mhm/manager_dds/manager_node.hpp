@@ -3,12 +3,14 @@
 // manager thread); reader listeners run on Fast DDS threads and only post
 // events to the ManagerService queue.
 
+#include <chrono>
 #include <deque>
 #include <functional>
 #include <map>
 #include <memory>
 #include <mutex>
 #include <set>
+#include <thread>
 #include <variant>
 
 #include <fastdds/dds/common/InstanceHandle.hpp>
@@ -34,20 +36,33 @@ using PostEvent = std::function<void(ManagerEvent)>;
 // and, on its own side (its status says, mhm.idl EndpointMatch), it has
 // matched as many of the manager's command writers and the report reader.
 // Endpoints are tied to their agent by their participant (GUID prefix).
+//
+// An agent is alive while its statuses keep coming: it writes one at least
+// every lease / 5 (agents/common agent.cpp), and one not renewed within the
+// lease is gone. Death is told here, not by the DDS participant lease, which
+// is long (idl/src/node.cpp): a participant lease that expires on one side
+// only (a stalled process, a one-way link) leaves Fast DDS 2.9 without the
+// matches it had, for good (tests/faults AgentStalled). A status stream that
+// merely paused resumes on the same matches.
 // Each update returns the agents whose readiness changed.
 class AgentDirectory {
  public:
   using Participant = eprosima::fastrtps::rtps::GuidPrefix_t;
-  // `self`: the manager's own participant, whose endpoints the agents must have matched.
-  AgentDirectory(const core::PlantConfig& cfg, const Participant& self);
+  using Clock = std::chrono::steady_clock;
+  // `self`: the manager's own participant, whose endpoints the agents must
+  // have matched; `lease`: how long a status keeps its agent alive.
+  AgentDirectory(const core::PlantConfig& cfg, const Participant& self, std::chrono::milliseconds lease);
   std::vector<AgentLiveliness> saw_status(const dds::InstanceHandle_t& writer, core::AgentId agent,
-                                          const wire::AgentStatus& status);
+                                          const wire::AgentStatus& status, Clock::time_point at);
   std::vector<AgentLiveliness> status_lost(const dds::InstanceHandle_t& writer);
+  // Agents whose latest status is older than the lease at `now` are gone.
+  std::vector<AgentLiveliness> expire(Clock::time_point now);
   // A command reader matched (or lost) the writer of `partition`'s commands.
   std::vector<AgentLiveliness> command_reader(const dds::InstanceHandle_t& reader, core::AgentId partition,
                                               bool matched);
   // The same by participant, for tests. `heard`: what the agent matched of ours.
-  std::vector<AgentLiveliness> saw_status(const Participant& p, core::AgentId agent, wire::Matched heard);
+  std::vector<AgentLiveliness> saw_status(const Participant& p, core::AgentId agent, wire::Matched heard,
+                                          Clock::time_point at);
   std::vector<AgentLiveliness> command_reader(const Participant& p, core::AgentId partition, bool matched);
   std::vector<AgentLiveliness> report_writer(const Participant& p, bool matched);
   std::vector<AgentLiveliness> report_writer(const dds::InstanceHandle_t& writer, bool matched);
@@ -56,11 +71,13 @@ class AgentDirectory {
   std::vector<AgentLiveliness> changes();
 
   Participant self_;
+  std::chrono::milliseconds lease_;
   std::map<core::AgentId, std::vector<std::string>> partitions_;  // each agent's command partitions
   std::mutex mutex_;
   std::map<Participant, core::AgentId> agent_of_;
   std::map<core::AgentId, Participant> participant_of_;
   std::map<core::AgentId, bool> status_alive_;
+  std::map<core::AgentId, Clock::time_point> status_at_;  // its latest status
   std::map<core::AgentId, wire::Matched> heard_;  // the agent's side, from its latest status
   std::set<std::pair<Participant, std::string>> command_readers_;  // reader's participant, writer's partition
   std::set<Participant> report_writers_;
@@ -101,6 +118,8 @@ class ManagerNode final : public WireSink {
   AgentDirectory agents_;
   std::vector<std::unique_ptr<dds::DataReaderListener>> listeners_;
   std::vector<std::unique_ptr<CommandMatchListener>> command_matches_;
+  // Tells the agents whose statuses stopped (AgentDirectory::expire).
+  std::jthread watchdog_;
 };
 
 }  // namespace mhm::manager_dds
