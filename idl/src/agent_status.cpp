@@ -122,15 +122,20 @@ AgentStatus status_of(core::AgentId agent, const core::PlantState& truth, const 
   s.current_action(activity.current_action);
   s.actions_done(activity.actions_done);
   s.actions_failed(activity.actions_failed);
-  for (const auto& [p, m] : activity.matched) {
-    // Only who commands us (a manager): peers read our reports too.
-    if (m.command_writers == 0) continue;
-    if (s.matched().size() == kMaxStatusMatched) break;  // more than the managers killed within a participant lease
-    EndpointMatch e;
-    std::copy(std::begin(p.value), std::end(p.value), e.participant().begin());
-    e.command_writers(m.command_writers);
-    e.report_readers(m.report_readers);
-    s.matched().push_back(e);
+  // Who commands us (a manager) first, so peers never crowd it out; the
+  // bound is more than 8 peers and the participants killed within a
+  // participant lease.
+  for (const bool managers : {true, false}) {
+    for (const auto& [p, m] : activity.matched) {
+      if ((m.command_writers > 0) != managers || m == Matched{}) continue;
+      if (s.matched().size() == kMaxStatusMatched) break;
+      EndpointMatch e;
+      std::copy(std::begin(p.value), std::end(p.value), e.participant().begin());
+      e.command_writers(m.command_writers);
+      e.report_readers(m.report_readers);
+      e.report_writers(m.report_writers);
+      s.matched().push_back(e);
+    }
   }
   s.level(0);
   s.holding(core::kNoDisc);
@@ -173,11 +178,19 @@ std::optional<std::string> adopt_status(const AgentStatus& status, const core::P
 }
 
 Matched matched_of(const AgentStatus& status, const Participant& p) {
+  const MatchedBy all = matches_of(status);
+  const auto it = all.find(p);
+  return it == all.end() ? Matched{} : it->second;
+}
+
+MatchedBy matches_of(const AgentStatus& status) {
+  MatchedBy out;
   for (const EndpointMatch& e : status.matched()) {
-    if (std::equal(e.participant().begin(), e.participant().end(), std::begin(p.value)))
-      return Matched{e.command_writers(), e.report_readers()};
+    Participant p;
+    std::copy(e.participant().begin(), e.participant().end(), std::begin(p.value));
+    out[p] = Matched{e.command_writers(), e.report_readers(), e.report_writers()};
   }
-  return {};
+  return out;
 }
 
 }  // namespace mhm::wire

@@ -59,12 +59,15 @@ class Agent::Listener : public dds::DataReaderListener, public dds::DataWriterLi
   // By topic, not by entity: a match may come before the constructor has
   // stored the entity it belongs to.
   void on_subscription_matched(dds::DataReader* reader, const dds::SubscriptionMatchedStatus& s) override {
-    if (reader->get_topicdescription()->get_name() == wire::topics::kCommand)
-      agent_.on_match(s.last_publication_handle, true, s.current_count_change);
+    const auto& topic = reader->get_topicdescription()->get_name();
+    if (topic == wire::topics::kCommand)
+      agent_.on_match(s.last_publication_handle, Link::CommandWriter, s.current_count_change);
+    else if (topic == wire::topics::kReport)
+      agent_.on_match(s.last_publication_handle, Link::ReportWriter, s.current_count_change);
   }
   void on_publication_matched(dds::DataWriter* writer, const dds::PublicationMatchedStatus& s) override {
     if (writer->get_topic()->get_name() == wire::topics::kReport)
-      agent_.on_match(s.last_subscription_handle, false, s.current_count_change);
+      agent_.on_match(s.last_subscription_handle, Link::ReportReader, s.current_count_change);
   }
 
  private:
@@ -137,9 +140,8 @@ void Agent::on_statuses(std::vector<wire::AgentStatus> statuses) {
   }
 }
 
-void Agent::on_match(const dds::InstanceHandle_t& remote, bool command_writer, int change) {
-  if (change != 0)
-    enqueue(Match{eprosima::fastrtps::rtps::iHandle2GUID(remote).guidPrefix, command_writer, change});
+void Agent::on_match(const dds::InstanceHandle_t& remote, Link link, int change) {
+  if (change != 0) enqueue(Match{eprosima::fastrtps::rtps::iHandle2GUID(remote).guidPrefix, link, change});
 }
 
 void Agent::enqueue(Event e) {
@@ -229,11 +231,14 @@ void Agent::handle(const PeerStatus& s) {
   publish_status();
 }
 
-// Said in our status: the manager sends us nothing before we hear it
+// Said in our status: the manager sends us nothing before we hear it, nor
+// hands a disc between us and a peer before our reports reach each other
 // (mhm.idl EndpointMatch).
 void Agent::handle(const Match& m) {
   wire::Matched& now = activity_.matched[m.participant];
-  std::uint16_t& count = m.command_writer ? now.command_writers : now.report_readers;
+  std::uint16_t& count = m.link == Link::CommandWriter  ? now.command_writers
+                         : m.link == Link::ReportReader ? now.report_readers
+                                                        : now.report_writers;
   count = static_cast<std::uint16_t>(std::max(0, count + m.change));
   if (now == wire::Matched{}) activity_.matched.erase(m.participant);
   publish_status();

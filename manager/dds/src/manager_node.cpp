@@ -22,16 +22,27 @@ eprosima::fastrtps::rtps::GuidPrefix_t participant_of(const dds::InstanceHandle_
 
 AgentDirectory::AgentDirectory(const core::PlantConfig& cfg, const Participant& self, std::chrono::milliseconds lease)
     : self_(self), lease_(lease) {
-  for (const core::AgentId a : all_agents(cfg)) partitions_[a] = wire::command_partitions(a, cfg);
+  std::map<std::string, core::AgentId> by_partition;
+  for (const core::AgentId a : all_agents(cfg)) by_partition[wire::partition_of(a).front()] = a;
+  for (const core::AgentId a : all_agents(cfg)) {
+    partitions_[a] = wire::command_partitions(a, cfg);
+    auto& mirrored = mirrors_[a];  // none for a switching matrix
+    for (const auto& peer : wire::peer_partitions(a, cfg)) mirrored.push_back(by_partition.at(peer));
+  }
 }
 
 std::vector<AgentLiveliness> AgentDirectory::saw_status(const dds::InstanceHandle_t& writer, core::AgentId agent,
                                                         const wire::AgentStatus& status, Clock::time_point at) {
-  return saw_status(participant_of(writer), agent, wire::matched_of(status, self_), at);
+  return saw_status(participant_of(writer), agent, wire::matches_of(status), at);
 }
 
 std::vector<AgentLiveliness> AgentDirectory::saw_status(const Participant& p, core::AgentId agent,
                                                         wire::Matched heard, Clock::time_point at) {
+  return saw_status(p, agent, wire::MatchedBy{{self_, heard}}, at);
+}
+
+std::vector<AgentLiveliness> AgentDirectory::saw_status(const Participant& p, core::AgentId agent,
+                                                        wire::MatchedBy matched, Clock::time_point at) {
   std::lock_guard lock(mutex_);
   if (const auto old = participant_of_.find(agent); old != participant_of_.end() && old->second != p) {
     agent_of_.erase(old->second);  // the agent restarted as a new participant
@@ -40,7 +51,7 @@ std::vector<AgentLiveliness> AgentDirectory::saw_status(const Participant& p, co
   participant_of_[agent] = p;
   status_alive_[agent] = true;
   status_at_[agent] = at;
-  heard_[agent] = heard;
+  matched_[agent] = std::move(matched);
   return changes();
 }
 
@@ -89,14 +100,44 @@ std::vector<AgentLiveliness> AgentDirectory::changes() {
     const auto& partitions = partitions_.at(agent);
     const bool hears_all = std::all_of(partitions.begin(), partitions.end(),
                                        [&](const std::string& w) { return command_readers_.count({p, w}) > 0; });
-    const wire::Matched& heard = heard_[agent];
+    const wire::Matched heard = matched_of(agent, self_);
     const bool heard_by_agent = heard.command_writers >= partitions.size() && heard.report_readers > 0;
-    const bool ready = alive && hears_all && report_writers_.count(p) > 0 && heard_by_agent;
     bool& was = ready_[agent];
+    const bool ready =
+        alive && hears_all && report_writers_.count(p) > 0 && heard_by_agent && (was || linked_to_peers(agent));
     if (ready != was) changed.push_back({agent, ready});
     was = ready;
   }
   return changed;
+}
+
+wire::Matched AgentDirectory::matched_of(core::AgentId agent, const Participant& remote) const {
+  const auto by = matched_.find(agent);
+  if (by == matched_.end()) return {};
+  const auto it = by->second.find(remote);
+  return it == by->second.end() ? wire::Matched{} : it->second;
+}
+
+bool AgentDirectory::alive(core::AgentId agent) const {
+  const auto it = status_alive_.find(agent);
+  return it != status_alive_.end() && it->second;
+}
+
+bool AgentDirectory::reaches(core::AgentId writer, core::AgentId reader) const {
+  const Participant& w = participant_of_.at(writer);
+  const Participant& r = participant_of_.at(reader);
+  return matched_of(writer, r).report_readers > 0 && matched_of(reader, w).report_writers > 0;
+}
+
+// Peers not alive are not waited for: they wait for the links when they come.
+bool AgentDirectory::linked_to_peers(core::AgentId agent) const {
+  for (const core::AgentId peer : mirrors_.at(agent))
+    if (alive(peer) && !reaches(peer, agent)) return false;
+  for (const auto& [other, mirrored] : mirrors_) {
+    const bool reads_ours = std::find(mirrored.begin(), mirrored.end(), agent) != mirrored.end();
+    if (reads_ours && alive(other) && !reaches(agent, other)) return false;
+  }
+  return true;
 }
 
 // A command writer's matches: which agents can hear the commands of its partition.

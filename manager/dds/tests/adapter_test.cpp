@@ -174,6 +174,7 @@ TEST_F(AdapterTest, ARequestThatLeadsToACommandCountsInTheDispatchLatency) {
 }  // namespace mhm::manager_dds
 
 #include "mhm/manager_dds/manager_node.hpp"
+#include "mhm/wire/partitions.hpp"
 
 namespace mhm::manager_dds {
 namespace {
@@ -226,7 +227,7 @@ TEST(AgentDirectory, AnAgentIsReadyOnlyOnceItsOwnSideHasMatchedTheManager) {
   (void)d.report_writer(p, true);
   (void)d.command_reader(p, le, true);
   (void)d.command_reader(p, core::carousel(), true);
-  EXPECT_TRUE(d.saw_status(p, le, {}, kT0).empty()) << "its reader has matched nothing of ours yet";
+  EXPECT_TRUE(d.saw_status(p, le, wire::Matched{}, kT0).empty()) << "its reader has matched nothing of ours yet";
   EXPECT_TRUE(d.saw_status(p, le, wire::Matched{1, 1}, kT0).empty()) << "one of the two command writers";
   EXPECT_TRUE(d.saw_status(p, le, wire::Matched{2, 0}, kT0).empty()) << "its reports would not reach us";
   EXPECT_TRUE(became(d.saw_status(p, le, wire::Matched{2, 1}, kT0), le, true));
@@ -251,19 +252,53 @@ TEST(AgentDirectory, AnAgentWhoseStatusesStopIsGoneAfterTheLeaseAndBackWithTheNe
       << "its matches were kept: back with its next status";
 }
 
+// A gripper restarting hands discs to its players and the carousel: it is
+// ready only once each live one's reports and its own reach both ways (a
+// player that missed its place report would refuse the load). Peers not
+// alive are not waited for, and a ready agent is not taken out when a peer
+// comes (the peer waits for the links itself).
+TEST(AgentDirectory, AnAgentRestartingIsReadyOnlyOnceItsReportsAndItsLivePeersReachBothWays) {
+  core::PlantConfig cfg;
+  AgentDirectory d{cfg, kManager, kLease};
+  const auto player = core::player(6);  // column 2's first
+  const auto gripper = core::linear_element(2);
+  const auto pp = participant(1);
+  const auto pg = participant(2);
+  const auto bring_up = [&](const auto& p, core::AgentId a, wire::MatchedBy m) {
+    (void)d.report_writer(p, true);
+    for (const auto& w : wire::command_partitions(a, cfg)) {
+      core::AgentId partition;
+      EXPECT_TRUE(core::parse_agent(w, partition));
+      (void)d.command_reader(p, partition, true);
+    }
+    m[kManager] = wire::Matched{static_cast<std::uint16_t>(wire::command_partitions(a, cfg).size()), 1, 0};
+    return d.saw_status(p, a, m, kT0);
+  };
+  EXPECT_TRUE(became(bring_up(participant(3), core::switching_matrix(), {}), core::switching_matrix(), true))
+      << "it has no peers";
+  EXPECT_TRUE(became(bring_up(pp, player, {}), player, true)) << "no live peer to wait for";
+  EXPECT_TRUE(bring_up(pg, gripper, {}).empty()) << "the player is alive: their reports must reach";
+  // The player's ends of both links are matched...
+  EXPECT_TRUE(d.saw_status(pp, player, wire::MatchedBy{{kManager, {1, 1, 0}}, {pg, {0, 1, 1}}}, kT0).empty())
+      << "...not yet the gripper's";
+  const auto ready = d.saw_status(pg, gripper, wire::MatchedBy{{kManager, {2, 1, 0}}, {pp, {0, 1, 1}}}, kT0);
+  EXPECT_TRUE(became(ready, gripper, true));
+  EXPECT_FALSE(became(ready, player, false)) << "the player stays ready";
+}
+
 // What an agent says it matched is read for the manager's own participant
-// only: another manager (the one before a restart) or a forger does not
-// count; peers that only read the agent's reports are not in its status.
+// only (another manager, the one before a restart, or a forger does not
+// count); who commands it is listed first, so peers never crowd it out.
 TEST(AgentDirectory, WhatTheAgentMatchedIsReadForTheManagersOwnParticipant) {
   wire::AgentActivity act;
   act.matched[participant(7)] = wire::Matched{3, 1};
-  for (std::uint8_t peer = 10; peer < 20; ++peer) act.matched[participant(peer)] = wire::Matched{0, 1};
-  act.matched[kManager] = wire::Matched{2, 1};  // after ten peers that read its reports
+  for (std::uint8_t peer = 10; peer < 60; ++peer) act.matched[participant(peer)] = wire::Matched{0, 1, 1};
+  act.matched[kManager] = wire::Matched{2, 1};  // after fifty peers in the map's order
   const auto status = wire::status_of(core::player(1), core::PlantState::initial(core::PlantConfig{}), act);
   EXPECT_EQ(wire::matched_of(status, participant(7)), (wire::Matched{3, 1}));
   EXPECT_EQ(wire::matched_of(status, kManager), (wire::Matched{2, 1})) << "peers do not crowd it out";
-  EXPECT_EQ(wire::matched_of(status, participant(11)), wire::Matched{}) << "a peer commands nothing";
-  EXPECT_EQ(status.matched().size(), 2u);
+  EXPECT_EQ(wire::matched_of(status, participant(11)), (wire::Matched{0, 1, 1})) << "a peer, listed after";
+  EXPECT_EQ(status.matched().size(), wire::kMaxStatusMatched);
 }
 
 }  // namespace

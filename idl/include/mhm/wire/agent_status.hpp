@@ -27,22 +27,26 @@ inline constexpr std::size_t kMaxStatusContents = 1024;  // the IDL's sequence b
 struct Matched {
   std::uint16_t command_writers{0};
   std::uint16_t report_readers{0};
+  std::uint16_t report_writers{0};
   bool operator==(const Matched&) const = default;
 };
 using Participant = eprosima::fastrtps::rtps::GuidPrefix_t;
-inline constexpr std::size_t kMaxStatusMatched = 16;  // the IDL's sequence bound
+using MatchedBy = std::map<Participant, Matched>;
+inline constexpr std::size_t kMaxStatusMatched = 32;  // the IDL's sequence bound
 
 struct AgentActivity {
   AgentState state{AgentState::Idle};
   core::ActionId current_action{0};
   std::uint64_t actions_done{0};
   std::uint64_t actions_failed{0};
-  // By participant; a status carries those with command writers (managers) only.
-  std::map<Participant, Matched> matched;
+  // By participant: managers (command writers) first in a status, then peers.
+  MatchedBy matched;
 };
 
 // What `status` says its agent matched of participant `p` (nothing if absent).
 Matched matched_of(const AgentStatus& status, const Participant& p);
+// All of it.
+MatchedBy matches_of(const AgentStatus& status);
 
 AgentStatus status_of(core::AgentId agent, const core::PlantState& truth, const AgentActivity& activity);
 

@@ -64,7 +64,13 @@ class Agent {
   void on_commands(std::vector<wire::Command> commands);
   void on_reports(std::vector<wire::Report> reports);
   void on_statuses(std::vector<wire::AgentStatus> statuses);
-  void on_match(const eprosima::fastdds::dds::InstanceHandle_t& remote, bool command_writer, int change);
+  // Which of our endpoints matched (or lost) one of a remote participant's.
+  enum class Link {
+    CommandWriter,  // our command reader, its command writer
+    ReportReader,   // our report writer, its report reader
+    ReportWriter,   // our (peer) report reader, its report writer
+  };
+  void on_match(const eprosima::fastdds::dds::InstanceHandle_t& remote, Link link, int change);
 
  private:
   struct Malformed {
@@ -84,11 +90,10 @@ class Agent {
   struct PeerStatus {
     wire::AgentStatus status;
   };
-  // Our command reader matched (+1) or lost (-1) a command writer of a
-  // participant, or our report writer one of its report readers.
+  // One of our endpoints matched (+1) or lost (-1) one of a participant's.
   struct Match {
     wire::Participant participant;
-    bool command_writer;  // else a report reader
+    Link link;
     int change;
   };
   using Event = std::variant<Malformed, OwnCommand, PeerCommand, PeerReport, PeerStatus, Match>;

@@ -35,6 +35,12 @@ using PostEvent = std::function<void(ManagerEvent)>;
 // work at the carousel) and its report writer the manager's report reader;
 // and, on its own side (its status says, mhm.idl EndpointMatch), it has
 // matched as many of the manager's command writers and the report reader.
+// An agent (re)starting is ready only once, besides, its reports and those
+// of each live peer it hands discs to or from (mhm/wire/partitions.hpp
+// peer_partitions) are matched by both ends, as their statuses say: a peer
+// that missed a restarted gripper's place report would refuse to load the
+// disc. Once ready it stays so while the rest holds (a peer restarting waits
+// for those links itself).
 // Endpoints are tied to their agent by their participant (GUID prefix).
 //
 // An agent is alive while its statuses keep coming: it writes one at least
@@ -60,7 +66,10 @@ class AgentDirectory {
   // A command reader matched (or lost) the writer of `partition`'s commands.
   std::vector<AgentLiveliness> command_reader(const dds::InstanceHandle_t& reader, core::AgentId partition,
                                               bool matched);
-  // The same by participant, for tests. `heard`: what the agent matched of ours.
+  // The same by participant, for tests. `matched`: what the agent's endpoints
+  // matched, by participant; `heard`: of the manager's only.
+  std::vector<AgentLiveliness> saw_status(const Participant& p, core::AgentId agent, wire::MatchedBy matched,
+                                          Clock::time_point at);
   std::vector<AgentLiveliness> saw_status(const Participant& p, core::AgentId agent, wire::Matched heard,
                                           Clock::time_point at);
   std::vector<AgentLiveliness> command_reader(const Participant& p, core::AgentId partition, bool matched);
@@ -69,16 +78,21 @@ class AgentDirectory {
 
  private:
   std::vector<AgentLiveliness> changes();
+  bool reaches(core::AgentId writer, core::AgentId reader) const;  // writer's reports, both ends matched
+  wire::Matched matched_of(core::AgentId agent, const Participant& remote) const;
+  bool alive(core::AgentId agent) const;
+  bool linked_to_peers(core::AgentId agent) const;
 
   Participant self_;
   std::chrono::milliseconds lease_;
   std::map<core::AgentId, std::vector<std::string>> partitions_;  // each agent's command partitions
+  std::map<core::AgentId, std::vector<core::AgentId>> mirrors_;   // the peers whose reports it reads
   std::mutex mutex_;
   std::map<Participant, core::AgentId> agent_of_;
   std::map<core::AgentId, Participant> participant_of_;
   std::map<core::AgentId, bool> status_alive_;
   std::map<core::AgentId, Clock::time_point> status_at_;  // its latest status
-  std::map<core::AgentId, wire::Matched> heard_;  // the agent's side, from its latest status
+  std::map<core::AgentId, wire::MatchedBy> matched_;  // the agent's side, from its latest status
   std::set<std::pair<Participant, std::string>> command_readers_;  // reader's participant, writer's partition
   std::set<Participant> report_writers_;
   std::map<core::AgentId, bool> ready_;
