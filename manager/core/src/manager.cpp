@@ -92,6 +92,16 @@ double normalize_deg(double a) {
 
 // What an audit finds for one disc, nullopt when its record is right. A repair
 // makes the record the agents' place, uncertain exactly when no agent has it.
+const char* mode_name(PlayerMode m) {
+  switch (m) {
+    case PlayerMode::Empty: return "empty";
+    case PlayerMode::Tray: return "on the tray";
+    case PlayerMode::Loaded: return "loaded";
+    case PlayerMode::Playing: return "playing";
+  }
+  return "?";
+}
+
 std::optional<AuditDifference::Kind> audit_finding(const Place& manager, const Place& agents,
                                                    bool uncertain) {
   if (agents.kind == PlaceKind::None) return AuditDifference::Kind::Missing;
@@ -1256,8 +1266,14 @@ struct Manager::Impl {
       }
       const Place m = current.where(d);
       const Place a = truth.where(d);
-      if (const auto kind = audit_finding(m, a, uncertain[ix(d)]))
+      const bool idle_player = a.kind == PlaceKind::Player && !player_has_work(a.index);
+      if (const auto kind = audit_finding(m, a, uncertain[ix(d)])) {
         report.differences.push_back({.disc = d, .manager = m, .agents = a, .kind = *kind});
+      } else if (idle_player && current.player_mode(a.index) != truth.player_mode(a.index)) {
+        report.differences.push_back({.disc = d, .manager = m, .agents = a, .kind = AuditDifference::Kind::Mode,
+                                      .manager_mode = current.player_mode(a.index),
+                                      .agents_mode = truth.player_mode(a.index)});
+      }
       if (!repair) continue;
       if (m != a) {
         current.put(d, a);
@@ -1265,8 +1281,7 @@ struct Manager::Impl {
       }
       uncertain[ix(d)] = a.kind == PlaceKind::None;
       disc_failures.erase(d);
-      if (a.kind == PlaceKind::Player && !player_has_work(a.index))
-        current.set_player_mode(a.index, truth.player_mode(a.index));
+      if (idle_player) current.set_player_mode(a.index, truth.player_mode(a.index));
     }
     if (repair) {
       report.repaired = true;
@@ -1330,6 +1345,10 @@ std::string AuditReport::text() const {
       case AuditDifference::Kind::Found:
         t += "was uncertain, found at " + to_string(d.agents);
         if (d.manager != d.agents) t += " (manager says " + to_string(d.manager) + ")";
+        break;
+      case AuditDifference::Kind::Mode:
+        t += "in " + to_string(d.agents) + ", manager says " + mode_name(d.manager_mode) + ", the player says " +
+             mode_name(d.agents_mode);
         break;
     }
     t += "\n";

@@ -402,6 +402,35 @@ TEST(Audit, ListsAnUncertainDiscFoundWhereTheManagerBelievedIt) {
   EXPECT_TRUE(lib.call([&](Manager& m) { return m.audit(truth, false, lib.plant().now()); }).differences.empty());
 }
 
+// A player that stopped by itself: the disc is where the manager believes,
+// its mode is not. Listed, and repaired.
+TEST(Audit, ListsAndRepairsAPlayerModeDifference) {
+  TempDir dir;
+  Library lib(small_config(), dir.file("mhm.db"));
+  lib.start();
+  constexpr DiscId kDisc = 11;
+  const RequestId id = accepted(lib.call([&](Manager& m) { return m.play({"dee", 0, kDisc}, lib.plant().now()); }));
+  lib.plant().advance(from_seconds(120));
+  ASSERT_EQ(last(lib, id).state, RequestState::Playing) << last(lib, id).reason;
+  const Place in_player = lib.manager().current_state().where(kDisc);
+  ASSERT_EQ(in_player.kind, PlaceKind::Player);
+  PlantState truth = lib.plant().truth();
+  ASSERT_EQ(truth.player_mode(in_player.index), PlayerMode::Playing);
+  truth.set_player_mode(in_player.index, PlayerMode::Loaded);
+
+  const AuditReport look = lib.call([&](Manager& m) { return m.audit(truth, false, lib.plant().now()); });
+  ASSERT_EQ(look.differences.size(), 1u) << look.text();
+  EXPECT_EQ(look.differences[0].kind, AuditDifference::Kind::Mode);
+  EXPECT_NE(look.text().find("disc 11: in " + to_string(in_player) + ", manager says playing, the player says loaded"),
+            std::string::npos)
+      << look.text();
+  EXPECT_EQ(lib.manager().current_state().player_mode(in_player.index), PlayerMode::Playing) << "a look must not repair";
+  const AuditReport fix = lib.call([&](Manager& m) { return m.audit(truth, true, lib.plant().now()); });
+  EXPECT_EQ(fix.differences.size(), 1u) << fix.text();
+  EXPECT_EQ(lib.manager().current_state().player_mode(in_player.index), PlayerMode::Loaded);
+  EXPECT_TRUE(lib.call([&](Manager& m) { return m.audit(truth, false, lib.plant().now()); }).differences.empty());
+}
+
 TEST(Audit, ADiscNoAgentHasIsListedMissingAndStaysUncertain) {
   TempDir dir;
   Library lib(small_config(), dir.file("mhm.db"));

@@ -52,11 +52,15 @@ struct AuditDifference {
   // Found:   it was uncertain and an agent has it, perhaps just where the
   //          manager believed: the audit clears the doubt, and the operator
   //          sees which uncertain discs it resolved.
-  enum class Kind : std::uint8_t { Moved, Missing, Found };
+  // Mode:    where the manager believed, in a player with no work, but the
+  //          player is in another mode (it stopped playing by itself).
+  enum class Kind : std::uint8_t { Moved, Missing, Found, Mode };
   DiscId disc{kNoDisc};
   Place manager;  // where the manager believed it was
   Place agents;   // where the agents say it is (None: no agent has it)
   Kind kind{Kind::Moved};
+  PlayerMode manager_mode{PlayerMode::Empty};  // Mode only
+  PlayerMode agents_mode{PlayerMode::Empty};
 };
 
 struct AuditReport {
