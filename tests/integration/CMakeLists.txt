@@ -38,18 +38,19 @@ endif()
 if(TARGET mhm_linear_element AND TARGET mhm_launch)
   set(MHM_AGENT_BINARIES mhm_linear_element mhm_carousel mhm_player mhm_switching_matrix)
   mhm_gtest(mhm_agents_test LABEL integration TIMEOUT 60 SOURCES agents_test.cpp LIBS mhm_wire)
-  mhm_gtest(mhm_agents_launch_test LABEL integration TIMEOUT 120 SOURCES agents_launch_test.cpp LIBS mhm_wire
-    PROPERTIES RESOURCE_LOCK mhm_whole_plant)
-  foreach(t mhm_agents_test mhm_agents_launch_test)
+  set(agent_tests mhm_agents_test)
+  # The launcher's whole plant, with the manager, a load and mhmctl.
+  if(TARGET mhm_it_support AND TARGET mhm_loadgen)
+    mhm_gtest(mhm_agents_launch_test LABEL integration TIMEOUT 120 SOURCES agents_launch_test.cpp
+      LIBS mhm_wire mhm_it_support PROPERTIES RESOURCE_LOCK mhm_whole_plant)
+    add_dependencies(mhm_agents_launch_test mhm_manager mhm_loadgen mhmctl)
+    list(APPEND agent_tests mhm_agents_launch_test)
+  endif()
+  foreach(t ${agent_tests})
     target_compile_definitions(${t} PRIVATE
       MHM_AGENTS_DIR="$<TARGET_FILE_DIR:mhm_linear_element>"
       MHM_LAUNCH_BIN="$<TARGET_FILE:mhm_launch>"
       MHM_PLANT_YAML="${PROJECT_SOURCE_DIR}/launch/plant.yaml")
     add_dependencies(${t} ${MHM_AGENT_BINARIES} mhm_launch)
   endforeach()
-  # The launcher's whole plant with a load: the manager and the loadgen too.
-  if(TARGET mhm_manager AND TARGET mhm_loadgen)
-    add_dependencies(mhm_agents_launch_test mhm_manager mhm_loadgen mhmctl)
-    target_compile_definitions(mhm_agents_launch_test PRIVATE MHM_MHMCTL_BIN="$<TARGET_FILE:mhmctl>")
-  endif()
 endif()

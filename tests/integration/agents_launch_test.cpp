@@ -25,6 +25,7 @@
 #include <gtest/gtest.h>
 
 #include "mhm/wire/node.hpp"
+#include "process_group.hpp"
 #include "mhm/wire/qos.hpp"
 #include "mhm/wire/partitions.hpp"
 #include "mhm/wire/topics.hpp"
@@ -35,6 +36,7 @@ namespace {
 using namespace std::chrono_literals;
 using Clock = std::chrono::steady_clock;
 namespace fs = std::filesystem;
+using testing::read_text;
 
 bool eventually(const std::function<bool()>& cond, std::chrono::milliseconds within) {
   const auto deadline = Clock::now() + within;
@@ -174,13 +176,6 @@ TEST(Launch, FailsWhenAProcessEndsWhileStarting) {
   fs::remove_all(dir);
 }
 
-std::string slurp(const std::string& path) {
-  std::ifstream in(path);
-  std::string text;
-  for (std::string line; std::getline(in, line);) text += line + "\n";
-  return text;
-}
-
 TEST(Launch, StopsTheLoadGeneratorFirstAndShowsItsSummary) {
   const int domain = 209;
   const std::string log = "/tmp/mhm_launch_test_209.log";
@@ -192,10 +187,10 @@ TEST(Launch, StopsTheLoadGeneratorFirstAndShowsItsSummary) {
   // Not a terminal: a "summary" line every 5 s once it changed. A user
   // served shows the load is on.
   const std::regex served(R"(summary +\| .*served [1-9])");
-  ASSERT_TRUE(eventually([&] { return std::regex_search(slurp(log), served); }, 60s)) << slurp(log);
+  ASSERT_TRUE(eventually([&] { return std::regex_search(read_text(log), served); }, 60s)) << read_text(log);
   launch.signal(SIGTERM);
-  EXPECT_EQ(launch.wait_exit(30s), 0) << slurp(log);
-  const std::string text = slurp(log);
+  EXPECT_EQ(launch.wait_exit(30s), 0) << read_text(log);
+  const std::string text = read_text(log);
   const auto summary = text.find("loadgen           | mhm_loadgen: requests ");
   ASSERT_NE(summary, std::string::npos) << "no loadgen summary in:\n" << text;
   EXPECT_NE(text.find("loadgen           | mhm_loadgen: wait mean "), std::string::npos) << text;
@@ -224,16 +219,16 @@ TEST(Launch, NothingOutlivesAKilledLauncher) {
 namespace mhm::testing {
 namespace {
 
-// mhmctl's exit code and standard output.
-std::pair<int, std::string> mhmctl(int domain, const std::string& args) {
-  const std::string cmd = std::string(MHM_MHMCTL_BIN) + " --domain " + std::to_string(domain) + " " + args + " 2>&1";
-  std::string out;
-  FILE* p = ::popen(cmd.c_str(), "r");
-  if (!p) return {-1, "popen failed"};
-  char buf[512];
-  while (std::fgets(buf, sizeof buf, p)) out += buf;
-  const int status = ::pclose(p);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+// mhmctl on `domain`: its exit code and output.
+CommandResult mhmctl(int domain, const std::vector<std::string>& args) {
+  static const std::string scratch = [] {
+    const auto dir = fs::temp_directory_path() / ("mhm_launch_test_ctl_" + std::to_string(::getpid()));
+    fs::create_directories(dir);
+    return dir.string();
+  }();
+  std::vector<std::string> all{"--domain", std::to_string(domain)};
+  all.insert(all.end(), args.begin(), args.end());
+  return run_command(MHM_MHMCTL_BIN, all, scratch, 90s);
 }
 
 TEST(Launch, WithAStateDirTheNextLaunchResumesTheLibraryAsItWas) {
@@ -245,20 +240,20 @@ TEST(Launch, WithAStateDirTheNextLaunchResumesTheLibraryAsItWas) {
   std::string where_before;
   {
     Launch launch(args, "/tmp/mhm_launch_test_210a.log");
-    ASSERT_TRUE(eventually([&] { return mhmctl(domain, "status").second.find("out of service: none") != std::string::npos; },
+    ASSERT_TRUE(eventually([&] { return mhmctl(domain, {"status"}).out.find("out of service: none") != std::string::npos; },
                            30s))
-        << slurp("/tmp/mhm_launch_test_210a.log");
-    const auto played = mhmctl(domain, "play --user ana --post 3 --disc 117 --wait 60");
-    ASSERT_EQ(played.first, 0) << played.second;
-    where_before = mhmctl(domain, "where --disc 117").second;
+        << read_text("/tmp/mhm_launch_test_210a.log");
+    const auto played = mhmctl(domain, {"play", "--user", "ana", "--post", "3", "--disc", "117", "--wait", "60"});
+    ASSERT_EQ(played.code, 0) << played.out << played.err;
+    where_before = mhmctl(domain, {"where", "--disc", "117"}).out;
     ASSERT_NE(where_before.find("player"), std::string::npos) << where_before;
     launch.signal(SIGTERM);  // stopped while the disc plays
-    ASSERT_EQ(launch.wait_exit(30s), 0) << slurp("/tmp/mhm_launch_test_210a.log");
+    ASSERT_EQ(launch.wait_exit(30s), 0) << read_text("/tmp/mhm_launch_test_210a.log");
     // The manager with its store takes the signal on its own thread (not by
     // the default action). Its exit status is not checked: Fast DDS 2.9 may
     // abort a process on an assertion while it deletes its participant
     // (docs/RESULTS.md, "Faults"), whatever the process does.
-    const std::string text = slurp("/tmp/mhm_launch_test_210a.log");
+    const std::string text = read_text("/tmp/mhm_launch_test_210a.log");
     EXPECT_NE(text.find("signal 15: stopping"), std::string::npos) << text;
   }
   EXPECT_TRUE(fs::exists(dir / "mhm.db"));
@@ -266,14 +261,14 @@ TEST(Launch, WithAStateDirTheNextLaunchResumesTheLibraryAsItWas) {
   EXPECT_TRUE(fs::exists(dir / "switching_matrix.state"));
   {
     Launch launch(args, "/tmp/mhm_launch_test_210b.log");
-    ASSERT_TRUE(eventually([&] { return mhmctl(domain, "where --disc 117").second == where_before; }, 30s))
-        << "the disc is not where the last launch left it: " << mhmctl(domain, "where --disc 117").second
-        << slurp("/tmp/mhm_launch_test_210b.log");
-    EXPECT_NE(slurp("/tmp/mhm_launch_test_210b.log").find("restarting with 1 request(s) in progress"),
+    ASSERT_TRUE(eventually([&] { return mhmctl(domain, {"where", "--disc", "117"}).out == where_before; }, 30s))
+        << "the disc is not where the last launch left it: " << mhmctl(domain, {"where", "--disc", "117"}).out
+        << read_text("/tmp/mhm_launch_test_210b.log");
+    EXPECT_NE(read_text("/tmp/mhm_launch_test_210b.log").find("restarting with 1 request(s) in progress"),
               std::string::npos);
     // The listener of the last launch is still there: she stops, the disc goes home.
-    const auto stopped = mhmctl(domain, "stop --user ana");
-    EXPECT_EQ(stopped.first, 0) << stopped.second;
+    const auto stopped = mhmctl(domain, {"stop", "--user", "ana"});
+    EXPECT_EQ(stopped.code, 0) << stopped.out << stopped.err;
     launch.signal(SIGTERM);
     EXPECT_EQ(launch.wait_exit(30s), 0);
   }

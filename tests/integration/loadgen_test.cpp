@@ -100,13 +100,6 @@ class Heard {
   std::set<std::uint64_t> ids_, playing_;
 };
 
-std::string slurp(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 // Resident memory of a process, MB (-1 once it is gone).
 double rss_mb(pid_t pid) {
   std::ifstream status("/proc/" + std::to_string(pid) + "/status");
@@ -233,13 +226,13 @@ TEST(Loadgen, AYearLongRunMakesItsFirstRequestAtOnce) {
   }
   const double first_s = std::chrono::duration<double>(Clock::now() - launched).count();
   ASSERT_TRUE(seen(1)) << "no request within " << first_s << " s; mhm_loadgen's log:\n"
-                       << slurp(plant.processes().log_path("loadgen"));
+                       << read_text(plant.processes().log_path("loadgen"));
   std::cout << "[ loadgen  ] first request status " << first_s << " s after launch\n";
   RecordProperty("first_request_s", std::to_string(first_s));
 
   // And it goes on: more users come, in memory the size of those in flight.
   std::this_thread::sleep_for(5s);
-  EXPECT_TRUE(plant.processes().running("loadgen")) << slurp(plant.processes().log_path("loadgen"));
+  EXPECT_TRUE(plant.processes().running("loadgen")) << read_text(plant.processes().log_path("loadgen"));
   EXPECT_TRUE(seen(5));
   const double rss = rss_mb(pid);
   std::cout << "[ loadgen  ] resident " << rss << " MB\n";
@@ -269,11 +262,11 @@ TEST(Loadgen, ASignalMidRunEndsInTheSummaryOfWhatItSaw) {
     plant.processes().start(name, MHM_LOADGEN_BIN, args);
     // Mid-run: a few of its users are listening (ids are the manager's,
     // so the second run's are new ones).
-    ASSERT_TRUE(heard.wait_playing(before + 3, 60s)) << slurp(plant.processes().log_path(name));
+    ASSERT_TRUE(heard.wait_playing(before + 3, 60s)) << read_text(plant.processes().log_path(name));
     plant.processes().signal(name, sig);
     // Its finish is bounded (5 s for the cut-off users), then DDS goes.
     const auto exit = plant.processes().wait_exit(name, 30s);
-    const std::string log = slurp(plant.processes().log_path(name));
+    const std::string log = read_text(plant.processes().log_path(name));
     std::cout << log;
     ASSERT_TRUE(exit.has_value()) << "still running 30 s after " << ::strsignal(sig) << ":\n" << log;
     EXPECT_EQ(exit->signal, 0) << "killed by the signal instead of stopping:\n" << log;

@@ -59,6 +59,9 @@ struct Options {
   std::string workload;
   bool json{false};
   double timeout_s{5.0};
+  Clock::duration timeout() const {
+    return std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(timeout_s));
+  }
 };
 
 // What the run does at a plant time, for a request: the user stops
@@ -185,7 +188,7 @@ class LoadGenerator {
   }
 
   std::optional<wire::UserReply> call(const wire::UserRequest& r) {
-    return call(r, std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options_.timeout_s)));
+    return call(r, options_.timeout());
   }
   std::optional<wire::UserReply> call(const wire::UserRequest& r, Clock::duration timeout) {
     auto answer = client_.call(r, timeout);
@@ -298,7 +301,7 @@ class LoadGenerator {
       const auto left = deadline - Clock::now();
       if (left <= Clock::duration::zero()) break;
       call(v.playing ? mhm::clients::stop_request(v.arrival.user) : mhm::clients::cancel_request(id),
-           std::min(left, std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options_.timeout_s))));
+           std::min(left, options_.timeout()));
     }
     while (!visits_.empty() && !second_signal_ && Clock::now() < deadline) {
       if (auto e = events_.pop_until(std::min(deadline, Clock::now() + std::chrono::milliseconds(100)))) handle(*e);
@@ -359,7 +362,7 @@ std::variant<std::optional<core::PlantConfig>, std::string> plant_file(const Opt
 std::optional<PlantSize> plant_size(ManagerClient& client, const std::optional<core::PlantConfig>& file,
                                     const Options& o) {
   if (file) return PlantSize{file->discs, file->posts, file->users.default_priority};
-  const auto s = client.snapshot(std::chrono::seconds(static_cast<int>(o.timeout_s)));
+  const auto s = client.snapshot(o.timeout());
   if (!s) {
     std::cerr << "mhm_loadgen: no manager answered (no plant snapshot); give --config or check --domain\n";
     return std::nullopt;

@@ -46,14 +46,14 @@ pid_t spawn(pid_t group, const std::string& out_path, const std::string& err_pat
   return pid;
 }
 
-std::string slurp(const std::string& path) {
+}  // namespace
+
+std::string read_text(const std::string& path) {
   std::ifstream in(path);
   std::stringstream s;
   s << in.rdbuf();
   return s.str();
 }
-
-}  // namespace
 
 pid_t ProcessGroup::start(const std::string& name, const std::string& binary, const std::vector<std::string>& args) {
   const pid_t pid = spawn(group_, log_path(name), log_path(name), binary, args);
@@ -131,8 +131,8 @@ CommandResult run_command(const std::string& binary, const std::vector<std::stri
   }
   CommandResult r;
   r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.out = slurp(stem + ".out");
-  r.err = slurp(stem + ".err");
+  r.out = read_text(stem + ".out");
+  r.err = read_text(stem + ".err");
   return r;
 }
 

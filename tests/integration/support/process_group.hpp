@@ -54,6 +54,9 @@ class ProcessGroup {
   std::vector<Child> children_;
 };
 
+// A whole file ("" when there is none): a process's log, for a check or a failure message.
+std::string read_text(const std::string& path);
+
 // Runs a command to its end (killed after `timeout`), capturing its output.
 struct CommandResult {
   int code{-1};
