@@ -94,9 +94,12 @@ std::optional<NodeError> Node::start() {
   // participant lease is long because a lease that expires on one side only
   // (a process stalled longer than it, a link lost one way) leaves Fast DDS
   // 2.9 with writers that lost their remote readers and never match them
-  // again (seen: tests/faults AgentStalled). A peer must be silent for ten
-  // announcements in a row to be dropped; a killed one is cleaned up 10 s on.
-  qos.wire_protocol().builtin.discovery_config.leaseDuration = eprosima::fastrtps::Duration_t(10, 0);
+  // again (seen: tests/faults AgentStalled); an agent that stalled this long
+  // joins again as a new participant (Agent::rejoin). A peer must be silent
+  // for ten announcements in a row to be dropped; a killed one is cleaned up
+  // 10 s on.
+  qos.wire_protocol().builtin.discovery_config.leaseDuration =
+      eprosima::fastrtps::Duration_t(static_cast<std::int32_t>(kParticipantLease.count()), 0);
   qos.wire_protocol().builtin.discovery_config.leaseDuration_announcementperiod =
       eprosima::fastrtps::Duration_t(1, 0);
   for (const auto& peer : options_.initial_peers) {

@@ -179,6 +179,36 @@ TEST(AgentStalled, AnAgentFrozenPastItsLeaseComesBackInServiceByItself) {
   for (const auto& f : figures) std::cout << "[ figures  ] " << f << "\n";
 }
 
+// Frozen past the DDS participant lease (10 s, idl/src/node.cpp) too: the
+// others drop its participant, and Fast DDS may never deliver its statuses
+// again (2 or 3 agents in 5 stayed out); the agent sees its own stall and
+// joins again as a new participant.
+TEST(AgentStalled, PastTheParticipantLeaseItJoinsAgainAndComesBack) {
+  Plant plant(test_name(), quiet_plant());
+  ASSERT_EQ(plant.start(), "");
+  const std::string manager_log = plant.processes().log_path("manager");
+  const std::vector<Victim> victims{{"linear_element_2", "linear_element/2"}, {"player_10", "player/10"}};
+  for (const Victim& v : victims) {
+    plant.processes().signal(v.process, SIGSTOP);
+    std::this_thread::sleep_for(11500ms);
+    plant.processes().signal(v.process, SIGCONT);
+    const auto resumed = SysClock::now();
+    EXPECT_TRUE(eventually([&] { return !listed_out_of_service(plant, v.agent); }, 20s))
+        << v.agent << " runs again but is not back in service; see " << manager_log;
+    const std::string agent_log = read_text(plant.processes().log_path(v.process));
+    EXPECT_NE(agent_log.find("joining again as a new participant"), std::string::npos) << agent_log;
+    std::cout << "[ figures  ] " << v.agent << " back in service "
+              << std::chrono::duration<double>(SysClock::now() - resumed).count() << " s after it resumed\n";
+  }
+  const int disc = disc_in_column(plant, 2);
+  ASSERT_GE(disc, 0);
+  const auto r = plant.play("thawed", 4, disc);
+  ASSERT_TRUE(std::holds_alternative<std::uint64_t>(r)) << reason_of(r, plant);
+  const auto s = plant.wait_for(std::get<std::uint64_t>(r), RequestState::Playing, 30s);
+  ASSERT_TRUE(s.has_value());
+  EXPECT_EQ(static_cast<RequestState>(s->state()), RequestState::Playing) << s->reason().to_string();
+}
+
 TEST(InjectedFault, FailHangAndJamAreDetectedAndTheUsersTold) {
   Plant plant(test_name(), quiet_plant());
   ASSERT_EQ(plant.start(), "");

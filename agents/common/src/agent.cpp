@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <iostream>
 #include <sstream>
+#include <thread>
 
 #include "mhm/agents/state_file.hpp"
 #include "mhm/wire/partitions.hpp"
@@ -87,6 +88,13 @@ Agent::Agent(core::AgentId id, const core::PlantConfig& cfg, AgentOptions option
     if (auto why = load_state(options_.state_file, id_, cfg, plant_.truth, loaded)) log("state file ignored: " + *why);
     else if (loaded) log("resumed from " + options_.state_file);
   }
+  open_endpoints();
+}
+
+Agent::~Agent() { node_.reset(); }
+
+void Agent::open_endpoints() {
+  const core::PlantConfig& cfg = plant_.config;
   wire::QosLimits limits = wire::limits_for(cfg);
   limits.liveliness_lease = options_.lease;
   // Writers before readers: our first status is out before peers' arrive.
@@ -108,7 +116,33 @@ Agent::Agent(core::AgentId id, const core::PlantConfig& cfg, AgentOptions option
   }
 }
 
-Agent::~Agent() { node_.reset(); }
+// After a stall longer than about the participant lease, the others may have
+// dropped our participant while we did not drop theirs: Fast DDS 2.9 then
+// never delivers our statuses again (docs/ARCHITECTURE.md, "When an agent is
+// dead"). A new participant is discovered afresh by everyone; our own state
+// is kept.
+void Agent::rejoin() {
+  log("stalled for about the participant lease: joining again as a new participant");
+  const wire::NodeOptions options = node_->options();
+  node_.reset();  // no callback of its listeners after this
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    // Match counts are the old participant's; commands and peers' news stay.
+    std::erase_if(events_, [](const Event& e) { return std::holds_alternative<Match>(e); });
+  }
+  activity_.matched.clear();
+  for (;;) {
+    auto made = wire::Node::create(options);
+    if (auto* node = std::get_if<std::unique_ptr<wire::Node>>(&made)) {
+      node_ = std::move(*node);
+      break;
+    }
+    log("cannot join again: " + std::get<wire::NodeError>(made).message);
+    std::this_thread::sleep_for(std::chrono::seconds(1));
+  }
+  open_endpoints();
+  publish_status(true);
+}
 
 // ---------------------------------------------------------------- DDS threads
 
@@ -167,7 +201,11 @@ int Agent::run(AgentSignals& signals) {
   o << "ready (time scale " << options_.time_scale << ", fault " << fault_name(device_->fault()) << ")";
   log(o.str());
   publish_status(true);
+  Clock::time_point last_turn = Clock::now();
   while (!signals.stop.load()) {
+    // A turn takes at most kPollPeriod; a gap this long is the whole process stalled.
+    if (Clock::now() - last_turn > wire::kParticipantLease - std::chrono::seconds(2)) rejoin();
+    last_turn = Clock::now();
     arm_from(signals);
     Clock::time_point until = Clock::now() + kPollPeriod;
     if (current_) until = std::min(until, current_->ends);

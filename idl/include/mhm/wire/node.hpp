@@ -4,6 +4,7 @@
 // publisher, writer (after the Fast DDS 2.x examples); the destructor deletes
 // everything it created. A process has one Node.
 
+#include <chrono>
 #include <map>
 #include <memory>
 #include <optional>
@@ -36,6 +37,10 @@ const char* to_string(Transport t);
 std::optional<Transport> parse_transport(const std::string& text);  // udp|shm|default
 
 inline constexpr int kMaxDomain = 232;
+
+// How long a participant may be silent before its peers drop it (node.cpp
+// says why it is long); an agent stalled about this long joins again.
+inline constexpr std::chrono::seconds kParticipantLease{10};
 
 struct NodeOptions {
   std::string name{"mhm"};              // participant name, for tools and logs

@@ -118,6 +118,8 @@ class Agent {
   void handle(const PeerReport& r);
   void handle(const PeerStatus& s);
   void handle(const Match& m);
+  void open_endpoints();
+  void rejoin();
   void start_next();
   void finish_current();
   void arm_from(AgentSignals& signals);
