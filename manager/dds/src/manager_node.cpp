@@ -26,8 +26,14 @@ AgentDirectory::AgentDirectory(const core::PlantConfig& cfg, const Participant& 
   for (const core::AgentId a : all_agents(cfg)) by_partition[wire::partition_of(a).front()] = a;
   for (const core::AgentId a : all_agents(cfg)) {
     partitions_[a] = wire::command_partitions(a, cfg);
-    auto& mirrored = mirrors_[a];  // none for a switching matrix
-    for (const auto& peer : wire::peer_partitions(a, cfg)) mirrored.push_back(by_partition.at(peer));
+    mirrors_[a];  // none for a switching matrix
+    readers_of_[a];
+  }
+  for (const core::AgentId a : all_agents(cfg)) {
+    for (const auto& peer : wire::peer_partitions(a, cfg)) {
+      mirrors_[a].push_back(by_partition.at(peer));
+      readers_of_[by_partition.at(peer)].push_back(a);
+    }
   }
 }
 
@@ -133,10 +139,8 @@ bool AgentDirectory::reaches(core::AgentId writer, core::AgentId reader) const {
 bool AgentDirectory::linked_to_peers(core::AgentId agent) const {
   for (const core::AgentId peer : mirrors_.at(agent))
     if (alive(peer) && !reaches(peer, agent)) return false;
-  for (const auto& [other, mirrored] : mirrors_) {
-    const bool reads_ours = std::find(mirrored.begin(), mirrored.end(), agent) != mirrored.end();
-    if (reads_ours && alive(other) && !reaches(agent, other)) return false;
-  }
+  for (const core::AgentId peer : readers_of_.at(agent))
+    if (alive(peer) && !reaches(agent, peer)) return false;
   return true;
 }
 

@@ -87,6 +87,7 @@ class AgentDirectory {
   std::chrono::milliseconds lease_;
   std::map<core::AgentId, std::vector<std::string>> partitions_;  // each agent's command partitions
   std::map<core::AgentId, std::vector<core::AgentId>> mirrors_;   // the peers whose reports it reads
+  std::map<core::AgentId, std::vector<core::AgentId>> readers_of_;  // the peers that read its reports
   std::mutex mutex_;
   std::map<Participant, core::AgentId> agent_of_;
   std::map<core::AgentId, Participant> participant_of_;
