@@ -1,5 +1,7 @@
 #include "mhm/wire/cli.hpp"
 
+#include "mhm/wire/agent_status.hpp"
+
 #include <sched.h>
 
 #include <cerrno>
@@ -60,15 +62,35 @@ NodeOptions node_options(const CommonOptions& o, const std::string& participant_
   return n;
 }
 
+namespace {
+
+// An agent's status lists its links with each peer (mhm.idl EndpointMatch,
+// kMaxStatusMatched) besides its managers: a gripper has the other grippers,
+// the carousel and its column's players. Kept below the bound with room for
+// a few managers and participants killed within a participant lease.
+std::optional<std::string> fits_the_wire(const core::PlantConfig& cfg) {
+  const int peers = cfg.columns + cfg.players_per_column();
+  constexpr int kRoom = 8;
+  if (peers + kRoom > static_cast<int>(kMaxStatusMatched))
+    return "columns + players per column is " + std::to_string(peers) + ": at most " +
+           std::to_string(kMaxStatusMatched - kRoom) + " over DDS (an agent's status lists its peers)";
+  return std::nullopt;
+}
+
+}  // namespace
+
 std::variant<core::PlantConfig, std::string> load_config(const CommonOptions& o) {
   auto loaded = core::load_plant_config(o.config);
   if (auto* err = std::get_if<core::ConfigError>(&loaded)) return err->message();
-  if (!o.posts) return std::get<core::PlantConfig>(std::move(loaded));
   auto cfg = std::get<core::PlantConfig>(std::move(loaded));
-  cfg.posts = *o.posts;
-  auto checked = core::validate(std::move(cfg));
-  if (auto* err = std::get_if<core::ConfigError>(&checked)) return err->message() + " (with --posts)";
-  return std::get<core::PlantConfig>(std::move(checked));
+  if (o.posts) {
+    cfg.posts = *o.posts;
+    auto checked = core::validate(std::move(cfg));
+    if (auto* err = std::get_if<core::ConfigError>(&checked)) return err->message() + " (with --posts)";
+    cfg = std::get<core::PlantConfig>(std::move(checked));
+  }
+  if (auto why = fits_the_wire(cfg)) return o.config + ": " + *why;
+  return cfg;
 }
 
 }  // namespace mhm::wire

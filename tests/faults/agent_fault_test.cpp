@@ -96,8 +96,9 @@ TEST(AgentKilled, EachKindIsNoticedWithinTheLeaseAndComesBackInService) {
         10s, 50ms))
         << v.agent << " never noticed dead; see " << manager_log;
     const double notice_s = std::chrono::duration<double>(*noticed - killed).count();
-    // The goal of issue 5: the participant lease (1 s, idl/src/node.cpp)
-    // expires at most 1 s after the death; the rest is the manager's margin.
+    // The goal of issue 5: the manager counts an agent dead 1 s after its
+    // latest status (AgentDirectory), written at most 200 ms before the death;
+    // the rest is the manager's margin.
     EXPECT_LT(notice_s, 1.5) << v.agent;
     EXPECT_TRUE(eventually([&] { return listed_out_of_service(plant, v.agent); }, 3s)) << v.agent;
 
@@ -155,7 +156,7 @@ TEST(AgentStalled, AnAgentFrozenPastItsLeaseComesBackInServiceByItself) {
     plant.processes().signal(v.process, SIGSTOP);
     const bool noticed = eventually([&] { return logged_at(manager_log, v.agent + " is gone", frozen).has_value(); },
                                     5s, 50ms);
-    std::this_thread::sleep_for(500ms);  // well past the lease on both sides
+    std::this_thread::sleep_for(500ms);  // well past the 1 s status lease
     plant.processes().signal(v.process, SIGCONT);
     ASSERT_TRUE(noticed) << v.agent << " frozen, never taken for dead; see " << manager_log;
     const auto resumed = SysClock::now();

@@ -13,6 +13,7 @@
 #include <cstring>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <mutex>
 #include <regex>
 #include <set>
@@ -67,7 +68,9 @@ class Heard {
       users_.insert(s.user().to_string());
       posts_.insert(s.post());
       ids_.insert(s.id());
+      latest_[s.id()] = s.user().to_string() + " " + core::to_string(static_cast<core::RequestState>(s.state()));
       if (s.state() == static_cast<std::uint8_t>(core::RequestState::Playing)) playing_.insert(s.id());
+      if (core::is_final(static_cast<core::RequestState>(s.state()))) ended_.insert(s.id());
       changed_.notify_all();
     });
   }
@@ -87,9 +90,21 @@ class Heard {
     std::lock_guard lock(mutex_);
     return ids_.size();
   }
+  // Every request heard of has ended.
+  bool wait_all_ended(std::chrono::seconds within) {
+    std::unique_lock lock(mutex_);
+    return changed_.wait_for(lock, within, [&] { return ended_.size() == ids_.size(); });
+  }
   std::size_t playing() {
     std::lock_guard lock(mutex_);
     return playing_.size();
+  }
+  // Every request heard of, with its user and latest state: for a failure.
+  std::string describe() {
+    std::lock_guard lock(mutex_);
+    std::ostringstream out;
+    for (const auto& [id, what] : latest_) out << "  request " << id << ": " << what << "\n";
+    return out.str();
   }
 
  private:
@@ -97,7 +112,8 @@ class Heard {
   std::condition_variable changed_;
   std::set<std::string> users_;
   std::set<int> posts_;
-  std::set<std::uint64_t> ids_, playing_;
+  std::set<std::uint64_t> ids_, playing_, ended_;
+  std::map<std::uint64_t, std::string> latest_;
 };
 
 // Resident memory of a process, MB (-1 once it is gone).
@@ -262,7 +278,16 @@ TEST(Loadgen, ASignalMidRunEndsInTheSummaryOfWhatItSaw) {
     plant.processes().start(name, MHM_LOADGEN_BIN, args);
     // Mid-run: a few of its users are listening (ids are the manager's,
     // so the second run's are new ones).
-    ASSERT_TRUE(heard.wait_playing(before + 3, 60s)) << read_text(plant.processes().log_path(name));
+    if (!heard.wait_playing(before + 3, 60s)) {
+      // What it saw (its summary counts rejections by reason) and what the
+      // test's client heard, before the plant goes.
+      plant.processes().signal(name, SIGINT);
+      plant.processes().wait_exit(name, 30s);
+      FAIL() << "no 3 new plays within 60 s\n" << name << ":\n"
+             << read_text(plant.processes().log_path(name)) << "heard:\n"
+             << heard.describe() << "manager:\n"
+             << read_text(plant.processes().log_path("manager"));
+    }
     plant.processes().signal(name, sig);
     // Its finish is bounded (5 s for the cut-off users), then DDS goes.
     const auto exit = plant.processes().wait_exit(name, 30s);
@@ -271,6 +296,10 @@ TEST(Loadgen, ASignalMidRunEndsInTheSummaryOfWhatItSaw) {
     ASSERT_TRUE(exit.has_value()) << "still running 30 s after " << ::strsignal(sig) << ":\n" << log;
     EXPECT_EQ(exit->signal, 0) << "killed by the signal instead of stopping:\n" << log;
     EXPECT_EQ(exit->code, 0) << log;
+    // It leaves nothing open: a user it cut off as waiting whose disc was
+    // just starting to play is stopped too (a cancel would be refused and
+    // the disc play on, its post taken for good).
+    EXPECT_TRUE(heard.wait_all_ended(30s)) << "requests left open:\n" << heard.describe();
     if (!json) {
       EXPECT_NE(log.find("mhm_loadgen: stopped by SIGTERM\n"), std::string::npos) << log;
       const auto s = parse_summary(log);

@@ -52,13 +52,15 @@ const char* fault_name(sim::Fault f) {
 class Agent::Listener : public dds::DataReaderListener, public dds::DataWriterListener {
  public:
   explicit Listener(Agent& agent) : agent_(agent) {}
-  void on_data_available(dds::DataReader* reader) override {
-    if (reader == agent_.command_reader_.raw()) agent_.on_commands(agent_.command_reader_.take());
-    else if (reader == agent_.report_reader_.raw()) agent_.on_reports(agent_.report_reader_.take());
-    else if (reader == agent_.status_reader_.raw()) agent_.on_statuses(agent_.status_reader_.take());
-  }
   // By topic, not by entity: a match may come before the constructor has
-  // stored the entity it belongs to.
+  // stored the entity it belongs to, and Agent::rejoin replaces them while
+  // these threads run.
+  void on_data_available(dds::DataReader* reader) override {
+    const auto& topic = reader->get_topicdescription()->get_name();
+    if (topic == wire::topics::kCommand) agent_.on_commands(wire::Reader<wire::Command>(reader).take());
+    else if (topic == wire::topics::kReport) agent_.on_reports(wire::Reader<wire::Report>(reader).take());
+    else if (topic == wire::topics::kAgentStatus) agent_.on_statuses(wire::Reader<wire::AgentStatus>(reader).take());
+  }
   void on_subscription_matched(dds::DataReader* reader, const dds::SubscriptionMatchedStatus& s) override {
     const auto& topic = reader->get_topicdescription()->get_name();
     if (topic == wire::topics::kCommand)
@@ -121,9 +123,14 @@ void Agent::open_endpoints() {
 // never delivers our statuses again (docs/ARCHITECTURE.md, "When an agent is
 // dead"). A new participant is discovered afresh by everyone; our own state
 // is kept.
-void Agent::rejoin() {
+void Agent::rejoin(const AgentSignals& signals) {
   log("stalled for about the participant lease: joining again as a new participant");
   const wire::NodeOptions options = node_->options();
+  report_writer_ = {};
+  status_writer_ = {};
+  command_reader_ = {};
+  report_reader_ = {};
+  status_reader_ = {};
   node_.reset();  // no callback of its listeners after this
   {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -131,7 +138,13 @@ void Agent::rejoin() {
     std::erase_if(events_, [](const Event& e) { return std::holds_alternative<Match>(e); });
   }
   activity_.matched.clear();
-  for (;;) {
+  // Peers' reports of the stall are lost to us: learn their parts again from
+  // their statuses, as at a start, and hold no interlock from before (the
+  // manager gives us nothing until we are back in service).
+  synced_peers_.clear();
+  std::fill(plant_.engaged_with_carousel.begin(), plant_.engaged_with_carousel.end(), false);
+  plant_.carousel_rotating = false;
+  while (!signals.stop.load()) {
     auto made = wire::Node::create(options);
     if (auto* node = std::get_if<std::unique_ptr<wire::Node>>(&made)) {
       node_ = std::move(*node);
@@ -140,6 +153,7 @@ void Agent::rejoin() {
     log("cannot join again: " + std::get<wire::NodeError>(made).message);
     std::this_thread::sleep_for(std::chrono::seconds(1));
   }
+  if (!node_) return;  // stopped meanwhile
   open_endpoints();
   publish_status(true);
 }
@@ -204,7 +218,8 @@ int Agent::run(AgentSignals& signals) {
   Clock::time_point last_turn = Clock::now();
   while (!signals.stop.load()) {
     // A turn takes at most kPollPeriod; a gap this long is the whole process stalled.
-    if (Clock::now() - last_turn > wire::kParticipantLease - std::chrono::seconds(2)) rejoin();
+    if (Clock::now() - last_turn > wire::kParticipantLease - std::chrono::seconds(2)) rejoin(signals);
+    if (!node_) break;
     last_turn = Clock::now();
     arm_from(signals);
     Clock::time_point until = Clock::now() + kPollPeriod;

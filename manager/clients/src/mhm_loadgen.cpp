@@ -217,7 +217,14 @@ class LoadGenerator {
     }
     if (!reply) return;
     if (!reply->ok()) {
-      ++tally_.rejected[core::to_string(static_cast<core::RejectReason>(reply->code()))];
+      const auto reason = static_cast<core::RejectReason>(reply->code());
+      ++tally_.rejected[core::to_string(reason)];
+      // Someone else is at that post (another client's listener, or one of
+      // ours whose end is still on its way): the next user takes another.
+      if (reason == core::RejectReason::PostBusy) {
+        free_posts_.pop_front();
+        free_posts_.push_back(post);
+      }
       return;
     }
     ++tally_.accepted;
@@ -286,8 +293,11 @@ class LoadGenerator {
     if (it == visits_.end()) return;
     it->second.give_up_due.reset();
     if (it->second.playing) return;
-    it->second.gave_up = true;
-    call(mhm::clients::cancel_request(id));
+    const auto reply = call(mhm::clients::cancel_request(id));
+    // Refused as playing: the disc came as the user turned away, and its
+    // status is on the way; the user listens after all.
+    it->second.gave_up = !(reply && !reply->ok() &&
+                           reply->code() == static_cast<std::uint8_t>(core::RejectReason::NotCancellable));
   }
 
   // The run is over (its duration, or a signal): waiting users leave,
@@ -300,8 +310,11 @@ class LoadGenerator {
       v.cut_off = true;
       const auto left = deadline - Clock::now();
       if (left <= Clock::duration::zero()) break;
-      call(v.playing ? mhm::clients::stop_request(v.arrival.user) : mhm::clients::cancel_request(id),
-           std::min(left, options_.timeout()));
+      // By user, whether we saw it play or not: a stop ends a waiting
+      // request as a cancel would, and one whose Playing status is still on
+      // the way as a stop. A cancel would be refused for that one, and it
+      // would play on, its post taken, with nobody left to stop it.
+      call(mhm::clients::stop_request(v.arrival.user), std::min(left, options_.timeout()));
     }
     while (!visits_.empty() && !second_signal_ && Clock::now() < deadline) {
       if (auto e = events_.pop_until(std::min(deadline, Clock::now() + std::chrono::milliseconds(100)))) handle(*e);

@@ -90,8 +90,6 @@ double normalize_deg(double a) {
   return a < 0 ? a + 360.0 : a;
 }
 
-// What an audit finds for one disc, nullopt when its record is right. A repair
-// makes the record the agents' place, uncertain exactly when no agent has it.
 const char* mode_name(PlayerMode m) {
   switch (m) {
     case PlayerMode::Empty: return "empty";
@@ -102,6 +100,8 @@ const char* mode_name(PlayerMode m) {
   return "?";
 }
 
+// What an audit finds for one disc, nullopt when its record is right. A repair
+// makes the record the agents' place, uncertain exactly when no agent has it.
 std::optional<AuditDifference::Kind> audit_finding(const Place& manager, const Place& agents,
                                                    bool uncertain) {
   if (agents.kind == PlaceKind::None) return AuditDifference::Kind::Missing;

@@ -61,6 +61,12 @@ std::vector<AgentLiveliness> AgentDirectory::saw_status(const Participant& p, co
   return changes();
 }
 
+void AgentDirectory::excuse(Clock::time_point now) {
+  std::lock_guard lock(mutex_);
+  for (const auto& [agent, alive] : status_alive_)
+    if (alive) status_at_[agent] = std::max(status_at_[agent], now);
+}
+
 std::vector<AgentLiveliness> AgentDirectory::expire(Clock::time_point now) {
   std::lock_guard lock(mutex_);
   for (auto& [agent, alive] : status_alive_) {
@@ -109,9 +115,12 @@ std::vector<AgentLiveliness> AgentDirectory::changes() {
     const wire::Matched heard = matched_of(agent, self_);
     const bool heard_by_agent = heard.command_writers >= partitions.size() && heard.report_readers > 0;
     bool& was = ready_[agent];
+    const auto linked = linked_as_.find(agent);
+    const bool still_linked = linked != linked_as_.end() && linked->second == p;
     const bool ready =
-        alive && hears_all && report_writers_.count(p) > 0 && heard_by_agent && (was || linked_to_peers(agent));
-    if (ready != was) changed.push_back({agent, ready});
+        alive && hears_all && report_writers_.count(p) > 0 && heard_by_agent && (still_linked || linked_to_peers(agent));
+    if (ready) linked_as_[agent] = p;
+    if (ready != was) changed.push_back({agent, ready, ++seq_});
     was = ready;
   }
   return changed;
@@ -278,9 +287,14 @@ void ManagerNode::listen(PostEvent post) {
   // A fortieth of the lease: a death is told at most that late.
   const auto every = std::max<std::chrono::milliseconds>(limits_.liveliness_lease / 40, std::chrono::milliseconds(5));
   watchdog_ = std::jthread([this, post, every](std::stop_token stop) {
+    auto due = AgentDirectory::Clock::now() + every;
     while (!stop.stop_requested()) {
-      std::this_thread::sleep_for(every);
-      for (const auto& change : agents_.expire(AgentDirectory::Clock::now())) post(change);
+      std::this_thread::sleep_until(due);
+      const auto now = AgentDirectory::Clock::now();
+      // Woken half a lease late: this process stalled, not the agents.
+      if (now - due > limits_.liveliness_lease / 2) agents_.excuse(now);
+      for (const auto& change : agents_.expire(now)) post(change);
+      due = now + every;
     }
   });
 }

@@ -79,7 +79,7 @@ bool ManagerService::handle(const ManagerEvent& event, TimeUs wall_now) {
   if (std::holds_alternative<Shutdown>(event)) return false;
   if (const auto* status = std::get_if<wire::AgentStatus>(&event)) {
     // Kept for a restart and an audit; not in the snapshot, so no new one
-    // for it (every agent refreshes its status once a lease).
+    // for it (every agent refreshes its status each fifth of its lease).
     if (auto why = truth_.saw(*status)) spdlog::warn("ignored an agent status: {}", *why);
     return true;
   }
@@ -102,6 +102,11 @@ void ManagerService::mark_agents_unknown(TimeUs now) {
 }
 
 void ManagerService::on_liveliness(const AgentLiveliness& a, TimeUs wall_now) {
+  if (a.seq != 0) {
+    std::uint64_t& latest = liveliness_seq_[a.agent];
+    if (a.seq <= latest) return;  // overtaken by a later change
+    latest = a.seq;
+  }
   spdlog::info("{} is {}", core::to_string(a.agent), a.alive ? "alive" : "gone");
   const TimeUs now = core_time(wall_now);
   call(now, [&] { manager_->on_agent_alive(a.agent, a.alive, now); });

@@ -110,6 +110,18 @@ TEST_F(AdapterTest, AgentsEnterServiceOnlyOnceReady) {
   EXPECT_FALSE(sink_.statuses.empty());
 }
 
+// Readiness changes are posted from several threads: one overtaken by a
+// later change (a higher sequence number) is dropped, not applied last.
+TEST_F(AdapterTest, AnOvertakenReadinessChangeIsDropped) {
+  every_agent_seen();
+  const auto gripper = core::linear_element(0);
+  service_.handle(AgentLiveliness{gripper, false, 7}, t_);
+  service_.handle(AgentLiveliness{gripper, true, 6}, t_);  // computed before, arrived after
+  EXPECT_FALSE(service_.manager().agent_in_service(gripper));
+  service_.handle(AgentLiveliness{gripper, true, 8}, t_);
+  EXPECT_TRUE(service_.manager().agent_in_service(gripper));
+}
+
 TEST_F(AdapterTest, FinalStatusesAreForgottenAfterAWhile) {
   every_agent_seen();
   const auto played = ask(request(RequestKind::Play, "ann", 1, 2));
@@ -284,6 +296,14 @@ TEST(AgentDirectory, AnAgentRestartingIsReadyOnlyOnceItsReportsAndItsLivePeersRe
   const auto ready = d.saw_status(pg, gripper, wire::MatchedBy{{kManager, {2, 1, 0}}, {pp, {0, 1, 1}}}, kT0);
   EXPECT_TRUE(became(ready, gripper, true));
   EXPECT_FALSE(became(ready, player, false)) << "the player stays ready";
+
+  // Restarted at once as a new participant, the manager's side matched at
+  // once: the links are checked again for it.
+  const auto pg2 = participant(4);
+  EXPECT_TRUE(became(bring_up(pg2, gripper, {}), gripper, false)) << "a new participant, its links not matched";
+  (void)d.saw_status(pp, player, wire::MatchedBy{{kManager, {1, 1, 0}}, {pg2, {0, 1, 1}}}, kT0);
+  EXPECT_TRUE(became(d.saw_status(pg2, gripper, wire::MatchedBy{{kManager, {2, 1, 0}}, {pp, {0, 1, 1}}}, kT0),
+                     gripper, true));
 }
 
 // What an agent says it matched is read for the manager's own participant

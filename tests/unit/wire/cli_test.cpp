@@ -1,6 +1,7 @@
 // The shared flags: domain from --domain or MHM_DOMAIN, validated; transport
 // choice; --posts replacing the plant file's.
 #include <cstdlib>
+#include <fstream>
 
 #include <gtest/gtest.h>
 
@@ -84,6 +85,24 @@ TEST(Cli, PostsReplaceThePlantFilesAndAreValidated) {
 
   EXPECT_FALSE(parse({"--config", MHM_PLANT_YAML, "--posts", "0"}, kAllFlags).ok);
   EXPECT_FALSE(parse({"--posts", "2"}).ok) << "only where the plant is read";
+}
+
+// An agent's status lists its peers' links (mhm.idl EndpointMatch): a plant
+// too wide for that bound is refused with the reason, not left unready.
+TEST(Cli, APlantTooWideForTheAgentsStatusIsRefused) {
+  const std::string path = ::testing::TempDir() + "/wide_plant.yaml";
+  {
+    std::ofstream out(path);
+    std::ifstream in(MHM_PLANT_YAML);
+    for (std::string line; std::getline(in, line);)
+      out << (line.rfind("columns:", 0) == 0 ? std::string("columns: 40") : line) << "\n";
+  }
+  const auto wide = parse({"--config", path}, kAllFlags);
+  ASSERT_TRUE(wide.ok);
+  const auto loaded = load_config(wide.options);
+  ASSERT_TRUE(std::holds_alternative<std::string>(loaded)) << "40 columns accepted";
+  EXPECT_NE(std::get<std::string>(loaded).find("columns + players per column is 43"), std::string::npos)
+      << std::get<std::string>(loaded);
 }
 
 }  // namespace

@@ -63,6 +63,9 @@ class AgentDirectory {
   std::vector<AgentLiveliness> status_lost(const dds::InstanceHandle_t& writer);
   // Agents whose latest status is older than the lease at `now` are gone.
   std::vector<AgentLiveliness> expire(Clock::time_point now);
+  // The watchdog itself was late (the manager stalled): statuses may wait
+  // unread in DDS, so the live agents' latest count as of now.
+  void excuse(Clock::time_point now);
   // A command reader matched (or lost) the writer of `partition`'s commands.
   std::vector<AgentLiveliness> command_reader(const dds::InstanceHandle_t& reader, core::AgentId partition,
                                               bool matched);
@@ -97,6 +100,10 @@ class AgentDirectory {
   std::set<std::pair<Participant, std::string>> command_readers_;  // reader's participant, writer's partition
   std::set<Participant> report_writers_;
   std::map<core::AgentId, bool> ready_;
+  // The participant an agent was last ready as: its peer links were checked
+  // for it (a restart is a new participant, checked again).
+  std::map<core::AgentId, Participant> linked_as_;
+  std::uint64_t seq_{0};  // AgentLiveliness::seq
 };
 
 class ManagerNode final : public WireSink {

@@ -34,6 +34,9 @@ using core::TimeUs;
 struct AgentLiveliness {
   core::AgentId agent;
   bool alive{true};
+  // AgentDirectory's order of its changes: they are posted from several
+  // threads, so an older one may arrive later and is then dropped. 0: none.
+  std::uint64_t seq{0};
 };
 struct Shutdown {};
 
@@ -104,6 +107,7 @@ class ManagerService : private core::ManagerOutputs {
 
   void on_report(const wire::Report& report);
   void on_liveliness(const AgentLiveliness& a, TimeUs wall_now);
+  std::map<core::AgentId, std::uint64_t> liveliness_seq_;  // the latest applied, per agent
   void mark_agents_unknown(TimeUs now);
   void handle_request_event(const wire::UserRequest& request, TimeUs now);
   wire::UserReply audit(const wire::UserRequest& request, TimeUs now);
