@@ -107,23 +107,57 @@ std::vector<AgentLiveliness> AgentDirectory::report_writer(const Participant& p,
 
 std::vector<AgentLiveliness> AgentDirectory::changes() {
   std::vector<AgentLiveliness> changed;
-  for (const auto& [agent, alive] : status_alive_) {
-    const Participant& p = participant_of_.at(agent);
-    const auto& partitions = partitions_.at(agent);
-    const bool hears_all = std::all_of(partitions.begin(), partitions.end(),
-                                       [&](const std::string& w) { return command_readers_.count({p, w}) > 0; });
-    const wire::Matched heard = matched_of(agent, self_);
-    const bool heard_by_agent = heard.command_writers >= partitions.size() && heard.report_readers > 0;
+  for (const auto& entry : status_alive_) {
+    const core::AgentId agent = entry.first;
+    const bool ready = !unready_because(agent);
+    if (ready) linked_as_[agent] = participant_of_.at(agent);
     bool& was = ready_[agent];
-    const auto linked = linked_as_.find(agent);
-    const bool still_linked = linked != linked_as_.end() && linked->second == p;
-    const bool ready =
-        alive && hears_all && report_writers_.count(p) > 0 && heard_by_agent && (still_linked || linked_to_peers(agent));
-    if (ready) linked_as_[agent] = p;
     if (ready != was) changed.push_back({agent, ready, ++seq_});
     was = ready;
   }
   return changed;
+}
+
+// Peers not alive are not waited for: they wait for the links when they
+// come. Once linked as this participant, the peer links are not checked
+// again (a peer that comes later waits for them itself).
+std::optional<std::string> AgentDirectory::unready_because(core::AgentId agent) const {
+  if (!alive(agent)) return "no status within its lease";
+  const Participant& p = participant_of_.at(agent);
+  const auto& partitions = partitions_.at(agent);
+  for (const auto& w : partitions)
+    if (command_readers_.count({p, w}) == 0) return "the manager's writer of " + w + " commands has not matched it";
+  if (report_writers_.count(p) == 0) return "the manager's report reader has not matched its report writer";
+  const wire::Matched heard = matched_of(agent, self_);
+  if (heard.command_writers < partitions.size())
+    return "its command reader has matched " + std::to_string(heard.command_writers) + " of the manager's " +
+           std::to_string(partitions.size()) + " command writers";
+  if (heard.report_readers == 0) return "its report writer has not matched the manager's report reader";
+  if (const auto linked = linked_as_.find(agent); linked != linked_as_.end() && linked->second == p) return std::nullopt;
+  for (const core::AgentId peer : mirrors_.at(agent))
+    if (alive(peer))
+      if (auto gap = link_gap(peer, agent)) return "the reports of " + core::to_string(peer) + " do not reach it: " + *gap;
+  for (const core::AgentId peer : readers_of_.at(agent))
+    if (alive(peer))
+      if (auto gap = link_gap(agent, peer)) return "its reports do not reach " + core::to_string(peer) + ": " + *gap;
+  return std::nullopt;
+}
+
+std::vector<std::string> AgentDirectory::overdue(Clock::time_point now, Clock::duration after) {
+  std::lock_guard lock(mutex_);
+  std::vector<std::string> out;
+  for (const auto& [agent, alive] : status_alive_) {
+    const bool waiting = alive && !ready_[agent];
+    if (!waiting) {
+      unready_since_.erase(agent);
+      continue;
+    }
+    auto [since, fresh] = unready_since_.try_emplace(agent, now);
+    if (fresh || now - since->second < after) continue;
+    since->second = now;  // told again only `after` later
+    out.push_back(core::to_string(agent) + " is alive but not in service: " + unready_because(agent).value_or("?"));
+  }
+  return out;
 }
 
 wire::Matched AgentDirectory::matched_of(core::AgentId agent, const Participant& remote) const {
@@ -138,19 +172,13 @@ bool AgentDirectory::alive(core::AgentId agent) const {
   return it != status_alive_.end() && it->second;
 }
 
-bool AgentDirectory::reaches(core::AgentId writer, core::AgentId reader) const {
-  const Participant& w = participant_of_.at(writer);
-  const Participant& r = participant_of_.at(reader);
-  return matched_of(writer, r).report_readers > 0 && matched_of(reader, w).report_writers > 0;
-}
-
-// Peers not alive are not waited for: they wait for the links when they come.
-bool AgentDirectory::linked_to_peers(core::AgentId agent) const {
-  for (const core::AgentId peer : mirrors_.at(agent))
-    if (alive(peer) && !reaches(peer, agent)) return false;
-  for (const core::AgentId peer : readers_of_.at(agent))
-    if (alive(peer) && !reaches(agent, peer)) return false;
-  return true;
+std::optional<std::string> AgentDirectory::link_gap(core::AgentId writer, core::AgentId reader) const {
+  const bool writer_end = matched_of(writer, participant_of_.at(reader)).report_readers > 0;
+  const bool reader_end = matched_of(reader, participant_of_.at(writer)).report_writers > 0;
+  if (writer_end && reader_end) return std::nullopt;
+  if (writer_end) return std::string("the reader's end is not matched yet");
+  if (reader_end) return std::string("the writer's end is not matched yet");
+  return std::string("neither end is matched yet");
 }
 
 // A command writer's matches: which agents can hear the commands of its partition.
@@ -294,6 +322,8 @@ void ManagerNode::listen(PostEvent post) {
       // Woken half a lease late: this process stalled, not the agents.
       if (now - due > limits_.liveliness_lease / 2) agents_.excuse(now);
       for (const auto& change : agents_.expire(now)) post(change);
+      // An agent that stays out of service for a missing link says which.
+      for (const auto& why : agents_.overdue(now, std::chrono::seconds(5))) spdlog::warn("{}", why);
       due = now + every;
     }
   });

@@ -306,6 +306,38 @@ TEST(AgentDirectory, AnAgentRestartingIsReadyOnlyOnceItsReportsAndItsLivePeersRe
                      gripper, true));
 }
 
+// An agent kept out of service by a link that never comes says which, once
+// it has waited a while (a normal start is not reported), and again only
+// that much later.
+TEST(AgentDirectory, AnAgentLongOutOfServiceSaysWhichLinkItLacks) {
+  core::PlantConfig cfg;
+  AgentDirectory d{cfg, kManager, kLease};
+  const auto player = core::player(6);
+  const auto gripper = core::linear_element(2);
+  const auto pp = participant(1);
+  const auto pg = participant(2);
+  (void)d.report_writer(pp, true);
+  (void)d.command_reader(pp, player, true);
+  (void)d.saw_status(pp, player, wire::MatchedBy{{kManager, {1, 1, 0}}}, kT0);
+  (void)d.report_writer(pg, true);
+  for (const auto& w : wire::command_partitions(gripper, cfg)) {
+    core::AgentId partition;
+    ASSERT_TRUE(core::parse_agent(w, partition));
+    (void)d.command_reader(pg, partition, true);
+  }
+  (void)d.saw_status(pg, gripper, wire::MatchedBy{{kManager, {2, 1, 0}}, {pp, {0, 1, 1}}}, kT0);
+  EXPECT_TRUE(d.overdue(kT0, 5s).empty());
+  EXPECT_TRUE(d.overdue(kT0 + 4s, 5s).empty()) << "a start takes a while";
+  // The player came first (no live peer to wait for) and is in service;
+  // its status does not list the gripper yet.
+  const auto told = d.overdue(kT0 + 5s, 5s);
+  ASSERT_EQ(told.size(), 1u);
+  EXPECT_EQ(told[0], "linear_element/2 is alive but not in service: the reports of player/6 do not reach it: the writer's end is "
+            "not matched yet");
+  EXPECT_TRUE(d.overdue(kT0 + 6s, 5s).empty()) << "not again at once";
+  EXPECT_EQ(d.overdue(kT0 + 10s, 5s).size(), 1u);
+}
+
 // What an agent says it matched is read for the manager's own participant
 // only (another manager, the one before a restart, or a forger does not
 // count); who commands it is listed first, so peers never crowd it out.

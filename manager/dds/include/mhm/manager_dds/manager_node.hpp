@@ -9,7 +9,9 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <set>
+#include <string>
 #include <thread>
 #include <variant>
 
@@ -66,6 +68,9 @@ class AgentDirectory {
   // The watchdog itself was late (the manager stalled): statuses may wait
   // unread in DDS, so the live agents' latest count as of now.
   void excuse(Clock::time_point now);
+  // Agents alive but out of service for `after` or longer, each with what it
+  // still lacks; each is told again only `after` later.
+  std::vector<std::string> overdue(Clock::time_point now, Clock::duration after);
   // A command reader matched (or lost) the writer of `partition`'s commands.
   std::vector<AgentLiveliness> command_reader(const dds::InstanceHandle_t& reader, core::AgentId partition,
                                               bool matched);
@@ -81,10 +86,11 @@ class AgentDirectory {
 
  private:
   std::vector<AgentLiveliness> changes();
-  bool reaches(core::AgentId writer, core::AgentId reader) const;  // writer's reports, both ends matched
+  // What keeps `writer`'s reports from `reader`: an end of theirs not matched.
+  std::optional<std::string> link_gap(core::AgentId writer, core::AgentId reader) const;
   wire::Matched matched_of(core::AgentId agent, const Participant& remote) const;
   bool alive(core::AgentId agent) const;
-  bool linked_to_peers(core::AgentId agent) const;
+  std::optional<std::string> unready_because(core::AgentId agent) const;
 
   Participant self_;
   std::chrono::milliseconds lease_;
@@ -104,6 +110,7 @@ class AgentDirectory {
   // for it (a restart is a new participant, checked again).
   std::map<core::AgentId, Participant> linked_as_;
   std::uint64_t seq_{0};  // AgentLiveliness::seq
+  std::map<core::AgentId, Clock::time_point> unready_since_;  // alive, not in service, since (overdue)
 };
 
 class ManagerNode final : public WireSink {
