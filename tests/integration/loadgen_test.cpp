@@ -62,7 +62,7 @@ std::vector<std::string> loadgen_args(const Plant& plant, const std::optional<st
 // What the test's own client hears of the loadgen's requests.
 class Heard {
  public:
-  explicit Heard(Plant& plant) {
+  explicit Heard(Plant& plant) : plant_(plant) {
     plant.client().on_status([this](const wire::RequestStatus& s) {
       std::lock_guard lock(mutex_);
       users_.insert(s.user().to_string());
@@ -74,6 +74,10 @@ class Heard {
       changed_.notify_all();
     });
   }
+  // Gone before the plant: its client stops calling us.
+  ~Heard() { plant_.client().on_status(nullptr); }
+  Heard(const Heard&) = delete;
+  Heard& operator=(const Heard&) = delete;
   bool wait_playing(std::size_t n, std::chrono::seconds within) {
     std::unique_lock lock(mutex_);
     return changed_.wait_for(lock, within, [&] { return playing_.size() >= n; });
@@ -108,6 +112,7 @@ class Heard {
   }
 
  private:
+  Plant& plant_;
   std::mutex mutex_;
   std::condition_variable changed_;
   std::set<std::string> users_;

@@ -119,8 +119,9 @@ std::vector<AgentLiveliness> AgentDirectory::changes() {
 }
 
 // Peers not alive are not waited for: they wait for the links when they
-// come. Once linked as this participant, the peer links are not checked
-// again (a peer that comes later waits for them itself).
+// come. While it stays ready as the participant it was linked as, the peer
+// links are not checked again (a peer that comes later waits for them
+// itself); out of service even once, or restarted, they are.
 std::optional<std::string> AgentDirectory::unready_because(core::AgentId agent) const {
   if (!alive(agent)) return "no status within its lease";
   const Participant& p = participant_of_.at(agent);
@@ -133,7 +134,9 @@ std::optional<std::string> AgentDirectory::unready_because(core::AgentId agent) 
     return "its command reader has matched " + std::to_string(heard.command_writers) + " of the manager's " +
            std::to_string(partitions.size()) + " command writers";
   if (heard.report_readers == 0) return "its report writer has not matched the manager's report reader";
-  if (const auto linked = linked_as_.find(agent); linked != linked_as_.end() && linked->second == p) return std::nullopt;
+  const auto linked = linked_as_.find(agent);
+  const auto was = ready_.find(agent);
+  if (linked != linked_as_.end() && linked->second == p && was != ready_.end() && was->second) return std::nullopt;
   for (const core::AgentId peer : mirrors_.at(agent))
     if (alive(peer))
       if (auto gap = link_gap(peer, agent)) return "the reports of " + core::to_string(peer) + " do not reach it: " + *gap;

@@ -306,6 +306,34 @@ TEST(AgentDirectory, AnAgentRestartingIsReadyOnlyOnceItsReportsAndItsLivePeersRe
                      gripper, true));
 }
 
+// Back from out of service as the same participant (its statuses lapsed),
+// an agent is checked again: a peer may have dropped it meanwhile.
+TEST(AgentDirectory, AnAgentBackFromOutOfServiceHasItsPeerLinksCheckedAgain) {
+  core::PlantConfig cfg;
+  AgentDirectory d{cfg, kManager, kLease};
+  const auto player = core::player(6);
+  const auto gripper = core::linear_element(2);
+  const auto pp = participant(1);
+  const auto pg = participant(2);
+  (void)d.report_writer(pp, true);
+  (void)d.command_reader(pp, player, true);
+  (void)d.saw_status(pp, player, wire::MatchedBy{{kManager, {1, 1, 0}}, {pg, {0, 1, 1}}}, kT0);
+  (void)d.report_writer(pg, true);
+  for (const auto& w : wire::command_partitions(gripper, cfg)) {
+    core::AgentId partition;
+    ASSERT_TRUE(core::parse_agent(w, partition));
+    (void)d.command_reader(pg, partition, true);
+  }
+  const wire::MatchedBy linked{{kManager, {2, 1, 0}}, {pp, {0, 1, 1}}};
+  EXPECT_TRUE(became(d.saw_status(pg, gripper, linked, kT0), gripper, true));
+  EXPECT_TRUE(became(d.expire(kT0 + 1001ms), gripper, false)) << "its statuses lapsed";
+  // Meanwhile the player lost the gripper's participant.
+  (void)d.saw_status(pp, player, wire::MatchedBy{{kManager, {1, 1, 0}}}, kT0 + 1100ms);
+  EXPECT_TRUE(d.saw_status(pg, gripper, linked, kT0 + 1200ms).empty()) << "not back while the player cannot hear it";
+  EXPECT_TRUE(became(d.saw_status(pp, player, wire::MatchedBy{{kManager, {1, 1, 0}}, {pg, {0, 1, 1}}}, kT0 + 1300ms),
+                     gripper, true));
+}
+
 // An agent kept out of service by a link that never comes says which, once
 // it has waited a while (a normal start is not reported), and again only
 // that much later.

@@ -107,7 +107,8 @@ class AgentDirectory {
   std::set<Participant> report_writers_;
   std::map<core::AgentId, bool> ready_;
   // The participant an agent was last ready as: its peer links were checked
-  // for it (a restart is a new participant, checked again).
+  // for it. A restart (a new participant) and a return from out of service
+  // are checked again.
   std::map<core::AgentId, Participant> linked_as_;
   std::uint64_t seq_{0};  // AgentLiveliness::seq
   std::map<core::AgentId, Clock::time_point> unready_since_;  // alive, not in service, since (overdue)
