@@ -306,64 +306,62 @@ TEST(AgentDirectory, AnAgentRestartingIsReadyOnlyOnceItsReportsAndItsLivePeersRe
                      gripper, true));
 }
 
+// Column 2's first player and its gripper, each its own participant, with
+// the manager's side of their links matched; their statuses are the test's.
+struct ColumnTwo {
+  core::PlantConfig cfg;
+  AgentDirectory d{cfg, kManager, kLease};
+  const core::AgentId player = core::player(6);
+  const core::AgentId gripper = core::linear_element(2);
+  const AgentDirectory::Participant pp = participant(1);
+  const AgentDirectory::Participant pg = participant(2);
+  ColumnTwo() {
+    for (const auto& [p, a] : {std::pair{pp, player}, std::pair{pg, gripper}}) {
+      (void)d.report_writer(p, true);
+      for (const auto& w : wire::command_partitions(a, cfg)) {
+        core::AgentId partition;
+        EXPECT_TRUE(core::parse_agent(w, partition));
+        (void)d.command_reader(p, partition, true);
+      }
+    }
+  }
+};
+
 // Back from out of service as the same participant (its statuses lapsed),
 // an agent is checked again: a peer may have dropped it meanwhile.
 TEST(AgentDirectory, AnAgentBackFromOutOfServiceHasItsPeerLinksCheckedAgain) {
-  core::PlantConfig cfg;
-  AgentDirectory d{cfg, kManager, kLease};
-  const auto player = core::player(6);
-  const auto gripper = core::linear_element(2);
-  const auto pp = participant(1);
-  const auto pg = participant(2);
-  (void)d.report_writer(pp, true);
-  (void)d.command_reader(pp, player, true);
-  (void)d.saw_status(pp, player, wire::MatchedBy{{kManager, {1, 1, 0}}, {pg, {0, 1, 1}}}, kT0);
-  (void)d.report_writer(pg, true);
-  for (const auto& w : wire::command_partitions(gripper, cfg)) {
-    core::AgentId partition;
-    ASSERT_TRUE(core::parse_agent(w, partition));
-    (void)d.command_reader(pg, partition, true);
-  }
-  const wire::MatchedBy linked{{kManager, {2, 1, 0}}, {pp, {0, 1, 1}}};
-  EXPECT_TRUE(became(d.saw_status(pg, gripper, linked, kT0), gripper, true));
-  EXPECT_TRUE(became(d.expire(kT0 + 1001ms), gripper, false)) << "its statuses lapsed";
+  ColumnTwo c;
+  (void)c.d.saw_status(c.pp, c.player, wire::MatchedBy{{kManager, {1, 1, 0}}, {c.pg, {0, 1, 1}}}, kT0);
+  const wire::MatchedBy linked{{kManager, {2, 1, 0}}, {c.pp, {0, 1, 1}}};
+  EXPECT_TRUE(became(c.d.saw_status(c.pg, c.gripper, linked, kT0), c.gripper, true));
+  EXPECT_TRUE(became(c.d.expire(kT0 + 1001ms), c.gripper, false)) << "its statuses lapsed";
   // Meanwhile the player lost the gripper's participant.
-  (void)d.saw_status(pp, player, wire::MatchedBy{{kManager, {1, 1, 0}}}, kT0 + 1100ms);
-  EXPECT_TRUE(d.saw_status(pg, gripper, linked, kT0 + 1200ms).empty()) << "not back while the player cannot hear it";
-  EXPECT_TRUE(became(d.saw_status(pp, player, wire::MatchedBy{{kManager, {1, 1, 0}}, {pg, {0, 1, 1}}}, kT0 + 1300ms),
-                     gripper, true));
+  (void)c.d.saw_status(c.pp, c.player, wire::MatchedBy{{kManager, {1, 1, 0}}}, kT0 + 1100ms);
+  EXPECT_TRUE(c.d.saw_status(c.pg, c.gripper, linked, kT0 + 1200ms).empty())
+      << "not back while the player cannot hear it";
+  EXPECT_TRUE(became(
+      c.d.saw_status(c.pp, c.player, wire::MatchedBy{{kManager, {1, 1, 0}}, {c.pg, {0, 1, 1}}}, kT0 + 1300ms),
+      c.gripper, true));
 }
 
 // An agent kept out of service by a link that never comes says which, once
 // it has waited a while (a normal start is not reported), and again only
 // that much later.
 TEST(AgentDirectory, AnAgentLongOutOfServiceSaysWhichLinkItLacks) {
-  core::PlantConfig cfg;
-  AgentDirectory d{cfg, kManager, kLease};
-  const auto player = core::player(6);
-  const auto gripper = core::linear_element(2);
-  const auto pp = participant(1);
-  const auto pg = participant(2);
-  (void)d.report_writer(pp, true);
-  (void)d.command_reader(pp, player, true);
-  (void)d.saw_status(pp, player, wire::MatchedBy{{kManager, {1, 1, 0}}}, kT0);
-  (void)d.report_writer(pg, true);
-  for (const auto& w : wire::command_partitions(gripper, cfg)) {
-    core::AgentId partition;
-    ASSERT_TRUE(core::parse_agent(w, partition));
-    (void)d.command_reader(pg, partition, true);
-  }
-  (void)d.saw_status(pg, gripper, wire::MatchedBy{{kManager, {2, 1, 0}}, {pp, {0, 1, 1}}}, kT0);
-  EXPECT_TRUE(d.overdue(kT0, 5s).empty());
-  EXPECT_TRUE(d.overdue(kT0 + 4s, 5s).empty()) << "a start takes a while";
+  ColumnTwo c;
+  (void)c.d.saw_status(c.pp, c.player, wire::MatchedBy{{kManager, {1, 1, 0}}}, kT0);
+  (void)c.d.saw_status(c.pg, c.gripper, wire::MatchedBy{{kManager, {2, 1, 0}}, {c.pp, {0, 1, 1}}}, kT0);
+  EXPECT_TRUE(c.d.overdue(kT0, 5s).empty());
+  EXPECT_TRUE(c.d.overdue(kT0 + 4s, 5s).empty()) << "a start takes a while";
   // The player came first (no live peer to wait for) and is in service;
   // its status does not list the gripper yet.
-  const auto told = d.overdue(kT0 + 5s, 5s);
+  const auto told = c.d.overdue(kT0 + 5s, 5s);
   ASSERT_EQ(told.size(), 1u);
-  EXPECT_EQ(told[0], "linear_element/2 is alive but not in service: the reports of player/6 do not reach it: the writer's end is "
+  EXPECT_EQ(told[0],
+            "linear_element/2 is alive but not in service: the reports of player/6 do not reach it: the writer's end is "
             "not matched yet");
-  EXPECT_TRUE(d.overdue(kT0 + 6s, 5s).empty()) << "not again at once";
-  EXPECT_EQ(d.overdue(kT0 + 10s, 5s).size(), 1u);
+  EXPECT_TRUE(c.d.overdue(kT0 + 6s, 5s).empty()) << "not again at once";
+  EXPECT_EQ(c.d.overdue(kT0 + 10s, 5s).size(), 1u);
 }
 
 // What an agent says it matched is read for the manager's own participant
