@@ -119,6 +119,7 @@ void ManagerService::on_report(const wire::Report& report) {
     spdlog::warn("ignored a malformed report: {}", wire::error(converted));
     return;
   }
+  truth_.ended(received->report.agent, received->report.id);
   manager_->on_report(received->report, core_time(now_wall_));
 }
 

@@ -70,13 +70,19 @@ wire::UserReply ManagerService::audit(const wire::UserRequest& request, TimeUs n
   reply.client(request.client());
   reply.seq(request.seq());
   // The agents' truth over what the manager believes: a part no agent has
-  // reported stays as the manager has it.
-  const core::PlantState truth = truth_.truth(manager_->current_state());
+  // reported stays as the manager has it, and so does the part of an agent
+  // whose latest status is older than its latest report (the difference
+  // would be no fault, and a repair would undo the report).
+  const auto behind = truth_.behind();
+  const core::PlantState truth = truth_.truth(manager_->current_state(), behind);
   core::AuditReport report;
   call(now, [&] { report = manager_->audit(truth, true, now); });
+  std::string not_compared;
+  for (const core::AgentId a : behind)
+    not_compared += core::to_string(a) + ": not compared, its latest status is older than its latest report (audit again)\n";
   reply.ok(true);
-  reply.text(report.text() + std::to_string(truth_.heard()) + " of " + std::to_string(truth_.agent_count()) +
-             " agents reported\n");
+  reply.text(report.text() + not_compared + std::to_string(truth_.heard()) + " of " +
+             std::to_string(truth_.agent_count()) + " agents reported\n");
   spdlog::info("audit: {} difference(s), {} skipped", report.differences.size(), report.skipped.size());
   return reply;
 }

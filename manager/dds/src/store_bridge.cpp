@@ -2,6 +2,8 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
+
 #include "mhm/wire/agent_status.hpp"
 #include "mhm/wire/convert.hpp"
 
@@ -38,9 +40,28 @@ bool AgentTruth::settled() const {
   return true;
 }
 
-core::PlantState AgentTruth::truth(const core::PlantState& base) const {
+void AgentTruth::ended(core::AgentId agent, core::ActionId id) {
+  auto& ids = ended_[agent];
+  ids.push_back(id);
+  // An agent runs one action at a time: a status is behind by one or two.
+  if (ids.size() > 8) ids.pop_front();
+}
+
+std::set<core::AgentId> AgentTruth::behind() const {
+  std::set<core::AgentId> out;
+  for (const auto& [agent, status] : latest_) {
+    const auto ids = ended_.find(agent);
+    if (status.current_action() == 0 || ids == ended_.end()) continue;
+    if (std::find(ids->second.begin(), ids->second.end(), status.current_action()) != ids->second.end())
+      out.insert(agent);
+  }
+  return out;
+}
+
+core::PlantState AgentTruth::truth(const core::PlantState& base, const std::set<core::AgentId>& skip) const {
   core::PlantState t = base;
   for (const auto& [agent, status] : latest_) {
+    if (skip.count(agent) > 0) continue;
     if (auto why = wire::adopt_status(status, cfg_, t))
       spdlog::warn("status of {} not adopted: {}", core::to_string(agent), *why);
   }

@@ -10,6 +10,8 @@
 #include "mhm/manager_dds/manager_service.hpp"
 #include "mhm/manager_dds/protocol.hpp"
 #include "mhm/manager_dds/snapshot.hpp"
+#include "mhm/wire/agent_status.hpp"
+#include "mhm/wire/convert.hpp"
 
 namespace mhm::manager_dds {
 namespace {
@@ -120,6 +122,29 @@ TEST_F(AdapterTest, AnOvertakenReadinessChangeIsDropped) {
   EXPECT_FALSE(service_.manager().agent_in_service(gripper));
   service_.handle(AgentLiveliness{gripper, true, 8}, t_);
   EXPECT_TRUE(service_.manager().agent_in_service(gripper));
+}
+
+// An agent writes its report, then its status, on two topics: an audit
+// between the two does not take the older status for the truth (it would
+// "repair" the report away), and says it did not compare that agent.
+TEST_F(AdapterTest, AnAuditDoesNotCompareAnAgentWhoseStatusIsOlderThanItsReport) {
+  every_agent_seen();
+  ASSERT_EQ(ask(request(RequestKind::Play, "ann", 1, 2)).ok(), true);
+  ASSERT_FALSE(sink_.commands.empty());
+  const auto action = wire::from_wire(sink_.commands.front(), service_.manager().config());
+  const core::Action* a = wire::value(action);
+  ASSERT_NE(a, nullptr);
+  wire::AgentActivity busy;
+  busy.current_action = a->id;
+  const auto initial = core::PlantState::initial(service_.manager().config());
+  service_.handle(wire::status_of(a->agent, initial, busy), t_);
+  service_.handle(wire::to_wire(*a, core::ActionReport{a->id, a->agent, true, ""}), t_);
+  const std::string behind = core::to_string(a->agent) + ": not compared";
+  auto audit = request(RequestKind::Audit, "", -1, -1);
+  EXPECT_NE(ask(audit).text().to_string().find(behind), std::string::npos) << "its status still shows the action in flight";
+  service_.handle(wire::status_of(a->agent, initial, wire::AgentActivity{}), t_);  // the status after the report
+  audit.seq(2);
+  EXPECT_EQ(ask(audit).text().to_string().find(behind), std::string::npos);
 }
 
 TEST_F(AdapterTest, FinalStatusesAreForgottenAfterAWhile) {

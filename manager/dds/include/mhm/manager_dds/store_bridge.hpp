@@ -4,9 +4,11 @@
 // (transient-local, so a restarted manager receives them again), for the
 // restart reconciliation and for `mhmctl audit`.
 
+#include <deque>
 #include <map>
 #include <memory>
 #include <optional>
+#include <set>
 #include <string>
 #include <variant>
 #include <vector>
@@ -31,8 +33,14 @@ class AgentTruth {
 
   // Keeps the latest status of each agent; a malformed one is refused with the reason.
   std::optional<std::string> saw(const wire::AgentStatus& status);
-  // `base` with every agent's own part written over it.
-  core::PlantState truth(const core::PlantState& base) const;
+  // The manager has the end of action `id` of `agent`. An agent writes its
+  // report, then its status, on two topics: a status still showing that
+  // action in flight was written before the report, so it is behind.
+  void ended(core::AgentId agent, core::ActionId id);
+  // Agents whose latest status is behind their latest reports.
+  std::set<core::AgentId> behind() const;
+  // `base` with every agent's own part written over it, but those of `skip`.
+  core::PlantState truth(const core::PlantState& base, const std::set<core::AgentId>& skip = {}) const;
   // Every agent of the plant has said where its discs are.
   bool complete() const { return latest_.size() == static_cast<std::size_t>(agent_count()); }
   // Complete, and no agent is still executing a command of the manager that
@@ -44,6 +52,7 @@ class AgentTruth {
  private:
   core::PlantConfig cfg_;
   std::map<core::AgentId, wire::AgentStatus> latest_;
+  std::map<core::AgentId, std::deque<core::ActionId>> ended_;  // the latest few per agent
 };
 
 }  // namespace mhm::manager_dds
