@@ -49,6 +49,21 @@ std::string reason_of(const std::variant<std::uint64_t, core::Rejection>& r, Pla
   return s ? core::to_string(static_cast<RequestState>(s->state())) + std::string(": ") + s->reason().to_string() : "";
 }
 
+// `user` at `post` asks for a disc of `column` (the `skip`-th on its
+// shelves) and hears it playing.
+::testing::AssertionResult plays_from_column(Plant& plant, const std::string& user, int post, int column,
+                                             int skip = 0) {
+  const int disc = disc_in_column(plant, column, skip);
+  if (disc < 0) return ::testing::AssertionFailure() << "no disc on a shelf of column " << column;
+  const auto r = plant.play(user, post, disc);
+  if (!std::holds_alternative<std::uint64_t>(r)) return ::testing::AssertionFailure() << reason_of(r, plant);
+  const auto s = plant.wait_for(std::get<std::uint64_t>(r), RequestState::Playing, 30s);
+  if (!s) return ::testing::AssertionFailure() << "disc " << disc << " not playing within 30 s: " << reason_of(r, plant);
+  if (static_cast<RequestState>(s->state()) != RequestState::Playing)
+    return ::testing::AssertionFailure() << "disc " << disc << ": " << s->reason().to_string();
+  return ::testing::AssertionSuccess();
+}
+
 struct Victim {
   std::string process;  // in the Plant
   std::string agent;    // as the manager names it
@@ -60,15 +75,9 @@ TEST(AgentKilled, EachKindIsNoticedWithinTheLeaseAndComesBackInService) {
   StatusLog log;
   log.attach(plant.client());
   Listeners users(plant, 8, 7);
-  {  // column 2 serves before its gripper is killed
-    const int warm = disc_in_column(plant, 2, 2);
-    ASSERT_GE(warm, 0);
-    const auto r = plant.play("warm", 27, warm);
-    ASSERT_TRUE(std::holds_alternative<std::uint64_t>(r)) << reason_of(r, plant);
-    const auto s = plant.wait_for(std::get<std::uint64_t>(r), RequestState::Playing, 30s);
-    ASSERT_TRUE(s && static_cast<RequestState>(s->state()) == RequestState::Playing) << reason_of(r, plant);
-    plant.stop("warm");
-  }
+  // Column 2 serves before its gripper is killed.
+  ASSERT_TRUE(plays_from_column(plant, "warm", 27, 2, 2));
+  plant.stop("warm");
   const std::vector<Victim> victims{{"linear_element_2", "linear_element/2"},
                                     {"player_4", "player/4"},
                                     {"carousel", "carousel"},
@@ -123,13 +132,7 @@ TEST(AgentKilled, EachKindIsNoticedWithinTheLeaseAndComesBackInService) {
   }
   // Back in service means serving: a disc of column 2 plays.
   plant.stop("asker");
-  const int disc = disc_in_column(plant, 2, 1);
-  ASSERT_GE(disc, 0);
-  const auto r = plant.play("after", 28, disc);
-  ASSERT_TRUE(std::holds_alternative<std::uint64_t>(r)) << reason_of(r, plant);
-  const auto s = plant.wait_for(std::get<std::uint64_t>(r), RequestState::Playing, 30s);
-  ASSERT_TRUE(s.has_value());
-  EXPECT_EQ(static_cast<RequestState>(s->state()), RequestState::Playing) << s->reason().to_string();
+  ASSERT_TRUE(plays_from_column(plant, "after", 28, 2, 1));
   plant.stop("after");
   ASSERT_TRUE(users.drain(40s)) << users.open_requests();
   expect_ended_properly(users.accepted(), plant.client(), log);
@@ -167,14 +170,8 @@ TEST(AgentStalled, AnAgentFrozenPastItsLeaseComesBackInServiceByItself) {
                       " s after it resumed");
   }
   for (const int column : {1, 3}) {  // back in service means serving, through the carousel's column too
-    const int disc = disc_in_column(plant, column);
-    ASSERT_GE(disc, 0);
     const std::string user = "thawed" + std::to_string(column);
-    const auto r = plant.play(user, column, disc);
-    ASSERT_TRUE(std::holds_alternative<std::uint64_t>(r)) << reason_of(r, plant);
-    const auto s = plant.wait_for(std::get<std::uint64_t>(r), RequestState::Playing, 30s);
-    ASSERT_TRUE(s.has_value());
-    EXPECT_EQ(static_cast<RequestState>(s->state()), RequestState::Playing) << s->reason().to_string();
+    ASSERT_TRUE(plays_from_column(plant, user, column, column));
     plant.stop(user);
   }
   for (const auto& f : figures) std::cout << "[ figures  ] " << f << "\n";
@@ -201,13 +198,7 @@ TEST(AgentStalled, PastTheParticipantLeaseItJoinsAgainAndComesBack) {
     std::cout << "[ figures  ] " << v.agent << " back in service "
               << std::chrono::duration<double>(SysClock::now() - resumed).count() << " s after it resumed\n";
   }
-  const int disc = disc_in_column(plant, 2);
-  ASSERT_GE(disc, 0);
-  const auto r = plant.play("thawed", 4, disc);
-  ASSERT_TRUE(std::holds_alternative<std::uint64_t>(r)) << reason_of(r, plant);
-  const auto s = plant.wait_for(std::get<std::uint64_t>(r), RequestState::Playing, 30s);
-  ASSERT_TRUE(s.has_value());
-  EXPECT_EQ(static_cast<RequestState>(s->state()), RequestState::Playing) << s->reason().to_string();
+  EXPECT_TRUE(plays_from_column(plant, "thawed", 4, 2));
 }
 
 TEST(InjectedFault, FailHangAndJamAreDetectedAndTheUsersTold) {

@@ -67,10 +67,9 @@ class Heard {
       std::lock_guard lock(mutex_);
       users_.insert(s.user().to_string());
       posts_.insert(s.post());
-      ids_.insert(s.id());
-      latest_[s.id()] = s.user().to_string() + " " + core::to_string(static_cast<core::RequestState>(s.state()));
-      if (s.state() == static_cast<std::uint8_t>(core::RequestState::Playing)) playing_.insert(s.id());
-      if (core::is_final(static_cast<core::RequestState>(s.state()))) ended_.insert(s.id());
+      const auto state = static_cast<core::RequestState>(s.state());
+      latest_[s.id()] = {s.user().to_string(), state};
+      if (state == core::RequestState::Playing) playing_.insert(s.id());
       changed_.notify_all();
     });
   }
@@ -92,12 +91,14 @@ class Heard {
   }
   std::size_t requests() {
     std::lock_guard lock(mutex_);
-    return ids_.size();
+    return latest_.size();
   }
   // Every request heard of has ended.
   bool wait_all_ended(std::chrono::seconds within) {
     std::unique_lock lock(mutex_);
-    return changed_.wait_for(lock, within, [&] { return ended_.size() == ids_.size(); });
+    return changed_.wait_for(lock, within, [&] {
+      return std::all_of(latest_.begin(), latest_.end(), [](const auto& r) { return core::is_final(r.second.state); });
+    });
   }
   std::size_t playing() {
     std::lock_guard lock(mutex_);
@@ -107,7 +108,7 @@ class Heard {
   std::string describe() {
     std::lock_guard lock(mutex_);
     std::ostringstream out;
-    for (const auto& [id, what] : latest_) out << "  request " << id << ": " << what << "\n";
+    for (const auto& [id, r] : latest_) out << "  request " << id << ": " << r.user << " " << core::to_string(r.state) << "\n";
     return out.str();
   }
 
@@ -117,8 +118,12 @@ class Heard {
   std::condition_variable changed_;
   std::set<std::string> users_;
   std::set<int> posts_;
-  std::set<std::uint64_t> ids_, playing_, ended_;
-  std::map<std::uint64_t, std::string> latest_;
+  std::set<std::uint64_t> playing_;  // ever heard playing
+  struct Latest {
+    std::string user;
+    core::RequestState state;
+  };
+  std::map<std::uint64_t, Latest> latest_;  // every request heard of
 };
 
 // Resident memory of a process, MB (-1 once it is gone).

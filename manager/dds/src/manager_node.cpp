@@ -110,10 +110,10 @@ std::vector<AgentLiveliness> AgentDirectory::changes() {
   for (const auto& entry : status_alive_) {
     const core::AgentId agent = entry.first;
     const bool ready = !unready_because(agent);
-    if (ready) linked_as_[agent] = participant_of_.at(agent);
-    bool& was = ready_[agent];
+    const bool was = ready_as_.count(agent) > 0;
     if (ready != was) changed.push_back({agent, ready, ++seq_});
-    was = ready;
+    if (ready) ready_as_[agent] = participant_of_.at(agent);
+    else ready_as_.erase(agent);
   }
   return changed;
 }
@@ -134,9 +134,7 @@ std::optional<std::string> AgentDirectory::unready_because(core::AgentId agent) 
     return "its command reader has matched " + std::to_string(heard.command_writers) + " of the manager's " +
            std::to_string(partitions.size()) + " command writers";
   if (heard.report_readers == 0) return "its report writer has not matched the manager's report reader";
-  const auto linked = linked_as_.find(agent);
-  const auto was = ready_.find(agent);
-  if (linked != linked_as_.end() && linked->second == p && was != ready_.end() && was->second) return std::nullopt;
+  if (const auto as = ready_as_.find(agent); as != ready_as_.end() && as->second == p) return std::nullopt;
   for (const core::AgentId peer : mirrors_.at(agent))
     if (alive(peer))
       if (auto gap = link_gap(peer, agent)) return "the reports of " + core::to_string(peer) + " do not reach it: " + *gap;
@@ -150,7 +148,7 @@ std::vector<std::string> AgentDirectory::overdue(Clock::time_point now, Clock::d
   std::lock_guard lock(mutex_);
   std::vector<std::string> out;
   for (const auto& [agent, alive] : status_alive_) {
-    const bool waiting = alive && !ready_[agent];
+    const bool waiting = alive && ready_as_.count(agent) == 0;
     if (!waiting) {
       unready_since_.erase(agent);
       continue;

@@ -229,6 +229,18 @@ bool became(const std::vector<AgentLiveliness>& changes, core::AgentId a, bool r
 }
 
 const auto kManager = participant(100);
+
+// The manager's side of agent `a`'s links, as participant `p`: its report
+// writer and its command reader in each partition it reads.
+void matched_by_manager(AgentDirectory& d, const core::PlantConfig& cfg, const AgentDirectory::Participant& p,
+                        core::AgentId a) {
+  (void)d.report_writer(p, true);
+  for (const auto& w : wire::command_partitions(a, cfg)) {
+    core::AgentId partition;
+    EXPECT_TRUE(core::parse_agent(w, partition));
+    (void)d.command_reader(p, partition, true);
+  }
+}
 constexpr wire::Matched kHearsOne{1, 1};  // the agent matched one command writer and the report reader
 constexpr std::chrono::milliseconds kLease{1000};
 const AgentDirectory::Clock::time_point kT0{};
@@ -302,12 +314,7 @@ TEST(AgentDirectory, AnAgentRestartingIsReadyOnlyOnceItsReportsAndItsLivePeersRe
   const auto pp = participant(1);
   const auto pg = participant(2);
   const auto bring_up = [&](const auto& p, core::AgentId a, wire::MatchedBy m) {
-    (void)d.report_writer(p, true);
-    for (const auto& w : wire::command_partitions(a, cfg)) {
-      core::AgentId partition;
-      EXPECT_TRUE(core::parse_agent(w, partition));
-      (void)d.command_reader(p, partition, true);
-    }
+    matched_by_manager(d, cfg, p, a);
     m[kManager] = wire::Matched{static_cast<std::uint16_t>(wire::command_partitions(a, cfg).size()), 1, 0};
     return d.saw_status(p, a, m, kT0);
   };
@@ -341,14 +348,8 @@ struct ColumnTwo {
   const AgentDirectory::Participant pp = participant(1);
   const AgentDirectory::Participant pg = participant(2);
   ColumnTwo() {
-    for (const auto& [p, a] : {std::pair{pp, player}, std::pair{pg, gripper}}) {
-      (void)d.report_writer(p, true);
-      for (const auto& w : wire::command_partitions(a, cfg)) {
-        core::AgentId partition;
-        EXPECT_TRUE(core::parse_agent(w, partition));
-        (void)d.command_reader(p, partition, true);
-      }
-    }
+    matched_by_manager(d, cfg, pp, player);
+    matched_by_manager(d, cfg, pg, gripper);
   }
 };
 

@@ -105,11 +105,10 @@ class AgentDirectory {
   std::map<core::AgentId, wire::MatchedBy> matched_;  // the agent's side, from its latest status
   std::set<std::pair<Participant, std::string>> command_readers_;  // reader's participant, writer's partition
   std::set<Participant> report_writers_;
-  std::map<core::AgentId, bool> ready_;
-  // The participant an agent was last ready as: its peer links were checked
-  // for it. A restart (a new participant) and a return from out of service
-  // are checked again.
-  std::map<core::AgentId, Participant> linked_as_;
+  // The agents in service, each with the participant it is ready as: its
+  // peer links were checked for that one. A restart (a new participant) and
+  // a return from out of service are checked again.
+  std::map<core::AgentId, Participant> ready_as_;
   std::uint64_t seq_{0};  // AgentLiveliness::seq
   std::map<core::AgentId, Clock::time_point> unready_since_;  // alive, not in service, since (overdue)
 };
