@@ -9,3 +9,6 @@ target_compile_definitions(sim_bound_test PRIVATE MHM_SOURCE_DIR="${PROJECT_SOUR
 add_dependencies(sim_run_test mhm_sim)
 mhm_gtest(sim_rest_test LABEL sim SOURCES rest_test.cpp LIBS mhm_sim_simulation TIMEOUT 120)
 target_compile_definitions(sim_rest_test PRIVATE MHM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# The simulator's output for a fixed set of runs, byte for byte (golden_test.sh says how to regenerate it).
+add_test(NAME sim_golden_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/golden_test.sh $<TARGET_FILE:mhm_sim>)
+set_tests_properties(sim_golden_test PROPERTIES LABELS sim TIMEOUT 300)
