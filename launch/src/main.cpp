@@ -1,5 +1,5 @@
 // mhm_launch FILE [--domain N] [--time-scale X] [--load R [--load-duration S]]
-//                  [--workload FILE] [--transport T] [--bin-dir DIR]
+//                  [--workload FILE] [--transport T] [--bin-dir DIR] [--dashboard PORT]
 // Starts the manager and every agent of the plant in FILE as separate
 // processes, prefixes their lines with their names, keeps a one-line summary
 // from mhm/plant_state, and stops them all on Ctrl-C or SIGTERM: the load
@@ -135,6 +135,8 @@ bool Launcher::start_all() {
   if (options.posts) o << ", " << *options.posts << " posts from the workload";
   o << ")";
   console.note(o.str());
+  if (options.dashboard_port)
+    console.note("the dashboard: http://127.0.0.1:" + std::to_string(*options.dashboard_port) + "/");
   return true;
 }
 
@@ -232,6 +234,9 @@ int main(int argc, char** argv) {
   auto* state_opt = app.add_option("--state-dir", state_dir,
                                    "keep the manager's store (mhm.db) and the devices' state files here, "
                                    "so the next launch resumes the library as it was");
+  int dashboard_port = 0;
+  auto* dashboard_opt = app.add_option("--dashboard", dashboard_port, "start mhm_dashboard on this HTTP port (loopback)")
+                            ->check(CLI::Range(1, 65535));
   bool no_manager = false;
   app.add_flag("--no-manager", no_manager, "agents only (tests, or a manager run elsewhere)");
   double startup_s = 3.0;
@@ -268,6 +273,7 @@ int main(int argc, char** argv) {
   if (duration_opt->count()) options.load_duration_s = load_duration;
   if (workload_opt->count()) options.workload = workload;
   options.with_manager = !no_manager;
+  if (dashboard_opt->count()) options.dashboard_port = dashboard_port;
   if (state_opt->count()) {
     std::error_code made;
     std::filesystem::create_directories(state_dir, made);

@@ -29,6 +29,8 @@ struct LaunchOptions {
   // so a new launch finds every disc where the last one left it.
   std::optional<std::string> state_dir;
   bool with_manager{true};
+  // mhm_dashboard --http PORT, served on loopback (dashboard/).
+  std::optional<int> dashboard_port;
 };
 
 std::vector<ProcessSpec> plant_processes(const core::PlantConfig& cfg, const LaunchOptions& o);
@@ -38,5 +40,6 @@ std::string state_file(const std::string& state_dir, const std::string& process_
 // The name plant_processes gives the load generator: it is stopped first,
 // while the manager can still answer its cancels.
 inline constexpr const char* kLoadgenName = "loadgen";
+inline constexpr const char* kDashboardName = "dashboard";
 
 }  // namespace mhm::launch
