@@ -43,10 +43,6 @@ function human_ms(ms) {
   if (ms < 1000) return ms.toFixed(0) + " ms";
   return (ms / 1000).toFixed(2) + " s";
 }
-function clock(s) {
-  const h = Math.floor(s / 3600), m = Math.floor((s % 3600) / 60), r = (s % 60).toFixed(1);
-  return "+" + String(h).padStart(2, "0") + ":" + String(m).padStart(2, "0") + ":" + r.padStart(4, "0");
-}
 function heat(plays, max) {
   // Blue (never asked for) to amber (the most played disc on view).
   const f = max > 0 ? Math.min(1, plays / max) : 0;
@@ -67,7 +63,7 @@ function drawPlant() {
     el("rect", { x: geo.carousel_radius, y: -width / 2 - p, width: col.shelf_radius[col.shelf_radius.length - 1] - geo.carousel_radius + p, height: width + 2 * p, fill: "#121a22", stroke: "#26323f", "stroke-width": p * 0.2 }, g);
     cells[col.column] = col.shelf_radius.map((r, shelf) =>
       el("rect", { x: r - p * 0.45, y: -width / 2, width: p * 0.9, height: width, fill: "#1d2733", "data-shelf": shelf }, g));
-    const end = col.shelf_radius[col.shelf_radius.length - 1] + p * 6;
+    const end = col.shelf_radius[col.shelf_radius.length - 1] + p * 14;
     const label = text(g, end, 0, "column " + col.column, { "font-size": p * 4, fill: "#8696a7" });
     label.setAttribute("transform", "rotate(" + col.angle_deg + " " + end + " 0)");
     el("circle", { cx: X(col.port), cy: Y(col.port), r: p * 1.2, fill: "#58a6ff", opacity: 0.6 }, svg);
@@ -84,10 +80,16 @@ function drawPlant() {
   });
   const centre = text(svg, 0, 0, "carousel", { "font-size": p * 3.5, fill: "#8696a7", id: "carousel-label" });
   centre.setAttribute("y", 0);
-  // The players, at their levels beyond the shelves.
+  // The players, at their levels beyond the shelves; side by side across
+  // the arm, as their levels are a pitch apart.
+  const perColumn = geo.players.filter((pl) => pl.column === 0).length;
   for (const pl of geo.players) {
-    const dot = el("circle", { cx: X(pl.at), cy: Y(pl.at), r: p * 2.6, fill: "#26323f", stroke: "#8696a7", "stroke-width": p * 0.3, "data-player": pl.player }, svg);
-    const t = text(svg, X(pl.at), Y(pl.at), String(pl.player), { "font-size": p * 2.4 });
+    const col = geo.columns[pl.column];
+    const a = (col.angle_deg * Math.PI) / 180;
+    const side = (pl.player % perColumn) - (perColumn - 1) / 2;
+    const cx = X(pl.at) - Math.sin(a) * side * p * 6, cy = Y(pl.at) - Math.cos(a) * side * p * 6;
+    const dot = el("circle", { cx, cy, r: p * 2.6, fill: "#26323f", stroke: "#8696a7", "stroke-width": p * 0.3, "data-player": pl.player }, svg);
+    const t = text(svg, cx, cy, String(pl.player), { "font-size": p * 2.4 });
     const title = el("title", {}, dot);
     playerDots[pl.player] = { dot, t, title };
   }
@@ -111,6 +113,7 @@ function drawPlant() {
 }
 
 function renderPlant(s) {
+  const out = new Set(s.agents.filter((a) => !a.in_service).map((a) => a.agent));
   let max = 0;
   for (const c of s.columns) for (const n of c.plays) max = Math.max(max, n);
   for (const c of s.columns) {
@@ -125,6 +128,7 @@ function renderPlant(s) {
     g.held.setAttribute("cx", r);
     g.ring.setAttribute("data-level", c.level.toFixed(2));
     g.ring.setAttribute("data-holding", c.holding);
+    g.ring.setAttribute("stroke", out.has("linear_element/" + c.column) ? "#f85149" : "#ffffff");
     g.held.setAttribute("visibility", c.holding >= 0 ? "visible" : "hidden");
     g.title.textContent = "gripper " + c.column + ": level " + c.level.toFixed(1) + (c.holding >= 0 ? ", holds disc " + c.holding : ", empty");
   }
@@ -142,6 +146,8 @@ function renderPlant(s) {
     const d = playerDots[pl.player];
     d.dot.setAttribute("fill", modeFill[pl.mode] || "#26323f");
     d.dot.setAttribute("data-mode", pl.mode);
+    d.dot.setAttribute("stroke", out.has("player/" + pl.player) ? "#f85149" : "#8696a7");
+    d.dot.setAttribute("stroke-width", geo.pitch * (out.has("player/" + pl.player) ? 0.8 : 0.3));
     d.title.textContent = "player " + pl.player + ": " + pl.mode + (pl.disc >= 0 ? ", disc " + pl.disc : "") + (pl.post >= 0 ? ", post " + pl.post : "");
   }
   s.posts.forEach((player, i) => {
@@ -238,12 +244,14 @@ function renderFigures(s) {
     const h = ((H - 16) * v) / max;
     el("rect", { x: i * bw + 1, y: H - h, width: bw - 2, height: h, fill: "#58a6ff" }, chart);
   });
-  const label = el("text", { x: 4, y: 11, fill: "#8696a7", "font-size": 10 }, chart);
-  label.textContent = w.length ? "recent waits (" + w.length + "), highest " + human_s(max) : "no wait yet";
+  document.getElementById("waits-label").textContent =
+    w.length ? "recent waits, oldest left (" + w.length + "), highest " + human_s(max) : "no wait yet";
 }
 
 function render(s) {
-  document.getElementById("clock").textContent = s.manager_heard ? "plant time " + clock(s.plant_time_s) : "no manager heard yet";
+  document.getElementById("clock").textContent = s.manager_heard
+    ? "updated " + new Date().toLocaleTimeString()
+    : "no manager heard yet";
   renderPlant(s);
   renderTables(s);
   renderFigures(s);
