@@ -8,7 +8,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${1:-build}
 tag=${2:-mhm:local}
-bins=(mhm_manager mhmctl mhm_loadgen mhm_linear_element mhm_carousel mhm_player mhm_switching_matrix)
+bins=(mhm_manager mhmctl mhm_loadgen mhm_linear_element mhm_carousel mhm_player mhm_switching_matrix mhm_dashboard)
 for b in "${bins[@]}"; do
   [ -x "$build/bin/$b" ] || { echo "build-image: $build/bin/$b is missing (build first: .ci/build)" >&2; exit 1; }
 done

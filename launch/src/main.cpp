@@ -1,5 +1,6 @@
 // mhm_launch FILE [--domain N] [--time-scale X] [--load R [--load-duration S]]
 //                  [--workload FILE] [--transport T] [--bin-dir DIR] [--dashboard PORT]
+// mhm_launch --compose FILE > docker-compose.yml: the plant for docker-compose.
 // Starts the manager and every agent of the plant in FILE as separate
 // processes, prefixes their lines with their names, keeps a one-line summary
 // from mhm/plant_state, and stops them all on Ctrl-C or SIGTERM: the load
@@ -18,6 +19,7 @@
 #include <sstream>
 
 #include "children.hpp"
+#include "compose.hpp"
 #include "mhm/sim/workload.hpp"
 #include "mhm/wire/cli.hpp"
 #include "mhm/wire/qos.hpp"
@@ -237,6 +239,8 @@ int main(int argc, char** argv) {
   int dashboard_port = 0;
   auto* dashboard_opt = app.add_option("--dashboard", dashboard_port, "start mhm_dashboard on this HTTP port (loopback)")
                             ->check(CLI::Range(1, 65535));
+  bool compose = false;
+  app.add_flag("--compose", compose, "print the plant as a docker-compose file and exit (docker-compose.yml)");
   bool no_manager = false;
   app.add_flag("--no-manager", no_manager, "agents only (tests, or a manager run elsewhere)");
   double startup_s = 3.0;
@@ -249,6 +253,10 @@ int main(int argc, char** argv) {
   if (auto* err = std::get_if<core::ConfigError>(&loaded)) {
     std::cerr << "config refused: " << err->message() << "\n";
     return 2;
+  }
+  if (compose) {
+    std::cout << launch::compose_file(std::get<core::PlantConfig>(loaded), options.plant_file);
+    return 0;
   }
   if (workload_opt->count()) {
     // Read here too, for its posts: the whole plant gets them (--posts),
