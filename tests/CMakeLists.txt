@@ -9,7 +9,7 @@ foreach(dir unit/config unit/core unit/sim unit/store sim)
 endforeach()
 if(MHM_WITH_DDS)
   # The wire types come with the DDS build.
-  foreach(dir unit/wire unit/clients integration faults compose)
+  foreach(dir unit/wire unit/clients integration faults compose dashboard)
     add_subdirectory(${dir})
   endforeach()
 endif()
