@@ -18,7 +18,18 @@ void add_common_options(CLI::App& app, CommonOptions& o, unsigned which, bool co
     app.add_option("--transport", o.transport, "udp (any host, container), shm (one host), default (Fast DDS's)")
         ->check(CLI::IsMember({"udp", "shm", "default"}))
         ->capture_default_str();
-    app.add_option("--peer", o.peers, "unicast initial peer (IPv4 or host name), repeatable");
+    auto* peer = app.add_option("--peer", o.peers,
+                                "unicast initial peer (IPv4 or host name), repeatable: multicast off, this "
+                                "host's addresses added");
+    app.add_option("--discovery-server", o.discovery_server,
+                   "ADDR:PORT of a Fast DDS Discovery Server (fast-discovery-server -i 0): no multicast")
+        ->envname("MHM_DISCOVERY_SERVER")
+        ->excludes(peer)
+        ->check([](const std::string& v) {
+          auto parsed = parse_server_address(v);
+          auto* err = std::get_if<std::string>(&parsed);
+          return err ? *err : std::string();
+        });
   }
   if (which & static_cast<unsigned>(CommonFlag::Config)) {
     auto* opt = app.add_option("--config", o.config, "plant file (launch/plant.yaml)")->check(CLI::ExistingFile);
@@ -59,6 +70,7 @@ NodeOptions node_options(const CommonOptions& o, const std::string& participant_
   n.domain = o.domain;
   n.transport = parse_transport(o.transport).value_or(Transport::Udp);
   n.initial_peers = o.peers;
+  n.discovery_server = o.discovery_server;
   return n;
 }
 

@@ -1,8 +1,17 @@
 #include "mhm/wire/node.hpp"
 
+#include <ifaddrs.h>
+#include <net/if.h>
+#include <netinet/in.h>
+#include <arpa/inet.h>
+
+#include <algorithm>
+#include <cctype>
+#include <iostream>
 #include <stdexcept>
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/rtps/attributes/ServerAttributes.h>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 #include <fastrtps/utils/IPLocator.h>
@@ -67,7 +76,40 @@ std::optional<Locator_t> peer_locator(const std::string& peer) {
   return loc;
 }
 
+std::string joined(const std::vector<std::string>& items) {
+  std::string out;
+  for (const auto& i : items) out += (out.empty() ? "" : " ") + i;
+  return out;
+}
+
 }  // namespace
+
+std::variant<ServerAddress, std::string> parse_server_address(const std::string& text) {
+  const auto colon = text.rfind(':');
+  if (colon == std::string::npos || colon == 0 || colon + 1 == text.size())
+    return "discovery server '" + text + "' is not ADDR:PORT (for example 10.0.0.1:11811)";
+  const std::string port = text.substr(colon + 1);
+  if (!std::all_of(port.begin(), port.end(), [](unsigned char c) { return std::isdigit(c) != 0; }) ||
+      port.size() > 5 || std::stoi(port) < 1 || std::stoi(port) > 65535)
+    return "discovery server '" + text + "': port '" + port + "' is not 1..65535";
+  return ServerAddress{text.substr(0, colon), static_cast<std::uint16_t>(std::stoi(port))};
+}
+
+std::vector<std::string> own_addresses() {
+  std::vector<std::string> out;
+  std::vector<std::string> loopback;
+  ifaddrs* list = nullptr;
+  if (::getifaddrs(&list) != 0) return out;
+  for (const ifaddrs* i = list; i; i = i->ifa_next) {
+    if (!i->ifa_addr || i->ifa_addr->sa_family != AF_INET || !(i->ifa_flags & IFF_UP)) continue;
+    char text[INET_ADDRSTRLEN] = {};
+    ::inet_ntop(AF_INET, &reinterpret_cast<const sockaddr_in*>(i->ifa_addr)->sin_addr, text, sizeof text);
+    ((i->ifa_flags & IFF_LOOPBACK) ? loopback : out).emplace_back(text);
+  }
+  ::freeifaddrs(list);
+  out.insert(out.end(), loopback.begin(), loopback.end());
+  return out;
+}
 
 std::variant<std::unique_ptr<Node>, NodeError> Node::create(const NodeOptions& options) {
   if (options.domain < 0 || options.domain > kMaxDomain) {
@@ -102,11 +144,7 @@ std::optional<NodeError> Node::start() {
       eprosima::fastrtps::Duration_t(static_cast<std::int32_t>(kParticipantLease.count()), 0);
   qos.wire_protocol().builtin.discovery_config.leaseDuration_announcementperiod =
       eprosima::fastrtps::Duration_t(1, 0);
-  for (const auto& peer : options_.initial_peers) {
-    auto loc = peer_locator(peer);
-    if (!loc) return NodeError{"initial peer '" + peer + "' is neither an IPv4 address nor a known host"};
-    qos.wire_protocol().builtin.initialPeersList.push_back(*loc);
-  }
+  if (auto err = choose_discovery(qos)) return err;
   participant_ = dds::DomainParticipantFactory::get_instance()->create_participant(
       static_cast<dds::DomainId_t>(options_.domain), qos);
   if (!participant_) {
@@ -114,6 +152,53 @@ std::optional<NodeError> Node::start() {
                      " with transport " + to_string(options_.transport)};
   }
   if (!publisher_in({}) || !subscriber_in({})) return NodeError{"cannot create the DDS publisher/subscriber"};
+  if (discovery_ != "multicast") std::clog << options_.name << ": discovery " << discovery_ << std::endl;
+  return std::nullopt;
+}
+
+std::optional<NodeError> Node::choose_discovery(dds::DomainParticipantQos& qos) {
+  auto& builtin = qos.wire_protocol().builtin;
+  if (!options_.discovery_server.empty()) {
+    if (!options_.initial_peers.empty()) return NodeError{"--peer and --discovery-server exclude each other"};
+    auto parsed = parse_server_address(options_.discovery_server);
+    if (auto* err = std::get_if<std::string>(&parsed)) return NodeError{*err};
+    const auto& server = std::get<ServerAddress>(parsed);
+    auto loc = peer_locator(server.host);
+    if (!loc) return NodeError{"discovery server '" + server.host + "' is neither an IPv4 address nor a known host"};
+    loc->port = server.port;
+    eprosima::fastdds::rtps::RemoteServerAttributes remote;
+    // fast-discovery-server -i 0 takes the default prefix of server 0.
+    eprosima::fastdds::rtps::get_server_client_default_guidPrefix(0, remote.guidPrefix);
+    remote.metatrafficUnicastLocatorList.push_back(*loc);
+    builtin.discovery_config.discoveryProtocol = eprosima::fastrtps::rtps::DiscoveryProtocol_t::CLIENT;
+    builtin.discovery_config.m_DiscoveryServers.push_back(remote);
+    discovery_ = "by the server " + options_.discovery_server + " (server id 0, no multicast)";
+    return std::nullopt;
+  }
+  if (options_.initial_peers.empty()) return std::nullopt;
+  // Without multicast, processes on one host find each other only when
+  // their own host is among the peers (FASTDDS-NOTES): it is added here, so
+  // a board's --peer lists only the others.
+  std::vector<std::string> peers = options_.initial_peers;
+  std::vector<std::string> added;
+  for (const auto& own : own_addresses()) {
+    if (std::find(peers.begin(), peers.end(), own) != peers.end()) continue;
+    // Loopback only when the host has no other address (peers then are local).
+    if (own.rfind("127.", 0) == 0 && !added.empty()) continue;
+    peers.push_back(own);
+    added.push_back(own);
+  }
+  for (const auto& peer : peers) {
+    auto loc = peer_locator(peer);
+    if (!loc) return NodeError{"initial peer '" + peer + "' is neither an IPv4 address nor a known host"};
+    builtin.initialPeersList.push_back(*loc);
+  }
+  // An empty unicast metatraffic locator (any interface, the well-known
+  // port) and no multicast one: discovery is unicast only.
+  builtin.metatrafficUnicastLocatorList.push_back(Locator_t{});
+  builtin.metatrafficMulticastLocatorList.clear();
+  discovery_ = "by unicast peers " + joined(options_.initial_peers) + " and this host's " + joined(added) +
+               " (no multicast, participant ids 0.." + std::to_string(kInitialPeersRange - 1) + " probed)";
   return std::nullopt;
 }
 

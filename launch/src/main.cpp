@@ -1,5 +1,7 @@
 // mhm_launch FILE [--domain N] [--time-scale X] [--load R [--load-duration S]]
 //                  [--workload FILE] [--transport T] [--bin-dir DIR]
+//                  [--peer ADDR... | --discovery-server ADDR:PORT [--start-discovery-server]]
+//                  [--only NAME-PREFIX...]
 // Starts the manager and every agent of the plant in FILE as separate
 // processes, prefixes their lines with their names, keeps a one-line summary
 // from mhm/plant_state, and stops them all on Ctrl-C or SIGTERM: the load
@@ -12,6 +14,7 @@
 #include <sys/signalfd.h>
 #include <unistd.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <iomanip>
 #include <iostream>
@@ -34,6 +37,16 @@ namespace fs = std::filesystem;
 // --timeout, 5 s) and then its finish (cancels, stops and their ends, 5 s
 // at most), with some room for a slow machine. It usually takes a second.
 constexpr std::chrono::milliseconds kLoadgenGrace{12000};
+
+std::string find_on_path(const std::string& name) {
+  const char* path = std::getenv("PATH");
+  std::stringstream dirs(path ? path : "/usr/bin");
+  for (std::string dir; std::getline(dirs, dir, ':');) {
+    const auto candidate = fs::path(dir) / name;
+    if (::access(candidate.c_str(), X_OK) == 0) return candidate.string();
+  }
+  return {};
+}
 
 std::string own_dir() {
   std::error_code ec;
@@ -134,6 +147,8 @@ bool Launcher::start_all() {
     << ", time scale " << options.time_scale;
   if (options.posts) o << ", " << *options.posts << " posts from the workload";
   o << ")";
+  if (!options.discovery_server.empty()) o << ", discovery by the server " << options.discovery_server;
+  else if (!options.peers.empty()) o << ", discovery by unicast peers (no multicast)";
   console.note(o.str());
   return true;
 }
@@ -238,7 +253,26 @@ int main(int argc, char** argv) {
   app.add_option("--startup-s", startup_s, "a process ending within this time failed to start")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
+  bool start_server = false;
+  app.add_flag("--start-discovery-server", start_server,
+               "start fast-discovery-server (id 0) on --discovery-server's ADDR:PORT, before the plant");
+  app.add_option("--only", options.only,
+                 "start only the processes whose names begin so (a board's share: linear_element, carousel, "
+                 "player/3); repeatable");
   CLI11_PARSE(app, argc, argv);
+  if (start_server) {
+    if (common.discovery_server.empty()) {
+      std::cerr << "--start-discovery-server needs --discovery-server ADDR:PORT\n";
+      return 2;
+    }
+    options.discovery_server_binary = launch::find_on_path("fast-discovery-server");
+    if (options.discovery_server_binary.empty()) {
+      std::cerr << "--start-discovery-server: fast-discovery-server is not on PATH (Debian: fastdds-tools)\n";
+      return 2;
+    }
+  }
+  options.peers = common.peers;
+  options.discovery_server = common.discovery_server;
 
   auto loaded = core::load_plant_config(options.plant_file);
   if (auto* err = std::get_if<core::ConfigError>(&loaded)) {

@@ -24,7 +24,9 @@ std::string state_file(const std::string& state_dir, const std::string& process_
 }
 
 std::vector<ProcessSpec> plant_processes(const core::PlantConfig& cfg, const LaunchOptions& o) {
-  const std::vector<std::string> dds{"--domain", std::to_string(o.domain), "--transport", o.transport};
+  std::vector<std::string> dds{"--domain", std::to_string(o.domain), "--transport", o.transport};
+  for (const auto& peer : o.peers) dds.insert(dds.end(), {"--peer", peer});
+  if (!o.discovery_server.empty()) dds.insert(dds.end(), {"--discovery-server", o.discovery_server});
   // Every process reads the plant and joins the domain.
   auto spec = [&](std::string name, const std::string& binary, std::vector<std::string> args) {
     ProcessSpec p{std::move(name), o.bin_dir + "/" + binary, std::move(args)};
@@ -40,6 +42,12 @@ std::vector<ProcessSpec> plant_processes(const core::PlantConfig& cfg, const Lau
     return p;
   };
   std::vector<ProcessSpec> out;
+  if (!o.discovery_server_binary.empty()) {
+    // The server listens on the address and port its clients are given.
+    const auto colon = o.discovery_server.rfind(':');
+    out.push_back({kDiscoveryServerName, o.discovery_server_binary,
+                   {"-i", "0", "-l", o.discovery_server.substr(0, colon), "-p", o.discovery_server.substr(colon + 1)}});
+  }
   if (o.with_manager) {
     out.push_back(spec("manager", "mhm_manager", {}));
     if (o.state_dir) out.back().args.insert(out.back().args.end(), {"--db", *o.state_dir + "/mhm.db"});
@@ -60,7 +68,14 @@ std::vector<ProcessSpec> plant_processes(const core::PlantConfig& cfg, const Lau
     if (o.workload) args.insert(args.end(), {"--workload", *o.workload});
     out.push_back(spec(kLoadgenName, "mhm_loadgen", args));
   }
-  return out;
+  if (o.only.empty()) return out;
+  std::vector<ProcessSpec> chosen;
+  for (auto& p : out) {
+    const bool wanted = std::any_of(o.only.begin(), o.only.end(),
+                                    [&](const std::string& prefix) { return p.name.rfind(prefix, 0) == 0; });
+    if (wanted || p.name == kDiscoveryServerName) chosen.push_back(std::move(p));
+  }
+  return chosen;
 }
 
 }  // namespace mhm::launch

@@ -29,6 +29,15 @@ struct LaunchOptions {
   // so a new launch finds every disc where the last one left it.
   std::optional<std::string> state_dir;
   bool with_manager{true};
+  // Discovery without multicast, passed to every process: --peer lists or a
+  // Discovery Server's ADDR:PORT.
+  std::vector<std::string> peers;
+  std::string discovery_server;
+  // Start fast-discovery-server (id 0) on discovery_server's address first.
+  std::string discovery_server_binary;  // empty: do not start one
+  // Only the processes whose names start with one of these (a board's share
+  // of the plant: "linear_element", "player/3"); empty: all.
+  std::vector<std::string> only;
 };
 
 std::vector<ProcessSpec> plant_processes(const core::PlantConfig& cfg, const LaunchOptions& o);
@@ -38,5 +47,6 @@ std::string state_file(const std::string& state_dir, const std::string& process_
 // The name plant_processes gives the load generator: it is stopped first,
 // while the manager can still answer its cancels.
 inline constexpr const char* kLoadgenName = "loadgen";
+inline constexpr const char* kDiscoveryServerName = "discovery_server";
 
 }  // namespace mhm::launch

@@ -2,7 +2,10 @@
 // The flags every mhm process shares, spelled once (CLI11):
 //   --domain N        DDS domain 0..232 (else $MHM_DOMAIN, else 0)
 //   --transport T     udp (default) | shm | default
-//   --peer ADDR       unicast initial peer (repeatable)
+//   --peer ADDR       unicast initial peer (repeatable; the own host's
+//                     addresses are added, and multicast is off)
+//   --discovery-server ADDR:PORT   a Fast DDS Discovery Server (id 0)
+//                     instead (else $MHM_DISCOVERY_SERVER)
 //   --config FILE     the plant (launch/plant.yaml)
 //   --posts N         listening posts, replacing the plant file's (a
 //                     workload's posts: mhm_launch --workload passes them)
@@ -29,6 +32,7 @@ struct CommonOptions {
   int domain{0};
   std::string transport{"udp"};
   std::vector<std::string> peers;
+  std::string discovery_server;  // ADDR:PORT
   std::string config;
   std::optional<int> posts;  // replaces the plant file's
   double time_scale{1.0};

@@ -46,8 +46,23 @@ struct NodeOptions {
   std::string name{"mhm"};              // participant name, for tools and logs
   int domain{0};                        // 0 .. kMaxDomain
   Transport transport{Transport::Udp};
-  std::vector<std::string> initial_peers;  // IPv4 addresses of unicast peers
+  // Unicast discovery (no multicast): IPv4 addresses or host names of the
+  // other hosts; the own host's addresses are added by Node (node.cpp).
+  std::vector<std::string> initial_peers;
+  // ADDR:PORT of a Fast DDS Discovery Server (fast-discovery-server -i 0):
+  // the participant is its CLIENT and uses no multicast. Empty: none.
+  std::string discovery_server;
 };
+
+// The host and port of a Discovery Server's ADDR:PORT, or the error.
+struct ServerAddress {
+  std::string host;
+  std::uint16_t port{0};
+};
+std::variant<ServerAddress, std::string> parse_server_address(const std::string& text);
+
+// The IPv4 addresses of this host's interfaces that are up, loopback last.
+std::vector<std::string> own_addresses();
 
 // The error of a failed creation, naming what failed.
 struct NodeError {
@@ -119,6 +134,9 @@ class Node {
   }
 
   const NodeOptions& options() const { return options_; }
+  // How this participant discovers the others, for its log: "multicast",
+  // the unicast peers it probes (with the own host's), or the server.
+  const std::string& discovery() const { return discovery_; }
   dds::DomainParticipant* participant() const { return participant_; }
 
  private:
@@ -137,7 +155,10 @@ class Node {
   dds::Publisher* publisher_in(const Partitions& partitions);
   dds::Subscriber* subscriber_in(const Partitions& partitions);
 
+  std::optional<NodeError> choose_discovery(dds::DomainParticipantQos& qos);
+
   NodeOptions options_;
+  std::string discovery_{"multicast"};
   dds::DomainParticipant* participant_{nullptr};
   std::map<Partitions, dds::Publisher*> publishers_;   // {} is the default partition
   std::map<Partitions, dds::Subscriber*> subscribers_;

@@ -1,0 +1,23 @@
+# Across a network (label network): the plant on hosts of its own, in network
+# namespaces made by netbed.sh (needs root; skipped, exit 77, otherwise).
+# Each test makes its own namespaces, so none meets another; each is a whole
+# plant, so they run one at a time beside nothing else (mhm_whole_plant).
+set(bed ${CMAKE_CURRENT_SOURCE_DIR}/plant_bed_test.sh)
+function(mhm_bed_test name domain mode timeout)
+  add_test(NAME ${name} COMMAND bash ${bed} ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${domain} ${mode} ${ARGN})
+  set_tests_properties(${name} PROPERTIES LABELS network TIMEOUT ${timeout} SKIP_RETURN_CODE 77
+    RESOURCE_LOCK mhm_whole_plant)
+endfunction()
+# Unicast peers: plays served, the latency, a board cut both ways for 3 s and 30 s.
+mhm_bed_test(network_peers_cuts 61 peer 300 serve cut3 cut30)
+# A Discovery Server started by the manager host's mhm_launch.
+mhm_bed_test(network_discovery_server 62 server 180 serve)
+# 5 % loss on a board's link under load.
+mhm_bed_test(network_loss 63 peer 180 loss)
+# A board's link lost one way, each way, past the participant lease.
+mhm_bed_test(network_one_way 64 peer 240 oneway-out oneway-in)
+
+# The boards' systemd units (deploy/) pass systemd-analyze verify.
+add_test(NAME deploy_systemd_units
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/systemd_units_test.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+set_tests_properties(deploy_systemd_units PROPERTIES LABELS unit TIMEOUT 60 SKIP_RETURN_CODE 77)
