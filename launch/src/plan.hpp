@@ -31,6 +31,15 @@ struct LaunchOptions {
   bool with_manager{true};
   // mhm_dashboard --http PORT, served on loopback (dashboard/).
   std::optional<int> dashboard_port;
+  // Discovery without multicast, passed to every process: --peer lists or a
+  // Discovery Server's ADDR:PORT.
+  std::vector<std::string> peers;
+  std::string discovery_server;
+  // Start fast-discovery-server (id 0) on discovery_server's address first.
+  std::string discovery_server_binary;  // empty: do not start one
+  // Only the processes whose names start with one of these (a board's share
+  // of the plant: "linear_element", "player/3"); empty: all.
+  std::vector<std::string> only;
 };
 
 std::vector<ProcessSpec> plant_processes(const core::PlantConfig& cfg, const LaunchOptions& o);
@@ -41,5 +50,6 @@ std::string state_file(const std::string& state_dir, const std::string& process_
 // while the manager can still answer its cancels.
 inline constexpr const char* kLoadgenName = "loadgen";
 inline constexpr const char* kDashboardName = "dashboard";
+inline constexpr const char* kDiscoveryServerName = "discovery_server";
 
 }  // namespace mhm::launch
