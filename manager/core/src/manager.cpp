@@ -20,7 +20,7 @@
 
 #include "mhm/core/high_level_planner.hpp"
 #include "mhm/core/housekeeper.hpp"
-#include "mhm/core/procedural_net.hpp"
+#include "mhm/core/plan.hpp"
 #include "mhm/core/statistics.hpp"
 #include "mhm/core/timing.hpp"
 #include "mhm/core/users.hpp"
@@ -30,22 +30,6 @@ namespace mhm::core {
 namespace {
 
 std::size_t ix(int i) { return static_cast<std::size_t>(i); }
-
-enum class TaskKind : std::uint8_t { Deliver, Return, Stow, Relocate, Park, Stop };
-
-// One committed macro action (or a stop), while its actions are in the net.
-struct Task {
-  TaskKind kind{TaskKind::Deliver};
-  RequestId request{0};
-  DiscId disc{kNoDisc};
-  int player{-1};
-  PostId post{-1};
-  int nodes_left{0};
-  bool started{false};  // an action of it has been sent (or, at a restart, the plant had
-                        // begun it): the plant has begun to change
-  int to_play{0};       // Deliver: Play and Connect still to end
-  NodeId connect{0};    // Deliver: the Connect node
-};
 
 struct RequestRecord {
   RequestStatus status;
@@ -122,7 +106,7 @@ struct Manager::Impl {
         users(c.users),
         planner(c.columns, make_policy(c.planner.policy)),
         current(std::move(initial)),
-        predicted(current),
+        plan(current),
         by_disc(ix(c.discs), 0),
         by_post(ix(c.posts), 0),
         uncertain(ix(c.discs), false),
@@ -140,8 +124,7 @@ struct Manager::Impl {
   UserRegistry users;
   HighLevelPlanner planner;
   PlantState current;
-  PlantState predicted;
-  ProceduralNet net;
+  Plan plan;
 
   std::map<RequestId, RequestRecord> requests;
   std::deque<RequestStatus> finals;
@@ -149,7 +132,6 @@ struct Manager::Impl {
   std::vector<RequestId> by_disc;
   std::vector<RequestId> by_post;
   std::vector<bool> uncertain;
-  std::unordered_map<TaskId, Task> tasks;
   std::map<AgentId, Service> service;
   std::map<AgentId, int> failures;
   std::map<DiscId, int> disc_failures;  // failed actions on a disc since its last success
@@ -161,7 +143,6 @@ struct Manager::Impl {
 
   RequestId next_request{1};
   MacroId next_macro{1};
-  TaskId next_task{1};
   std::uint64_t served{0};
   std::uint64_t ended{0};
   double wait_sum_s{0};
@@ -175,8 +156,9 @@ struct Manager::Impl {
     int player{-1};
     bool spare{false};
   };
-  std::uint64_t predicted_version{0};
-  mutable std::uint64_t intake_version{~0ULL};
+  std::uint64_t service_version{0};  // what can take work has changed
+  mutable std::uint64_t intake_plan{~0ULL};
+  mutable std::uint64_t intake_service{~0ULL};
   mutable std::vector<Intake> intake_cache;
 
   // ---------------------------------------------------------------- helpers
@@ -215,8 +197,8 @@ struct Manager::Impl {
 
   // ------------------------------------------------------ player and route
   bool player_free(int p) const {
-    return in_service(player(p)) && predicted.player_mode(p) == PlayerMode::Empty &&
-           predicted.player_disc(p) == kNoDisc;
+    return in_service(player(p)) && plan.predicted().player_mode(p) == PlayerMode::Empty &&
+           plan.predicted().player_disc(p) == kNoDisc;
   }
 
   // The nearest free player of a column to a level, -1 when none.
@@ -238,31 +220,32 @@ struct Manager::Impl {
   bool has_spare_shelf(int column) const {
     int free_shelves = 0;
     for (int l = 0; l < cfg.column.shelves; ++l)
-      if (predicted.shelf(column, l) == kNoDisc) ++free_shelves;
-    int out_discs = predicted.gripper(column) != kNoDisc ? 1 : 0;
+      if (plan.predicted().shelf(column, l) == kNoDisc) ++free_shelves;
+    int out_discs = plan.predicted().gripper(column) != kNoDisc ? 1 : 0;
     const int ppc = cfg.players_per_column();
     for (int i = 0; i < ppc; ++i)
-      if (predicted.player_disc(column * ppc + i) != kNoDisc) ++out_discs;
+      if (plan.predicted().player_disc(column * ppc + i) != kNoDisc) ++out_discs;
     return free_shelves > out_discs;
   }
 
   const std::vector<Intake>& intake() const {
-    if (intake_version == predicted_version) return intake_cache;
+    if (intake_plan == plan.version() && intake_service == service_version) return intake_cache;
     intake_cache.assign(ix(cfg.columns), Intake{});
     for (int b = 0; b < cfg.columns; ++b) {
-      if (!in_service(linear_element(b)) || predicted.gripper(b) != kNoDisc) continue;
+      if (!in_service(linear_element(b)) || plan.predicted().gripper(b) != kNoDisc) continue;
       intake_cache[ix(b)] = {nearest_free_player(b, cfg.column.carousel_level), has_spare_shelf(b)};
     }
-    intake_version = predicted_version;
+    intake_plan = plan.version();
+    intake_service = service_version;
     return intake_cache;
   }
 
   int empty_slot_nearest(int column) const {
     int best = -1;
     TimeUs best_t = kNever;
-    for (int k = 0; k < predicted.slots(); ++k) {
-      if (predicted.slot(k) != kNoDisc) continue;
-      const TimeUs t = timing.rotate(predicted.carousel_angle(), align_angle(k, column));
+    for (int k = 0; k < plan.predicted().slots(); ++k) {
+      if (plan.predicted().slot(k) != kNoDisc) continue;
+      const TimeUs t = timing.rotate(plan.predicted().carousel_angle(), align_angle(k, column));
       if (t < best_t) best = k, best_t = t;
     }
     return best;
@@ -271,7 +254,7 @@ struct Manager::Impl {
   // Seconds for gripper `column`, from its predicted level, to hold the disc at `src`.
   // Sets `at_level` to where it then is.
   double acquire_s(int column, const Place& src, int& at_level) const {
-    const int g = predicted.gripper_level(column);
+    const int g = plan.predicted().gripper_level(column);
     const int cl = cfg.column.carousel_level;
     switch (src.kind) {
       case PlaceKind::Shelf:
@@ -282,7 +265,7 @@ struct Manager::Impl {
         return to_seconds(timing.move(g, at_level) + timing.pick());
       case PlaceKind::CarouselSlot: {
         at_level = cl;
-        const TimeUs rot = timing.rotate(predicted.carousel_angle(), align_angle(src.index, column));
+        const TimeUs rot = timing.rotate(plan.predicted().carousel_angle(), align_angle(src.index, column));
         return to_seconds(std::max(rot, timing.move(g, cl)) + timing.pick());
       }
       case PlaceKind::Gripper:
@@ -297,11 +280,11 @@ struct Manager::Impl {
     const int cl = cfg.column.carousel_level;
     double t = acquired_s;
     if (r.to_column != r.column) {
-      const TimeUs rot1 = timing.rotate(predicted.carousel_angle(), align_angle(r.slot, r.column));
+      const TimeUs rot1 = timing.rotate(plan.predicted().carousel_angle(), align_angle(r.slot, r.column));
       t = std::max(t + to_seconds(timing.move(level, cl)), to_seconds(rot1)) +
           to_seconds(timing.place());
       t += to_seconds(timing.rotate(align_angle(r.slot, r.column), align_angle(r.slot, r.to_column)));
-      const TimeUs approach = timing.move(predicted.gripper_level(r.to_column), cl);
+      const TimeUs approach = timing.move(plan.predicted().gripper_level(r.to_column), cl);
       t = std::max(t, to_seconds(approach)) + to_seconds(timing.pick());
       level = cl;
     }
@@ -312,13 +295,13 @@ struct Manager::Impl {
   }
 
   bool gripper_can_carry(int column, DiscId d) const {
-    const DiscId held = predicted.gripper(column);
+    const DiscId held = plan.predicted().gripper(column);
     return in_service(linear_element(column)) && (held == kNoDisc || held == d);
   }
 
   // The column whose gripper can acquire the disc, -1 if none can now.
   int acquiring_column(DiscId d, int preferred) const {
-    const Place w = predicted.where(d);
+    const Place w = plan.predicted().where(d);
     switch (w.kind) {
       case PlaceKind::Shelf:
       case PlaceKind::Gripper: return w.column;
@@ -333,7 +316,7 @@ struct Manager::Impl {
   std::optional<Route> route_deliver(const MacroAction& m) const {
     const DiscId d = m.disc;
     if (uncertain[ix(d)]) return std::nullopt;
-    const Place src = predicted.where(d);
+    const Place src = plan.predicted().where(d);
     if (src.kind == PlaceKind::Player || src.kind == PlaceKind::None) return std::nullopt;  // in transit
     const int a = acquiring_column(d, m.column);
     if (a != m.column || !gripper_can_carry(a, d)) return std::nullopt;
@@ -366,19 +349,19 @@ struct Manager::Impl {
   // Return (player -> shelf) and Stow (gripper or slot -> shelf) in the macro's column.
   std::optional<Route> route_home(const MacroAction& m, TimeUs now) {
     const DiscId d = m.disc;
-    const Place src = predicted.where(d);
+    const Place src = plan.predicted().where(d);
     const int c = m.column;
     if (!gripper_can_carry(c, d)) return std::nullopt;
     if (m.kind == MacroKind::Return) {
       if (src.kind != PlaceKind::Player || src.index != m.player ||
-          predicted.player_mode(m.player) != PlayerMode::Tray)
+          plan.predicted().player_mode(m.player) != PlayerMode::Tray)
         return std::nullopt;
     } else if (src.kind == PlaceKind::CarouselSlot) {
       if (!in_service(carousel())) return std::nullopt;
     } else if (src.kind != PlaceKind::Gripper || src.column != c) {
       return std::nullopt;
     }
-    const int shelf = housekeeper.return_shelf(c, d, predicted, popularity(now));
+    const int shelf = housekeeper.return_shelf(c, d, plan.predicted(), popularity(now));
     if (shelf < 0) return std::nullopt;
     int level = 0;
     const double acquired = acquire_s(c, src, level);
@@ -395,16 +378,13 @@ struct Manager::Impl {
   // ------------------------------------------------- low-level expansion
   NodeId add_node(TaskId task, Action a, std::vector<NodeId> after, std::vector<AgentId> chains,
                   TimeUs now) {
-    const NodeId id = net.add(a, task, after, std::move(chains));
-    a.id = id;
-    ++predicted_version;
-    if (auto err = predicted.apply(a)) {
+    const Added added = plan.add(task, a, after, std::move(chains));
+    if (const auto& err = added.refused) {
       // A planner bug: the predicted state refuses the plan. Say it loudly;
       // the device will refuse too and the fault path recovers.
       note(now, "planner inconsistency on " + to_string(a.agent) + " " + to_string(a.kind) + ": " + *err);
     }
-    ++tasks[task].nodes_left;
-    return id;
+    return added.id;
   }
 
   Action make(ActionKind k, AgentId agent) const {
@@ -417,14 +397,14 @@ struct Manager::Impl {
   NodeId add_move(TaskId t, int column, int level, TimeUs now) {
     Action a = make(ActionKind::Move, linear_element(column));
     a.level = level;
-    a.estimate = timing.move(predicted.gripper_level(column), level);
+    a.estimate = timing.move(plan.predicted().gripper_level(column), level);
     return add_node(t, a, {}, {a.agent}, now);
   }
 
   NodeId add_rotate(TaskId t, double angle, TimeUs now) {
     Action a = make(ActionKind::Rotate, carousel());
     a.angle_deg = angle;
-    a.estimate = timing.rotate(predicted.carousel_angle(), angle);
+    a.estimate = timing.rotate(plan.predicted().carousel_angle(), angle);
     return add_node(t, a, {}, {a.agent}, now);
   }
 
@@ -460,7 +440,7 @@ struct Manager::Impl {
     a.player = p;
     a.estimate = timing.connect();
     for (NodeId prior : {matrix_post[ix(post)], matrix_player[ix(p)]})
-      if (prior != 0 && net.find(prior) != nullptr) after.push_back(prior);
+      if (prior != 0 && plan.net().find(prior) != nullptr) after.push_back(prior);
     const NodeId id = add_node(t, a, std::move(after), {}, now);
     matrix_post[ix(post)] = id;
     matrix_player[ix(p)] = id;
@@ -479,7 +459,7 @@ struct Manager::Impl {
       case PlaceKind::Player: {
         add_move(t, a, cfg.player_level(r.source.index), now);
         std::vector<NodeId> after;
-        if (NodeId ej = net.last_on(player(r.source.index)); ej != 0) after.push_back(ej);
+        if (NodeId ej = plan.net().last_on(player(r.source.index)); ej != 0) after.push_back(ej);
         add_hand(t, ActionKind::Pick, a, r.source, d, after, now);
         break;
       }
@@ -504,14 +484,15 @@ struct Manager::Impl {
       add_move(t, b, cl, now);
       add_hand(t, ActionKind::Pick, b, slot_place(r.slot), d, {rot2}, now);
     }
-    Task& task = tasks[t];
+    Task& task = *plan.task(t);
     if (r.player >= 0) {
       add_move(t, b, cfg.player_level(r.player), now);
       const NodeId placed = add_hand(t, ActionKind::Place, b, player_place(b, r.player), d, {}, now);
       const NodeId load = add_player_action(t, ActionKind::Load, r.player, d, {placed}, now);
       add_player_action(t, ActionKind::Play, r.player, d, {load}, now);
-      tasks[t].connect = add_matrix(t, ActionKind::Connect, task.post, r.player, {placed}, now);
-      tasks[t].to_play = 2;
+      const NodeId connect = add_matrix(t, ActionKind::Connect, task.post, r.player, {placed}, now);
+      plan.task(t)->connect = connect;
+      plan.task(t)->to_play = 2;
     } else {
       add_move(t, b, r.shelf, now);
       add_hand(t, ActionKind::Place, b, shelf_place(b, r.shelf), d, {}, now);
@@ -523,7 +504,7 @@ struct Manager::Impl {
   // start: the decision is made as late as possible, with the most requests
   // known, from the predicted state where its current work leaves it.
   bool can_commit(int c) const {
-    return in_service(linear_element(c)) && net.waiting_on(linear_element(c)) == 0;
+    return in_service(linear_element(c)) && plan.net().waiting_on(linear_element(c)) == 0;
   }
 
   void plan_all(TimeUs now) {
@@ -547,8 +528,8 @@ struct Manager::Impl {
   }
 
   void commit(const MacroAction& m, const Route& r, TimeUs now) {
-    const TaskId t = next_task++;
-    Task& task = tasks[t];
+    const TaskId t = plan.open(Task{});
+    Task& task = *plan.task(t);
     task.disc = m.disc;
     task.request = m.request;
     if (m.kind == MacroKind::Deliver) {
@@ -573,9 +554,9 @@ struct Manager::Impl {
   // ------------------------------------------------------------- executor
   void dispatch(TimeUs now) {
     // Copy: sending never changes readiness, but a synchronous refusal might.
-    const std::vector<NodeId> ready(net.ready().begin(), net.ready().end());
+    const std::vector<NodeId> ready(plan.net().ready().begin(), plan.net().ready().end());
     for (NodeId id : ready) {
-      const NetNode* n = net.find(id);
+      const NetNode* n = plan.net().find(id);
       if (n == nullptr || n->state != NodeState::Waiting) continue;
       const AgentId agent = n->action.agent;
       if (busy.contains(agent) || !in_service(agent)) continue;
@@ -583,15 +564,14 @@ struct Manager::Impl {
       // so the current state says exactly where it starts from: estimate the
       // motion again (an earlier plan may have been withdrawn since).
       if (n->action.kind == ActionKind::Move)
-        net.set_estimate(id, timing.move(current.gripper_level(agent.index), n->action.level));
+        plan.set_estimate(id, timing.move(current.gripper_level(agent.index), n->action.level));
       else if (n->action.kind == ActionKind::Rotate)
-        net.set_estimate(id, timing.rotate(current.carousel_angle(), n->action.angle_deg));
+        plan.set_estimate(id, timing.rotate(current.carousel_angle(), n->action.angle_deg));
       const double allowed = cfg.planner.timeout_factor * to_seconds(n->action.estimate) +
                              cfg.planner.timeout_margin_s;
-      net.mark_sent(id, now, now + from_seconds(allowed));
+      plan.mark_sent(id, now, now + from_seconds(allowed));
       busy.insert(agent);
-      if (auto it = tasks.find(n->task); it != tasks.end()) it->second.started = true;
-      const Task task = task_copy(n->task);
+      const Task task = plan.task_copy(n->task);
       if (task.kind == TaskKind::Deliver) {
         auto it = requests.find(task.request);
         if (it != requests.end() && it->second.status.state == RequestState::Assigned)
@@ -601,27 +581,8 @@ struct Manager::Impl {
     }
   }
 
-  void node_gone(const NetNode& n) {
-    auto it = tasks.find(n.task);
-    if (it == tasks.end()) return;
-    if (--it->second.nodes_left <= 0) tasks.erase(it);
-  }
-
-  void recompute_predicted() {
-    ++predicted_version;
-    predicted = current;
-    for (const auto& [id, n] : net.nodes()) (void)predicted.apply(n.action);
-  }
-
-  PlantState virtual_view() const {
-    PlantState v = current;
-    for (const auto& [id, n] : net.nodes())
-      if (n.state == NodeState::Sent) (void)v.apply(n.action);
-    return v;
-  }
-
   void on_report(const ActionReport& r, TimeUs now) {
-    const NetNode* found = net.find(r.id);
+    const NetNode* found = plan.net().find(r.id);
     if (found == nullptr || found->state != NodeState::Sent) {
       note(now, "ignored a report for unknown or unsent action " + std::to_string(r.id) + " from " +
                     to_string(r.agent));
@@ -644,21 +605,14 @@ struct Manager::Impl {
       else if (n.action.disc != kNoDisc &&
                (n.action.kind == ActionKind::Pick || n.action.kind == ActionKind::Place))
         out.disc_moved(n.action.disc, current.where(n.action.disc));
-      net.complete(n.action.id);
-      progress_task(n, now);
-      node_gone(n);
+      if (const auto playing = plan.complete(n.action.id)) reached_playing(*playing, now);
       unsettle_for(n.action.agent);
     }
     after_change(now);
   }
 
-  void progress_task(const NetNode& n, TimeUs now) {
-    auto it = tasks.find(n.task);
-    if (it == tasks.end()) return;
-    Task& task = it->second;
-    if (task.kind != TaskKind::Deliver || task.to_play <= 0) return;
-    if (n.action.kind != ActionKind::Play && n.action.kind != ActionKind::Connect) return;
-    if (--task.to_play > 0) return;
+  // A delivery's disc plays to its post: the request is playing, or, withdrawn meanwhile, stopped at once.
+  void reached_playing(const Task& task, TimeUs now) {
     auto rit = requests.find(task.request);
     if (rit == requests.end()) return;
     RequestRecord& rec = rit->second;
@@ -682,8 +636,7 @@ struct Manager::Impl {
 
   // Disconnect, eject, and a Return macro action to bring the disc home.
   void stop_playing(DiscId d, int p, PostId post, TimeUs now) {
-    const TaskId t = next_task++;
-    tasks[t].kind = TaskKind::Stop;
+    const TaskId t = plan.open(Task{.kind = TaskKind::Stop});
     add_matrix(t, ActionKind::Disconnect, post, p, {}, now);
     add_player_action(t, ActionKind::Eject, p, d, {}, now);
     add_return(d, p, now);
@@ -722,9 +675,8 @@ struct Manager::Impl {
         fail_waiting_for_uncertain(now);
       }
     }
-    const Task task = task_copy(n.task);
-    net.remove(n.action.id);
-    node_gone(n);
+    const Task task = plan.task_copy(n.task);
+    plan.drop(n.action.id);
     withdraw_task(n.task, task, what, now);
     recover_orphans(now);
   }
@@ -744,25 +696,11 @@ struct Manager::Impl {
     }
   }
 
-  Task task_copy(TaskId t) const {
-    auto it = tasks.find(t);
-    return it == tasks.end() ? Task{} : it->second;
-  }
-
   // Removes the task's actions not yet started (they would act on a plan
   // that no longer holds) and puts its request back in a list (once), or
   // fails it with the reason. `task` is the task as it was before the fault.
   void withdraw_task(TaskId t, const Task& task, const std::string& why, TimeUs now) {
-    for (NodeId id : net.nodes_of(t)) {
-      const NetNode* n = net.find(id);
-      if (n == nullptr || n->state != NodeState::Waiting) continue;
-      const NetNode copy = *n;
-      net.remove(id);
-      node_gone(copy);
-    }
-    recompute_predicted();
-    // Whatever of it is still in flight just ends; it will not play.
-    if (auto it = tasks.find(t); it != tasks.end()) it->second.to_play = 0;
+    plan.withdraw(t);
     if (task.kind != TaskKind::Deliver || task.to_play <= 0) return;
     auto rit = requests.find(task.request);
     if (rit == requests.end()) return;
@@ -785,12 +723,12 @@ struct Manager::Impl {
   bool disc_has_work(DiscId d) const {
     if (RequestId r = by_disc[ix(d)]; r != 0) {
       // A Deliver cannot take a disc out of a player: that needs a stop first.
-      if (predicted.where(d).kind != PlaceKind::Player) return true;
+      if (plan.predicted().where(d).kind != PlaceKind::Player) return true;
       auto it = requests.find(r);
       if (it != requests.end() && (it->second.task != 0 || it->second.status.state == RequestState::Playing))
         return true;
     }
-    for (const auto& [id, n] : net.nodes())
+    for (const auto& [id, n] : plan.net().nodes())
       if (n.action.disc == d) return true;
     for (int c = 0; c < cfg.columns; ++c)
       for (const auto& m : planner.pending(c))
@@ -799,8 +737,8 @@ struct Manager::Impl {
   }
 
   bool player_has_work(int p) const {
-    if (net.last_on(player(p)) != 0) return true;
-    for (const auto& [id, n] : net.nodes())
+    if (plan.net().last_on(player(p)) != 0) return true;
+    for (const auto& [id, n] : plan.net().nodes())
       if (n.action.player == p || n.action.place == player_place(cfg.column_of_player(p), p)) return true;
     return false;
   }
@@ -809,17 +747,16 @@ struct Manager::Impl {
   // gets the work that brings it home; a post left connected to no listener
   // is disconnected.
   void recover_orphans(TimeUs now) {
-    for (DiscId d = 0; d < predicted.discs(); ++d) {
-      const Place w = predicted.where(d);
+    for (DiscId d = 0; d < plan.predicted().discs(); ++d) {
+      const Place w = plan.predicted().where(d);
       if (w.kind == PlaceKind::Shelf || w.kind == PlaceKind::None || uncertain[ix(d)]) continue;
       if (disc_has_work(d)) continue;
       note(now, "recovering disc " + std::to_string(d) + " from " + to_string(w));
       if (w.kind == PlaceKind::Player) {
         if (player_has_work(w.index)) continue;
-        const PlayerMode mode = predicted.player_mode(w.index);
+        const PlayerMode mode = plan.predicted().player_mode(w.index);
         if (mode == PlayerMode::Loaded || mode == PlayerMode::Playing) {
-          const TaskId t = next_task++;
-          tasks[t].kind = TaskKind::Stop;
+          const TaskId t = plan.open(Task{.kind = TaskKind::Stop});
           add_player_action(t, ActionKind::Eject, w.index, d, {}, now);
         }
         add_return(d, w.index, now);
@@ -834,17 +771,16 @@ struct Manager::Impl {
       if (m.column < 0) continue;
       planner.add(m);
     }
-    for (PostId q = 0; q < predicted.posts(); ++q) {
-      const int p = predicted.post_player(q);
+    for (PostId q = 0; q < plan.predicted().posts(); ++q) {
+      const int p = plan.predicted().post_player(q);
       if (p < 0) continue;
       RequestId r = by_post[ix(q)];
       auto it = requests.find(r);
       const bool listening = it != requests.end() && it->second.status.player == p &&
                              it->second.status.state == RequestState::Playing;
       if (listening || (it != requests.end() && it->second.task != 0)) continue;
-      if (matrix_post[ix(q)] != 0 && net.find(matrix_post[ix(q)]) != nullptr) continue;
-      const TaskId t = next_task++;
-      tasks[t].kind = TaskKind::Stop;
+      if (matrix_post[ix(q)] != 0 && plan.net().find(matrix_post[ix(q)]) != nullptr) continue;
+      const TaskId t = plan.open(Task{.kind = TaskKind::Stop});
       add_matrix(t, ActionKind::Disconnect, q, p, {}, now);
     }
   }
@@ -858,7 +794,7 @@ struct Manager::Impl {
   void take_out(AgentId a, const char* kind, const std::string& why, TimeUs now) {
     Service& s = service[a];
     const bool was_in = s.in();
-    ++predicted_version;  // what can take work has changed
+    ++service_version;
     if (std::string_view(kind) == "operator") s.operator_out = true;
     else if (std::string_view(kind) == "dead") s.dead = true;
     else s.faulted = true;
@@ -867,12 +803,12 @@ struct Manager::Impl {
     note(now, to_string(a) + " out of service: " + why);
     // Work not yet started on it goes back to the planner.
     std::set<TaskId> affected;
-    for (const auto& [id, n] : net.nodes()) {
+    for (const auto& [id, n] : plan.net().nodes()) {
       if (n.state != NodeState::Waiting) continue;
       if (n.action.agent == a || std::find(n.chains.begin(), n.chains.end(), a) != n.chains.end())
         affected.insert(n.task);
     }
-    for (TaskId t : affected) withdraw_task(t, task_copy(t), to_string(a) + " out of service: " + why, now);
+    for (TaskId t : affected) withdraw_task(t, plan.task_copy(t), to_string(a) + " out of service: " + why, now);
     recover_orphans(now);
     explain_waits(now);
   }
@@ -882,7 +818,7 @@ struct Manager::Impl {
     if (it == service.end()) return;
     Service& s = it->second;
     const bool was_in = s.in();
-    ++predicted_version;  // what can take work has changed
+    ++service_version;
     if (std::string_view(kind) == "operator") s.operator_out = false;
     if (std::string_view(kind) == "dead") s.dead = false;
     // A restarted agent, or one an operator put back, is trusted again.
@@ -898,7 +834,7 @@ struct Manager::Impl {
   void explain_waits(TimeUs now) {
     for (auto& [id, rec] : requests) {
       if (rec.status.state != RequestState::Queued) continue;
-      const Place w = predicted.where(rec.status.disc);
+      const Place w = plan.predicted().where(rec.status.disc);
       std::string why;
       if (w.kind == PlaceKind::Shelf && !in_service(linear_element(w.column)))
         why = "waiting: " + to_string(linear_element(w.column)) + " is out of service";
@@ -911,10 +847,10 @@ struct Manager::Impl {
 
   void check_timeouts(TimeUs now) {
     std::vector<NetNode> late;
-    for (const auto& [id, n] : net.nodes())
+    for (const auto& [id, n] : plan.net().nodes())
       if (n.state == NodeState::Sent && n.deadline <= now) late.push_back(n);
     for (const NetNode& n : late) {
-      if (net.find(n.action.id) == nullptr) continue;
+      if (plan.net().find(n.action.id) == nullptr) continue;
       busy.erase(n.action.agent);
       fault(n, "timed out", true, now);
     }
@@ -927,8 +863,8 @@ struct Manager::Impl {
 
   bool column_idle(int c) const {
     const AgentId le = linear_element(c);
-    return in_service(le) && planner.pending(c).empty() && net.waiting_on(le) == 0 &&
-           !busy.contains(le) && predicted.gripper(c) == kNoDisc;
+    return in_service(le) && planner.pending(c).empty() && plan.net().waiting_on(le) == 0 &&
+           !busy.contains(le) && plan.predicted().gripper(c) == kNoDisc;
   }
 
   void housekeep(TimeUs now) {
@@ -941,18 +877,16 @@ struct Manager::Impl {
       if (idle_since[ix(c)] == kNever) idle_since[ix(c)] = now;
       if (settled[ix(c)] || now - idle_since[ix(c)] < from_seconds(cfg.housekeeper.idle_delay_s))
         continue;
-      auto move = housekeeper.propose(c, predicted, popularity(now));
+      auto move = housekeeper.propose(c, plan.predicted(), popularity(now));
       if (!move || (move->kind == HousekeepingMove::Kind::Relocate && disc_has_work(move->disc))) {
         settled[ix(c)] = true;
         continue;
       }
-      const TaskId t = next_task++;
       if (move->kind == HousekeepingMove::Kind::Park) {
-        tasks[t].kind = TaskKind::Park;
+        const TaskId t = plan.open(Task{.kind = TaskKind::Park});
         add_move(t, c, move->park_level, now);
       } else {
-        tasks[t].kind = TaskKind::Relocate;
-        tasks[t].disc = move->disc;
+        const TaskId t = plan.open(Task{.kind = TaskKind::Relocate, .disc = move->disc});
         Route r{.source = shelf_place(c, move->from_level), .column = c, .to_column = c,
                 .shelf = move->to_level};
         expand(t, r, move->disc, now);
@@ -986,7 +920,7 @@ struct Manager::Impl {
     m.disc = rec.status.disc;
     m.priority = users.priority(rec.status.user);
     m.created = rec.status.accepted_at;
-    const Place w = predicted.where(m.disc);
+    const Place w = plan.predicted().where(m.disc);
     m.column = acquiring_column(m.disc, w.kind == PlaceKind::CarouselSlot ? first_column_in_service() : 0);
     if (m.column < 0) m.column = std::max(0, first_column_in_service());
     (void)now;
@@ -1048,7 +982,7 @@ struct Manager::Impl {
     }
     if (uncertain[ix(req.disc)])
       return reject(RejectReason::DiscUnavailable, "disc " + std::to_string(req.disc) + "'s whereabouts are uncertain until an audit");
-    const Place w = predicted.where(req.disc);
+    const Place w = plan.predicted().where(req.disc);
     if (w.kind == PlaceKind::Shelf && !in_service(linear_element(w.column)))
       return reject(RejectReason::DiscUnavailable, "disc " + std::to_string(req.disc) + " is in column " +
                                                        std::to_string(w.column) + ", whose linear element is out of service");
@@ -1092,15 +1026,8 @@ struct Manager::Impl {
       end_request(it, as, verb, now);
     } else if (nothing_sent(rec.task)) {
       // Nothing moved yet: the plan is simply taken back.
-      const TaskId t = rec.task;
-      for (NodeId n : net.nodes_of(t)) {
-        const NetNode copy = *net.find(n);
-        net.remove(n);
-        node_gone(copy);
-      }
-      tasks.erase(t);
+      plan.take_back(rec.task);
       rec.task = 0;
-      recompute_predicted();
       end_request(it, as, verb, now);
     } else {
       rec.withdrawn = true;
@@ -1113,8 +1040,8 @@ struct Manager::Impl {
   // Not one action of the task has been sent (none in flight, none done):
   // taking it back leaves the plant exactly as it is.
   bool nothing_sent(TaskId t) const {
-    auto it = tasks.find(t);
-    return it != tasks.end() && !it->second.started;
+    const Task* task = plan.task(t);
+    return task != nullptr && !task->started;
   }
 
   Result<RequestId> stop(const UserId& user, TimeUs now) {
@@ -1149,7 +1076,7 @@ struct Manager::Impl {
     users.restore(stored.users);
     if (!stored.statistics.empty()) stats.restore(stored.statistics, stored.statistics_reference);
     next_request = std::max<RequestId>(stored.next_request, 1);
-    net.resume_ids_from(stored.next_action);
+    plan.resume_ids_from(stored.next_action);
     for (DiscId d : stored.uncertain)
       if (current.known_disc(d)) uncertain[ix(d)] = true;
     adopt_truth(truth, now);
@@ -1201,8 +1128,8 @@ struct Manager::Impl {
     // (recover_orphans disconnects it before a fresh delivery connects it).
     if (was_playing || mode == PlayerMode::Empty) return false;
     if (const int q = current.post_player(post); q >= 0 && q != p) return false;
-    const TaskId t = next_task++;
-    Task& task = tasks[t];
+    const TaskId t = plan.open(Task{});
+    Task& task = *plan.task(t);
     task.kind = TaskKind::Deliver;
     task.request = rec.status.id;
     task.disc = rec.status.disc;
@@ -1240,12 +1167,12 @@ struct Manager::Impl {
       }
     }
     current = truth;
-    recompute_predicted();
+    plan.rebase();
   }
 
   std::set<DiscId> discs_in_flight() const {
     std::set<DiscId> out_discs;
-    for (const auto& [id, n] : net.nodes()) {
+    for (const auto& [id, n] : plan.net().nodes()) {
       if (n.state != NodeState::Sent) continue;
       if (n.action.disc != kNoDisc) out_discs.insert(n.action.disc);
       if (n.action.agent.kind == AgentKind::Player) {
@@ -1286,7 +1213,7 @@ struct Manager::Impl {
     if (repair) {
       report.repaired = true;
       note(now, "audit repaired " + std::to_string(report.differences.size()) + " difference(s)");
-      recompute_predicted();
+      plan.rebase();
       recover_orphans(now);
       after_change(now);
     }
@@ -1302,7 +1229,7 @@ struct Manager::Impl {
     p.statistics = stats.raw();
     p.statistics_reference = stats.reference_time();
     p.next_request = next_request;
-    p.next_action = net.next_id();
+    p.next_action = plan.net().next_id();
     for (DiscId d = 0; d < current.discs(); ++d)
       if (uncertain[ix(d)]) p.uncertain.push_back(d);
     (void)now;
@@ -1386,7 +1313,7 @@ void Manager::on_agent_alive(AgentId a, bool alive, TimeUs now) {
     // with the reason rather than being planned again for a disc nobody can
     // promise); then the rest of its work goes back to the planner.
     std::vector<NetNode> lost;
-    for (const auto& [id, n] : impl_->net.nodes())
+    for (const auto& [id, n] : impl_->plan.net().nodes())
       if (n.state == NodeState::Sent && n.action.agent == a) lost.push_back(n);
     for (const NetNode& n : lost) {
       impl_->busy.erase(a);
@@ -1410,15 +1337,15 @@ void Manager::tick(TimeUs now) {
 
 TimeUs Manager::next_wakeup() const {
   TimeUs due = impl_->housekeeping_due();
-  for (const auto& [id, n] : impl_->net.nodes())
+  for (const auto& [id, n] : impl_->plan.net().nodes())
     if (n.state == NodeState::Sent) due = std::min(due, n.deadline);
   return due;
 }
 
 const PlantConfig& Manager::config() const { return impl_->cfg; }
 const PlantState& Manager::current_state() const { return impl_->current; }
-PlantState Manager::virtual_state() const { return impl_->virtual_view(); }
-const PlantState& Manager::predicted_state() const { return impl_->predicted; }
+PlantState Manager::virtual_state() const { return impl_->plan.virtual_state(); }
+const PlantState& Manager::predicted_state() const { return impl_->plan.predicted(); }
 
 const RequestStatus* Manager::request(RequestId id) const {
   if (auto it = impl_->requests.find(id); it != impl_->requests.end()) return &it->second.status;
@@ -1443,9 +1370,9 @@ ManagerSnapshot Manager::snapshot() const {
   s.served = impl_->served;
   s.ended = impl_->ended;
   s.wait_mean_s = impl_->served == 0 ? 0.0 : impl_->wait_sum_s / static_cast<double>(impl_->served);
-  s.net_actions = impl_->net.size();
+  s.net_actions = impl_->plan.net().size();
   s.pending_macros = impl_->planner.size();
-  s.in_flight = impl_->net.in_flight();
+  s.in_flight = impl_->plan.net().in_flight();
   return s;
 }
 
