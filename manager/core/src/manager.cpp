@@ -20,7 +20,9 @@
 
 #include "mhm/core/high_level_planner.hpp"
 #include "mhm/core/housekeeper.hpp"
+#include "mhm/core/low_level_planner.hpp"
 #include "mhm/core/plan.hpp"
+#include "mhm/core/route.hpp"
 #include "mhm/core/statistics.hpp"
 #include "mhm/core/timing.hpp"
 #include "mhm/core/users.hpp"
@@ -48,18 +50,6 @@ struct Service {
   bool in() const { return !operator_out && !dead && !faulted; }
 };
 
-// Where a macro action takes its disc and how, decided from the predicted
-// state (the paper's step (i): select player and shelf).
-struct Route {
-  Place source;          // shelf, gripper, carousel slot or player
-  int column{-1};        // the gripper that acquires the disc
-  int to_column{-1};     // the gripper that delivers it (== column unless via carousel)
-  int player{-1};        // destination player, or -1 for a shelf
-  int shelf{-1};         // destination shelf level in to_column
-  int slot{-1};          // carousel slot used for a transfer
-  double estimate_s{0};
-};
-
 constexpr int kMaxAttempts = 2;         // a request is tried again once after a fault
 constexpr int kFailuresOutOfService = 3;  // consecutive failed actions take an agent out
 // Consecutive failed actions on one disc (by any agents) make it uncertain:
@@ -68,11 +58,6 @@ constexpr int kFailuresOutOfService = 3;  // consecutive failed actions take an 
 // would go on for ever. An audit finds it.
 constexpr int kFailuresUncertain = 3;
 constexpr std::size_t kFinalKept = 2048;  // ended requests still answered by request()
-
-double normalize_deg(double a) {
-  a = std::fmod(a, 360.0);
-  return a < 0 ? a + 360.0 : a;
-}
 
 const char* mode_name(PlayerMode m) {
   switch (m) {
@@ -107,13 +92,12 @@ struct Manager::Impl {
         planner(c.columns, make_policy(c.planner.policy)),
         current(std::move(initial)),
         plan(current),
+        low_level(cfg, timing, plan, out),
         by_disc(ix(c.discs), 0),
         by_post(ix(c.posts), 0),
         uncertain(ix(c.discs), false),
         idle_since(ix(c.columns), kNever),
         settled(ix(c.columns), false),
-        matrix_post(ix(c.posts), 0),
-        matrix_player(ix(c.players()), 0),
         start(now) {}
 
   const PlantConfig cfg;
@@ -125,6 +109,7 @@ struct Manager::Impl {
   HighLevelPlanner planner;
   PlantState current;
   Plan plan;
+  LowLevelPlanner low_level;
 
   std::map<RequestId, RequestRecord> requests;
   std::deque<RequestStatus> finals;
@@ -138,8 +123,6 @@ struct Manager::Impl {
   std::set<AgentId> busy;
   std::vector<TimeUs> idle_since;
   std::vector<bool> settled;
-  std::vector<NodeId> matrix_post;
-  std::vector<NodeId> matrix_player;
 
   RequestId next_request{1};
   MacroId next_macro{1};
@@ -189,10 +172,6 @@ struct Manager::Impl {
     r.status.reason = std::move(reason);
     r.status.changed_at = now;
     out.publish(r.status);
-  }
-
-  double align_angle(int slot, int column) const {
-    return normalize_deg(cfg.column_angle_deg(column) - cfg.slot_angle_deg(slot));
   }
 
   // ------------------------------------------------------ player and route
@@ -245,7 +224,7 @@ struct Manager::Impl {
     TimeUs best_t = kNever;
     for (int k = 0; k < plan.predicted().slots(); ++k) {
       if (plan.predicted().slot(k) != kNoDisc) continue;
-      const TimeUs t = timing.rotate(plan.predicted().carousel_angle(), align_angle(k, column));
+      const TimeUs t = timing.rotate(plan.predicted().carousel_angle(), port_angle(cfg, k, column));
       if (t < best_t) best = k, best_t = t;
     }
     return best;
@@ -265,7 +244,7 @@ struct Manager::Impl {
         return to_seconds(timing.move(g, at_level) + timing.pick());
       case PlaceKind::CarouselSlot: {
         at_level = cl;
-        const TimeUs rot = timing.rotate(plan.predicted().carousel_angle(), align_angle(src.index, column));
+        const TimeUs rot = timing.rotate(plan.predicted().carousel_angle(), port_angle(cfg, src.index, column));
         return to_seconds(std::max(rot, timing.move(g, cl)) + timing.pick());
       }
       case PlaceKind::Gripper:
@@ -280,10 +259,10 @@ struct Manager::Impl {
     const int cl = cfg.column.carousel_level;
     double t = acquired_s;
     if (r.to_column != r.column) {
-      const TimeUs rot1 = timing.rotate(plan.predicted().carousel_angle(), align_angle(r.slot, r.column));
+      const TimeUs rot1 = timing.rotate(plan.predicted().carousel_angle(), port_angle(cfg, r.slot, r.column));
       t = std::max(t + to_seconds(timing.move(level, cl)), to_seconds(rot1)) +
           to_seconds(timing.place());
-      t += to_seconds(timing.rotate(align_angle(r.slot, r.column), align_angle(r.slot, r.to_column)));
+      t += to_seconds(timing.rotate(port_angle(cfg, r.slot, r.column), port_angle(cfg, r.slot, r.to_column)));
       const TimeUs approach = timing.move(plan.predicted().gripper_level(r.to_column), cl);
       t = std::max(t, to_seconds(approach)) + to_seconds(timing.pick());
       level = cl;
@@ -375,130 +354,6 @@ struct Manager::Impl {
     return route_home(m, now);
   }
 
-  // ------------------------------------------------- low-level expansion
-  NodeId add_node(TaskId task, Action a, std::vector<NodeId> after, std::vector<AgentId> chains,
-                  TimeUs now) {
-    const Added added = plan.add(task, a, after, std::move(chains));
-    if (const auto& err = added.refused) {
-      // A planner bug: the predicted state refuses the plan. Say it loudly;
-      // the device will refuse too and the fault path recovers.
-      note(now, "planner inconsistency on " + to_string(a.agent) + " " + to_string(a.kind) + ": " + *err);
-    }
-    return added.id;
-  }
-
-  Action make(ActionKind k, AgentId agent) const {
-    Action a;
-    a.kind = k;
-    a.agent = agent;
-    return a;
-  }
-
-  NodeId add_move(TaskId t, int column, int level, TimeUs now) {
-    Action a = make(ActionKind::Move, linear_element(column));
-    a.level = level;
-    a.estimate = timing.move(plan.predicted().gripper_level(column), level);
-    return add_node(t, a, {}, {a.agent}, now);
-  }
-
-  NodeId add_rotate(TaskId t, double angle, TimeUs now) {
-    Action a = make(ActionKind::Rotate, carousel());
-    a.angle_deg = angle;
-    a.estimate = timing.rotate(plan.predicted().carousel_angle(), angle);
-    return add_node(t, a, {}, {a.agent}, now);
-  }
-
-  // Pick or place by a gripper; at the carousel port it also holds the carousel.
-  NodeId add_hand(TaskId t, ActionKind k, int column, Place place, DiscId d,
-                  std::vector<NodeId> after, TimeUs now) {
-    Action a = make(k, linear_element(column));
-    a.place = place;
-    a.disc = d;
-    a.level = place.kind == PlaceKind::Shelf    ? place.index
-              : place.kind == PlaceKind::Player ? cfg.player_level(place.index)
-                                                : cfg.column.carousel_level;
-    a.estimate = k == ActionKind::Pick ? timing.pick() : timing.place();
-    std::vector<AgentId> chains{a.agent};
-    if (place.kind == PlaceKind::CarouselSlot) chains.push_back(carousel());
-    return add_node(t, a, std::move(after), std::move(chains), now);
-  }
-
-  NodeId add_player_action(TaskId t, ActionKind k, int p, DiscId d, std::vector<NodeId> after,
-                           TimeUs now) {
-    Action a = make(k, player(p));
-    a.player = p;
-    a.disc = d;
-    a.estimate = k == ActionKind::Load ? timing.load() : k == ActionKind::Eject ? timing.eject() : timing.play();
-    return add_node(t, a, std::move(after), {a.agent}, now);
-  }
-
-  // The matrix serves posts independently, so its actions are not chained in
-  // one line; only actions on the same post or player keep their order.
-  NodeId add_matrix(TaskId t, ActionKind k, PostId post, int p, std::vector<NodeId> after, TimeUs now) {
-    Action a = make(k, switching_matrix());
-    a.post = post;
-    a.player = p;
-    a.estimate = timing.connect();
-    for (NodeId prior : {matrix_post[ix(post)], matrix_player[ix(p)]})
-      if (prior != 0 && plan.net().find(prior) != nullptr) after.push_back(prior);
-    const NodeId id = add_node(t, a, std::move(after), {}, now);
-    matrix_post[ix(post)] = id;
-    matrix_player[ix(p)] = id;
-    return id;
-  }
-
-  // Expands a route into the net. Returns the gripper's last node at the destination.
-  void expand(TaskId t, const Route& r, DiscId d, TimeUs now) {
-    const int a = r.column;
-    const int cl = cfg.column.carousel_level;
-    switch (r.source.kind) {
-      case PlaceKind::Shelf:
-        add_move(t, a, r.source.index, now);
-        add_hand(t, ActionKind::Pick, a, r.source, d, {}, now);
-        break;
-      case PlaceKind::Player: {
-        add_move(t, a, cfg.player_level(r.source.index), now);
-        std::vector<NodeId> after;
-        if (NodeId ej = plan.net().last_on(player(r.source.index)); ej != 0) after.push_back(ej);
-        add_hand(t, ActionKind::Pick, a, r.source, d, after, now);
-        break;
-      }
-      case PlaceKind::CarouselSlot: {
-        const NodeId rot = add_rotate(t, align_angle(r.source.index, a), now);
-        add_move(t, a, cl, now);
-        add_hand(t, ActionKind::Pick, a, r.source, d, {rot}, now);
-        break;
-      }
-      case PlaceKind::Gripper:
-      case PlaceKind::None: break;
-    }
-    int b = a;
-    if (r.to_column != a) {
-      // The carousel hand-off: an empty slot aligned with column a, place,
-      // rotate it to column b, pick. Gripper b travels meanwhile.
-      b = r.to_column;
-      const NodeId rot1 = add_rotate(t, align_angle(r.slot, a), now);
-      add_move(t, a, cl, now);
-      add_hand(t, ActionKind::Place, a, slot_place(r.slot), d, {rot1}, now);
-      const NodeId rot2 = add_rotate(t, align_angle(r.slot, b), now);
-      add_move(t, b, cl, now);
-      add_hand(t, ActionKind::Pick, b, slot_place(r.slot), d, {rot2}, now);
-    }
-    Task& task = *plan.task(t);
-    if (r.player >= 0) {
-      add_move(t, b, cfg.player_level(r.player), now);
-      const NodeId placed = add_hand(t, ActionKind::Place, b, player_place(b, r.player), d, {}, now);
-      const NodeId load = add_player_action(t, ActionKind::Load, r.player, d, {placed}, now);
-      add_player_action(t, ActionKind::Play, r.player, d, {load}, now);
-      const NodeId connect = add_matrix(t, ActionKind::Connect, task.post, r.player, {placed}, now);
-      plan.task(t)->connect = connect;
-      plan.task(t)->to_play = 2;
-    } else {
-      add_move(t, b, r.shelf, now);
-      add_hand(t, ActionKind::Place, b, shelf_place(b, r.shelf), d, {}, now);
-    }
-  }
-
   // ------------------------------------------------------------- planning
   // A gripper takes its next macro action once nothing of its own is left to
   // start: the decision is made as late as possible, with the most requests
@@ -548,7 +403,7 @@ struct Manager::Impl {
     } else {
       task.kind = m.kind == MacroKind::Return ? TaskKind::Return : TaskKind::Stow;
     }
-    expand(t, r, m.disc, now);
+    low_level.expand(t, r, m.disc, now);
   }
 
   // ------------------------------------------------------------- executor
@@ -637,8 +492,8 @@ struct Manager::Impl {
   // Disconnect, eject, and a Return macro action to bring the disc home.
   void stop_playing(DiscId d, int p, PostId post, TimeUs now) {
     const TaskId t = plan.open(Task{.kind = TaskKind::Stop});
-    add_matrix(t, ActionKind::Disconnect, post, p, {}, now);
-    add_player_action(t, ActionKind::Eject, p, d, {}, now);
+    low_level.switching(t, ActionKind::Disconnect, post, p, {}, now);
+    low_level.player_action(t, ActionKind::Eject, p, d, {}, now);
     add_return(d, p, now);
   }
 
@@ -757,7 +612,7 @@ struct Manager::Impl {
         const PlayerMode mode = plan.predicted().player_mode(w.index);
         if (mode == PlayerMode::Loaded || mode == PlayerMode::Playing) {
           const TaskId t = plan.open(Task{.kind = TaskKind::Stop});
-          add_player_action(t, ActionKind::Eject, w.index, d, {}, now);
+          low_level.player_action(t, ActionKind::Eject, w.index, d, {}, now);
         }
         add_return(d, w.index, now);
         continue;
@@ -779,9 +634,9 @@ struct Manager::Impl {
       const bool listening = it != requests.end() && it->second.status.player == p &&
                              it->second.status.state == RequestState::Playing;
       if (listening || (it != requests.end() && it->second.task != 0)) continue;
-      if (matrix_post[ix(q)] != 0 && plan.net().find(matrix_post[ix(q)]) != nullptr) continue;
+      if (low_level.switching_pending(q)) continue;
       const TaskId t = plan.open(Task{.kind = TaskKind::Stop});
-      add_matrix(t, ActionKind::Disconnect, q, p, {}, now);
+      low_level.switching(t, ActionKind::Disconnect, q, p, {}, now);
     }
   }
 
@@ -884,12 +739,12 @@ struct Manager::Impl {
       }
       if (move->kind == HousekeepingMove::Kind::Park) {
         const TaskId t = plan.open(Task{.kind = TaskKind::Park});
-        add_move(t, c, move->park_level, now);
+        low_level.move(t, c, move->park_level, now);
       } else {
         const TaskId t = plan.open(Task{.kind = TaskKind::Relocate, .disc = move->disc});
         Route r{.source = shelf_place(c, move->from_level), .column = c, .to_column = c,
                 .shelf = move->to_level};
-        expand(t, r, move->disc, now);
+        low_level.expand(t, r, move->disc, now);
       }
       idle_since[ix(c)] = kNever;
     }
@@ -1138,13 +993,13 @@ struct Manager::Impl {
     task.started = true;  // the disc is out of its shelf: taking it back needs a stop
     std::vector<NodeId> loaded;
     if (mode == PlayerMode::Tray)
-      loaded.push_back(add_player_action(t, ActionKind::Load, p, task.disc, {}, now));
+      loaded.push_back(low_level.player_action(t, ActionKind::Load, p, task.disc, {}, now));
     if (mode != PlayerMode::Playing) {
-      add_player_action(t, ActionKind::Play, p, task.disc, loaded, now);
+      low_level.player_action(t, ActionKind::Play, p, task.disc, loaded, now);
       ++task.to_play;
     }
     if (current.post_player(post) != p) {
-      task.connect = add_matrix(t, ActionKind::Connect, post, p, {}, now);
+      task.connect = low_level.switching(t, ActionKind::Connect, post, p, {}, now);
       ++task.to_play;
     }
     rec.task = t;
