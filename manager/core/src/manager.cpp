@@ -18,6 +18,7 @@
 #include <set>
 #include <unordered_map>
 
+#include "mhm/core/agent_service.hpp"
 #include "mhm/core/high_level_planner.hpp"
 #include "mhm/core/housekeeper.hpp"
 #include "mhm/core/low_level_planner.hpp"
@@ -39,15 +40,6 @@ struct RequestRecord {
   TaskId task{0};       // while its actions are in the net
   bool withdrawn{false};  // cancelled or abandoned after commit: stop on arrival
   int attempts{0};
-};
-
-// Why an agent is out of service; in service when none holds.
-struct Service {
-  bool operator_out{false};
-  bool dead{false};
-  bool faulted{false};
-  std::string why;
-  bool in() const { return !operator_out && !dead && !faulted; }
 };
 
 constexpr int kMaxAttempts = 2;         // a request is tried again once after a fault
@@ -117,7 +109,7 @@ struct Manager::Impl {
   std::vector<RequestId> by_disc;
   std::vector<RequestId> by_post;
   std::vector<bool> uncertain;
-  std::map<AgentId, Service> service;
+  AgentService service;
   std::map<AgentId, int> failures;
   std::map<DiscId, int> disc_failures;  // failed actions on a disc since its last success
   std::set<AgentId> busy;
@@ -139,16 +131,12 @@ struct Manager::Impl {
     int player{-1};
     bool spare{false};
   };
-  std::uint64_t service_version{0};  // what can take work has changed
   mutable std::uint64_t intake_plan{~0ULL};
   mutable std::uint64_t intake_service{~0ULL};
   mutable std::vector<Intake> intake_cache;
 
   // ---------------------------------------------------------------- helpers
-  bool in_service(AgentId a) const {
-    auto it = service.find(a);
-    return it == service.end() || it->second.in();
-  }
+  bool in_service(AgentId a) const { return service.in_service(a); }
 
   const std::vector<double>& popularity(TimeUs now) {
     if (now != popularity_at) {
@@ -208,14 +196,14 @@ struct Manager::Impl {
   }
 
   const std::vector<Intake>& intake() const {
-    if (intake_plan == plan.version() && intake_service == service_version) return intake_cache;
+    if (intake_plan == plan.version() && intake_service == service.version()) return intake_cache;
     intake_cache.assign(ix(cfg.columns), Intake{});
     for (int b = 0; b < cfg.columns; ++b) {
       if (!in_service(linear_element(b)) || plan.predicted().gripper(b) != kNoDisc) continue;
       intake_cache[ix(b)] = {nearest_free_player(b, cfg.column.carousel_level), has_spare_shelf(b)};
     }
     intake_plan = plan.version();
-    intake_service = service_version;
+    intake_service = service.version();
     return intake_cache;
   }
 
@@ -518,10 +506,10 @@ struct Manager::Impl {
       // anyone until an audit finds it, and the agent is out of service.
       if (n.action.disc != kNoDisc && current.known_disc(n.action.disc)) uncertain[ix(n.action.disc)] = true;
       fail_waiting_for_uncertain(now);
-      take_out(agent, "faulted", "no end-of-action report for action " + std::to_string(n.action.id), now);
+      take_out(agent, OutOfService::Faulted, "no end-of-action report for action " + std::to_string(n.action.id), now);
     } else {
       if (++failures[agent] >= kFailuresOutOfService)
-        take_out(agent, "faulted", std::to_string(failures[agent]) + " failed actions in a row", now);
+        take_out(agent, OutOfService::Faulted, std::to_string(failures[agent]) + " failed actions in a row", now);
       const DiscId d = n.action.disc;
       if (d != kNoDisc && current.known_disc(d) && ++disc_failures[d] >= kFailuresUncertain && !uncertain[ix(d)]) {
         note(now, "disc " + std::to_string(d) + ": " + std::to_string(disc_failures[d]) +
@@ -646,15 +634,8 @@ struct Manager::Impl {
     return -1;
   }
 
-  void take_out(AgentId a, const char* kind, const std::string& why, TimeUs now) {
-    Service& s = service[a];
-    const bool was_in = s.in();
-    ++service_version;
-    if (std::string_view(kind) == "operator") s.operator_out = true;
-    else if (std::string_view(kind) == "dead") s.dead = true;
-    else s.faulted = true;
-    s.why = why;
-    if (!was_in) return;
+  void take_out(AgentId a, OutOfService reason, const std::string& why, TimeUs now) {
+    if (!service.take_out(a, reason, why)) return;
     note(now, to_string(a) + " out of service: " + why);
     // Work not yet started on it goes back to the planner.
     std::set<TaskId> affected;
@@ -668,18 +649,11 @@ struct Manager::Impl {
     explain_waits(now);
   }
 
-  void bring_in(AgentId a, const char* kind, TimeUs now) {
-    auto it = service.find(a);
-    if (it == service.end()) return;
-    Service& s = it->second;
-    const bool was_in = s.in();
-    ++service_version;
-    if (std::string_view(kind) == "operator") s.operator_out = false;
-    if (std::string_view(kind) == "dead") s.dead = false;
-    // A restarted agent, or one an operator put back, is trusted again.
-    s.faulted = false;
+  void bring_in(AgentId a, OutOfService reason, TimeUs now) {
+    const std::optional<bool> back = service.bring_in(a, reason);
+    if (!back) return;
     failures[a] = 0;
-    if (!was_in && s.in()) {
+    if (*back) {
       note(now, to_string(a) + " back in service");
       explain_waits(now);
     }
@@ -1161,7 +1135,7 @@ void Manager::on_report(const ActionReport& r, TimeUs now) { impl_->on_report(r,
 
 void Manager::on_agent_alive(AgentId a, bool alive, TimeUs now) {
   if (alive) {
-    impl_->bring_in(a, "dead", now);
+    impl_->bring_in(a, OutOfService::Dead, now);
   } else {
     // First its action in flight, which will never be reported: a fault of
     // unknown outcome that makes its disc uncertain (so its request fails
@@ -1174,14 +1148,14 @@ void Manager::on_agent_alive(AgentId a, bool alive, TimeUs now) {
       impl_->busy.erase(a);
       impl_->fault(n, "agent died during the action", true, now);
     }
-    impl_->take_out(a, "dead", "its process is gone (liveliness lost)", now);
+    impl_->take_out(a, OutOfService::Dead, "its process is gone (liveliness lost)", now);
   }
   impl_->after_change(now);
 }
 
 void Manager::set_in_service(AgentId a, bool in, TimeUs now) {
-  if (in) impl_->bring_in(a, "operator", now);
-  else impl_->take_out(a, "operator", "taken out for maintenance", now);
+  if (in) impl_->bring_in(a, OutOfService::Operator, now);
+  else impl_->take_out(a, OutOfService::Operator, "taken out for maintenance", now);
   impl_->after_change(now);
 }
 

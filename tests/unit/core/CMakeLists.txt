@@ -9,3 +9,4 @@ mhm_gtest(housekeeping_day_test LABEL unit SOURCES housekeeping_day_test.cpp LIB
 mhm_gtest(mirror_test LABEL unit SOURCES mirror_test.cpp LIBS mhm_core)
 mhm_gtest(plan_test LABEL unit SOURCES plan_test.cpp LIBS mhm_core)
 mhm_gtest(low_level_planner_test LABEL unit SOURCES low_level_planner_test.cpp LIBS mhm_core)
+mhm_gtest(agent_service_test LABEL unit SOURCES agent_service_test.cpp LIBS mhm_core)
