@@ -10,7 +10,7 @@ foreach(dir unit/config unit/core unit/sim unit/store sim)
 endforeach()
 if(MHM_WITH_DDS)
   # The wire types come with the DDS build.
-  foreach(dir unit/wire unit/clients integration faults compose dashboard)
+  foreach(dir unit/wire unit/clients unit/dashboard integration faults compose dashboard)
     if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
       add_subdirectory(${dir})
     endif()

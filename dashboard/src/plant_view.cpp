@@ -21,7 +21,9 @@ constexpr std::size_t kRecentWaits = 60;
 // Final requests kept for the page and the per-state gauges; counters go on.
 constexpr std::size_t kFinalsKept = 200;
 
-json xy(const Eigen::Vector2d& p) { return {std::round(p.x() * 1e4) / 1e4, std::round(p.y() * 1e4) / 1e4}; }
+json xy(const Eigen::Vector2d& p) {
+  return {std::round(p.x() * 1e4) / 1e4, std::round(p.y() * 1e4) / 1e4};
+}
 
 double round_to(double v, double step) { return std::round(v / step) * step; }
 
@@ -32,25 +34,34 @@ const char* request_state(std::uint8_t s) {
 
 const char* player_mode(int m) {
   switch (static_cast<core::PlayerMode>(m)) {
-    case core::PlayerMode::Empty: return "empty";
-    case core::PlayerMode::Tray: return "tray";
-    case core::PlayerMode::Loaded: return "loaded";
-    case core::PlayerMode::Playing: return "playing";
+    case core::PlayerMode::Empty:
+      return "empty";
+    case core::PlayerMode::Tray:
+      return "tray";
+    case core::PlayerMode::Loaded:
+      return "loaded";
+    case core::PlayerMode::Playing:
+      return "playing";
   }
   return "unknown";
 }
 
 const char* agent_state(std::uint8_t s) {
   switch (static_cast<wire::AgentState>(s)) {
-    case wire::AgentState::Idle: return "idle";
-    case wire::AgentState::Busy: return "busy";
-    case wire::AgentState::Jammed: return "jammed";
-    case wire::AgentState::OutOfService: return "out of service";
+    case wire::AgentState::Idle:
+      return "idle";
+    case wire::AgentState::Busy:
+      return "busy";
+    case wire::AgentState::Jammed:
+      return "jammed";
+    case wire::AgentState::OutOfService:
+      return "out of service";
   }
   return "unknown";
 }
 
-std::optional<core::AgentId> agent_of(std::uint8_t kind, std::int32_t index, const core::PlantConfig& cfg) {
+std::optional<core::AgentId> agent_of(std::uint8_t kind, std::int32_t index,
+                                      const core::PlantConfig& cfg) {
   wire::AgentRef ref;
   ref.kind(kind);
   ref.index(index);
@@ -90,8 +101,11 @@ json latency_json(const wire::DispatchLatency& l) {
 }  // namespace
 
 PlantView::PlantView(core::PlantConfig cfg, double time_scale)
-    : cfg_(std::move(cfg)), geometry_(cfg_), time_scale_(time_scale > 0 ? time_scale : 1.0),
-      plays_of_disc_(static_cast<std::size_t>(cfg_.discs), 0), wait_buckets_(kWaitBuckets.size(), 0) {
+    : cfg_(std::move(cfg)),
+      geometry_(cfg_),
+      time_scale_(time_scale > 0 ? time_scale : 1.0),
+      plays_of_disc_(static_cast<std::size_t>(cfg_.discs), 0),
+      wait_buckets_(kWaitBuckets.size(), 0) {
   for (const auto& a : every_agent(cfg_)) agents_[a];
 }
 
@@ -111,7 +125,8 @@ void PlantView::on_request_status(const wire::RequestStatus& s) {
   auto [it, fresh] = requests_.try_emplace(s.id());
   const bool was_playing = !fresh && it->second.status.playing_at_us() > 0;
   it->second.status = s;
-  if (fresh && s.disc() >= 0 && s.disc() < cfg_.discs) ++plays_of_disc_[static_cast<std::size_t>(s.disc())];
+  if (fresh && s.disc() >= 0 && s.disc() < cfg_.discs)
+    ++plays_of_disc_[static_cast<std::size_t>(s.disc())];
   if (!was_playing && s.playing_at_us() > 0 && s.accepted_at_us() > 0) {
     const double wait = core::to_seconds(s.playing_at_us() - s.accepted_at_us());
     recent_waits_.push_back(wait);
@@ -152,8 +167,8 @@ void PlantView::on_command(const wire::Command& c, WallClock::time_point now) {
   m.from = static_cast<int>(std::lround(drawn_level(a->index, now)));
   m.to = c.level();
   m.start = now;
-  m.wall_estimate = std::chrono::microseconds(
-      static_cast<std::int64_t>(static_cast<double>(std::max<std::int64_t>(c.estimate_us(), 1)) / time_scale_));
+  m.wall_estimate = std::chrono::microseconds(static_cast<std::int64_t>(
+      static_cast<double>(std::max<std::int64_t>(c.estimate_us(), 1)) / time_scale_));
   m.action_id = c.action_id();
   motions_[a->index] = m;
 }
@@ -217,7 +232,8 @@ json PlantView::geometry_json() const {
   json columns = json::array();
   for (int c = 0; c < cfg_.columns; ++c) {
     json shelves = json::array();
-    for (int l = 0; l < cfg_.column.shelves; ++l) shelves.push_back(round_to(geometry_.radius_of_level(l), 1e-4));
+    for (int l = 0; l < cfg_.column.shelves; ++l)
+      shelves.push_back(round_to(geometry_.radius_of_level(l), 1e-4));
     columns.push_back({{"column", c},
                        {"angle_deg", cfg_.column_angle_deg(c)},
                        {"port", xy(geometry_.port_position(c))},
@@ -265,9 +281,12 @@ json PlantView::figures_json() const {
   f["wait_p50_s"] = waits.empty() ? json() : json(round_to(quantile(waits, 0.5), 0.1));
   f["wait_p99_s"] = waits.empty() ? json() : json(round_to(quantile(waits, 0.99), 0.1));
   f["abandoned"] = abandoned;
-  f["abandonment_pct"] = finals == 0 ? 0.0 : round_to(100.0 * static_cast<double>(abandoned) / finals, 0.1);
-  f["request_to_command"] = snapshot_ ? latency_json(snapshot_->request_to_command()) : json{{"samples", 0}};
-  f["report_to_command"] = snapshot_ ? latency_json(snapshot_->report_to_command()) : json{{"samples", 0}};
+  f["abandonment_pct"] =
+      finals == 0 ? 0.0 : round_to(100.0 * static_cast<double>(abandoned) / finals, 0.1);
+  f["request_to_command"] =
+      snapshot_ ? latency_json(snapshot_->request_to_command()) : json{{"samples", 0}};
+  f["report_to_command"] =
+      snapshot_ ? latency_json(snapshot_->report_to_command()) : json{{"samples", 0}};
   json recent = json::array();
   for (double w : recent_waits_) recent.push_back(round_to(w, 0.1));
   f["recent_waits_s"] = recent;
@@ -289,17 +308,19 @@ json PlantView::state_json(WallClock::time_point now) const {
   for (const auto& [id, r] : requests_) {
     const auto& s = r.status;
     const auto state = static_cast<core::RequestState>(s.state());
-    if (s.state() > static_cast<std::uint8_t>(core::RequestState::Failed) || core::is_final(state)) continue;
+    if (s.state() > static_cast<std::uint8_t>(core::RequestState::Failed) || core::is_final(state))
+      continue;
     if (s.player() >= 0) request_on_player[s.player()] = &s;
     const auto until = s.playing_at_us() > 0 ? s.playing_at_us() : plant_now_us(now);
-    queue.push_back({{"id", id},
-                     {"user", s.user().to_string()},
-                     {"disc", s.disc()},
-                     {"post", s.post()},
-                     {"player", s.player()},
-                     {"state", request_state(s.state())},
-                     {"wait_s", round_to(std::max(0.0, core::to_seconds(until - s.accepted_at_us())), 0.1)},
-                     {"reason", s.reason().to_string()}});
+    queue.push_back(
+        {{"id", id},
+         {"user", s.user().to_string()},
+         {"disc", s.disc()},
+         {"post", s.post()},
+         {"player", s.player()},
+         {"state", request_state(s.state())},
+         {"wait_s", round_to(std::max(0.0, core::to_seconds(until - s.accepted_at_us())), 0.1)},
+         {"reason", s.reason().to_string()}});
   }
   out["queue"] = queue;
   json recent = json::array();
@@ -321,7 +342,8 @@ json PlantView::state_json(WallClock::time_point now) const {
     for (int l = 0; l < cfg_.column.shelves; ++l) {
       const int disc = s ? content(*s, static_cast<std::size_t>(l)) : -1;
       contents.push_back(disc);
-      plays.push_back(disc >= 0 && disc < cfg_.discs ? plays_of_disc_[static_cast<std::size_t>(disc)] : 0);
+      plays.push_back(
+          disc >= 0 && disc < cfg_.discs ? plays_of_disc_[static_cast<std::size_t>(disc)] : 0);
     }
     columns.push_back({{"column", c},
                        {"level", round_to(drawn_level(c, now), 0.01)},
@@ -335,7 +357,8 @@ json PlantView::state_json(WallClock::time_point now) const {
   json carousel;
   if (const auto* s = status_of(core::carousel())) {
     json slots = json::array();
-    for (int i = 0; i < cfg_.carousel.slots; ++i) slots.push_back(content(*s, static_cast<std::size_t>(i)));
+    for (int i = 0; i < cfg_.carousel.slots; ++i)
+      slots.push_back(content(*s, static_cast<std::size_t>(i)));
     carousel = {{"angle_deg", round_to(s->angle_deg(), 0.1)}, {"slots", slots}};
   }
   out["carousel"] = carousel;
@@ -345,7 +368,8 @@ json PlantView::state_json(WallClock::time_point now) const {
   const auto* matrix = status_of(core::switching_matrix());
   for (int p = 0; p < cfg_.posts; ++p) {
     const int player = matrix ? content(*matrix, static_cast<std::size_t>(p)) : -1;
-    if (player >= 0 && player < cfg_.players()) post_of_player[static_cast<std::size_t>(player)] = p;
+    if (player >= 0 && player < cfg_.players())
+      post_of_player[static_cast<std::size_t>(player)] = p;
     posts.push_back(player);
   }
   out["posts"] = posts;
@@ -382,25 +406,29 @@ json PlantView::state_json(WallClock::time_point now) const {
 
 std::string PlantView::metrics_text() const {
   std::ostringstream o;
-  o << "# HELP mhm_requests Open requests by state, as the dashboard heard them.\n# TYPE mhm_requests gauge\n";
+  o << "# HELP mhm_requests Open requests by state, as the dashboard heard them.\n# TYPE "
+       "mhm_requests gauge\n";
   std::map<std::string, int> open;
-  for (std::uint8_t s = 0; s <= static_cast<std::uint8_t>(core::RequestState::Playing); ++s) open[request_state(s)] = 0;
+  for (std::uint8_t s = 0; s <= static_cast<std::uint8_t>(core::RequestState::Playing); ++s)
+    open[request_state(s)] = 0;
   for (const auto& [id, r] : requests_) {
     const auto s = r.status.state();
-    if (s <= static_cast<std::uint8_t>(core::RequestState::Failed) && !core::is_final(static_cast<core::RequestState>(s)))
+    if (s <= static_cast<std::uint8_t>(core::RequestState::Failed) &&
+        !core::is_final(static_cast<core::RequestState>(s)))
       ++open[request_state(s)];
   }
   for (const auto& [state, n] : open) o << "mhm_requests{state=\"" << state << "\"} " << n << "\n";
 
   o << "# HELP mhm_requests_ended_total Requests heard ending, by final state.\n"
        "# TYPE mhm_requests_ended_total counter\n";
-  for (auto s = static_cast<std::uint8_t>(core::RequestState::Done); s <= static_cast<std::uint8_t>(core::RequestState::Failed);
-       ++s) {
+  for (auto s = static_cast<std::uint8_t>(core::RequestState::Done);
+       s <= static_cast<std::uint8_t>(core::RequestState::Failed); ++s) {
     const auto it = ended_by_state_.find(s);
     o << "mhm_requests_ended_total{state=\"" << request_state(s) << "\"} "
       << (it == ended_by_state_.end() ? 0 : it->second) << "\n";
   }
-  o << "# HELP mhm_served_total Requests the manager served (played).\n# TYPE mhm_served_total counter\n"
+  o << "# HELP mhm_served_total Requests the manager served (played).\n# TYPE mhm_served_total "
+       "counter\n"
     << "mhm_served_total " << (snapshot_ ? snapshot_->served() : 0) << "\n";
 
   o << "# HELP mhm_wait_seconds Wait from acceptance to playing, plant seconds.\n"
@@ -412,22 +440,27 @@ std::string PlantView::metrics_text() const {
 
   // The manager publishes quantiles of its latest samples, not the samples:
   // a summary, not a histogram.
-  o << "# HELP mhm_dispatch_latency_seconds From a sample's arrival in the manager to the first command it caused.\n"
+  o << "# HELP mhm_dispatch_latency_seconds From a sample's arrival in the manager to the first "
+       "command it caused.\n"
        "# TYPE mhm_dispatch_latency_seconds summary\n";
   if (snapshot_) {
     for (const auto& [path, l] : {std::pair{"request_to_command", snapshot_->request_to_command()},
                                   std::pair{"report_to_command", snapshot_->report_to_command()}}) {
       if (l.samples() == 0 || l.p50_us() < 0) continue;
-      o << "mhm_dispatch_latency_seconds{path=\"" << path << "\",quantile=\"0.5\"} " << l.p50_us() / 1e6 << "\n"
-        << "mhm_dispatch_latency_seconds{path=\"" << path << "\",quantile=\"0.99\"} " << l.p99_us() / 1e6 << "\n"
+      o << "mhm_dispatch_latency_seconds{path=\"" << path << "\",quantile=\"0.5\"} "
+        << l.p50_us() / 1e6 << "\n"
+        << "mhm_dispatch_latency_seconds{path=\"" << path << "\",quantile=\"0.99\"} "
+        << l.p99_us() / 1e6 << "\n"
         << "mhm_dispatch_latency_seconds_count{path=\"" << path << "\"} " << l.samples() << "\n";
     }
   }
   int in = 0;
   for (const auto& [id, a] : agents_) in += in_service(id) ? 1 : 0;
-  o << "# HELP mhm_agents_in_service Agents the manager has in service.\n# TYPE mhm_agents_in_service gauge\n"
+  o << "# HELP mhm_agents_in_service Agents the manager has in service.\n# TYPE "
+       "mhm_agents_in_service gauge\n"
     << "mhm_agents_in_service " << in << "\n"
-    << "# HELP mhm_agents Agents of the plant.\n# TYPE mhm_agents gauge\nmhm_agents " << agents_.size() << "\n"
+    << "# HELP mhm_agents Agents of the plant.\n# TYPE mhm_agents gauge\nmhm_agents "
+    << agents_.size() << "\n"
     << "# HELP mhm_manager_up Whether a plant snapshot was heard.\n# TYPE mhm_manager_up gauge\n"
     << "mhm_manager_up " << (snapshot_ ? 1 : 0) << "\n";
   return o.str();

@@ -10,7 +10,8 @@ std::variant<std::string, TokenError> read_token(const std::string& path) {
   std::string line;
   std::getline(in, line);
   const auto first = line.find_first_not_of(" \t\r\n");
-  if (first == std::string::npos) return TokenError{"token file " + path + " is empty: write the token on its first line"};
+  if (first == std::string::npos)
+    return TokenError{"token file " + path + " is empty: write the token on its first line"};
   const auto last = line.find_last_not_of(" \t\r\n");
   return line.substr(first, last - first + 1);
 }

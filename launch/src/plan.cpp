@@ -50,7 +50,8 @@ std::vector<ProcessSpec> plant_processes(const core::PlantConfig& cfg, const Lau
   for (int p = 0; p < cfg.players(); ++p)
     out.push_back(device(core::to_string(core::player(p)), "mhm_player", {"--id", std::to_string(p)}));
   out.push_back(device(core::to_string(core::switching_matrix()), "mhm_switching_matrix", {}));
-  if (o.dashboard_port) out.push_back(spec(kDashboardName, "mhm_dashboard", {"--http", std::to_string(*o.dashboard_port)}));
+  if (o.dashboard_port)
+    out.push_back(spec(kDashboardName, "mhm_dashboard", {"--http", std::to_string(*o.dashboard_port)}));
   if (o.load_rate_per_min) {
     std::vector<std::string> args{"--rate", number(*o.load_rate_per_min)};
     // Without a duration the load lasts as long as the launch: the load
