@@ -36,6 +36,7 @@ enable_testing()
 add_subdirectory(manager/core)
 find_package(SQLite3 REQUIRED)
 add_subdirectory(manager/store)
+add_subdirectory(agents/common)  # the device seam, which the simulator implements
 add_subdirectory(sim)
 if(MHM_WITH_DDS)
   find_package(fastcdr REQUIRED)

@@ -12,7 +12,7 @@ mhm_target(mhm_sim_engine)
 
 add_library(mhm_sim_devices STATIC devices/src/devices.cpp)
 target_include_directories(mhm_sim_devices PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/devices/include)
-target_link_libraries(mhm_sim_devices PUBLIC mhm_core)
+target_link_libraries(mhm_sim_devices PUBLIC mhm_device)
 mhm_target(mhm_sim_devices)
 
 add_library(mhm_sim_workloads STATIC workloads/src/workload.cpp workloads/src/arrivals.cpp

@@ -10,7 +10,7 @@ foreach(dir unit/config unit/core unit/sim unit/store sim)
 endforeach()
 if(MHM_WITH_DDS)
   # The wire types come with the DDS build.
-  foreach(dir unit/wire unit/clients integration faults compose)
+  foreach(dir unit/wire unit/agents unit/clients integration faults compose)
     if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
       add_subdirectory(${dir})
     endif()

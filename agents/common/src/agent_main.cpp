@@ -1,7 +1,9 @@
+#include <algorithm>
 #include <csignal>
 #include <iostream>
 
 #include "mhm/agents/agent.hpp"
+#include "mhm/sim/devices.hpp"
 #include "mhm/wire/cli.hpp"
 
 namespace mhm::agents {
@@ -12,8 +14,8 @@ AgentSignals* g_signals = nullptr;  // for the handlers: lock-free atomics only
 
 extern "C" void on_signal(int sig) {
   if (!g_signals) return;
-  if (sig == SIGUSR1) g_signals->arm.store(static_cast<int>(sim::Fault::FailNext));
-  else if (sig == SIGUSR2) g_signals->arm.store(static_cast<int>(sim::Fault::HangNext));
+  if (sig == SIGUSR1) g_signals->arm.store(static_cast<int>(Fault::FailNext));
+  else if (sig == SIGUSR2) g_signals->arm.store(static_cast<int>(Fault::HangNext));
   else g_signals->stop.store(true);
 }
 
@@ -25,11 +27,11 @@ void install_handlers(AgentSignals& signals) {
   for (int sig : {SIGINT, SIGTERM, SIGUSR1, SIGUSR2}) sigaction(sig, &sa, nullptr);
 }
 
-sim::Fault parse_fault(const std::string& text) {
-  if (text == "fail-next") return sim::Fault::FailNext;
-  if (text == "hang-next") return sim::Fault::HangNext;
-  if (text == "jam") return sim::Fault::Jam;
-  return sim::Fault::None;
+Fault parse_fault(const std::string& text) {
+  if (text == "fail-next") return Fault::FailNext;
+  if (text == "hang-next") return Fault::HangNext;
+  if (text == "jam") return Fault::Jam;
+  return Fault::None;
 }
 
 bool needs_id(core::AgentKind kind) {
@@ -54,6 +56,12 @@ int agent_main(int argc, char** argv, core::AgentKind kind) {
   app.add_option("--lease-ms", lease_ms,
                  "liveliness lease of the status, refreshed every fifth of it (the manager's is 1000)")
       ->check(CLI::Range(50, 1000))->capture_default_str();
+  int cause_wait_ms = 0;
+  app.add_option("--cause-wait-ms", cause_wait_ms,
+                 "how long a command the device refuses waits for the reports of its causes before the refusal "
+                 "is reported; 0: three quarters of the plant's planner.timeout_margin_s (at least 300 ms), so "
+                 "the manager hears the refusal before it calls the action missing")
+      ->check(CLI::Range(0, 600000))->capture_default_str();
   std::string state_file;
   app.add_option("--state-file", state_file, "the simulated hardware's own record: written after every change, read at start");
   CLI11_PARSE(app, argc, argv);
@@ -75,13 +83,15 @@ int agent_main(int argc, char** argv, core::AgentKind kind) {
     return 3;
   }
   AgentOptions options;
-  options.time_scale = common.time_scale;
+  options.loop.time_scale = common.time_scale;
+  options.loop.inject = parse_fault(inject);
+  const double wait_s = cause_wait_ms > 0 ? cause_wait_ms / 1000.0 : std::max(0.3, 0.75 * plant.planner.timeout_margin_s);
+  options.loop.cause_wait = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(wait_s));
   options.lease = std::chrono::milliseconds(lease_ms);
-  options.inject = parse_fault(inject);
   options.state_file = state_file;
   AgentSignals signals;
   install_handlers(signals);
-  Agent agent(id, plant, options, std::move(std::get<std::unique_ptr<wire::Node>>(node)));
+  Agent agent(id, plant, options, sim::make_device(id, plant), std::move(std::get<std::unique_ptr<wire::Node>>(node)));
   return agent.run(signals);
 }
 

@@ -28,7 +28,7 @@ struct Check {
 
 std::string disc_text(DiscId d) { return d == core::kNoDisc ? "nothing" : "disc " + std::to_string(d); }
 
-// The shared skeleton: routing, busy, jam and injected faults; each kind only
+// The shared skeleton: routing and busy; each kind only
 // says whether an action is possible now and how long it takes. begin() and
 // end() are final so a kind cannot skip the common checks.
 class SimulatedDevice : public Device {
@@ -39,16 +39,8 @@ class SimulatedDevice : public Device {
   Begun begin(const Action& a, PhysicalPlant& plant) final {
     if (a.agent != id_) return refuse("action for " + core::to_string(a.agent) + " sent to " + core::to_string(id_));
     if (busy_) return refuse("busy with action " + std::to_string(current_));
-    if (fault_ == Fault::Jam) return refuse("jammed");
     Check c = check(a, plant);
     if (!c.refusal.empty()) return refuse(core::to_string(a.kind) + std::string(": ") + c.refusal);
-    if (fault_ == Fault::HangNext) {
-      // The action is lost: no end will come, and the device is free again.
-      fault_ = Fault::None;
-      return Begun{true, {}, c.duration, true};
-    }
-    failing_ = fault_ == Fault::FailNext;
-    if (failing_) fault_ = Fault::None;
     busy_ = true;
     current_ = a.id;
     started(a, plant);
@@ -56,18 +48,17 @@ class SimulatedDevice : public Device {
   }
 
   std::optional<std::string> end(const Action& a, PhysicalPlant& plant) final {
-    if (!busy_ || a.id != current_) throw std::logic_error("end() of an action that was not begun on " + core::to_string(id_));
-    busy_ = false;
-    finished(a, plant);
-    if (failing_) {
-      failing_ = false;
-      return core::to_string(a.kind) + std::string(" failed (injected fault)");
-    }
+    stop(a, plant);
     // The checks in begin() hold until end(): one device acts on its own
     // containers only, and the carousel interlock keeps slots still.
     if (auto err = plant.truth.apply(a)) return "effect impossible at end: " + *err;
     return std::nullopt;
   }
+
+  // Nothing of the effect is applied before end(): stopping is freeing.
+  void halt(const Action& a, PhysicalPlant& plant) final { stop(a, plant); }
+
+  bool busy() const final { return busy_; }
 
  protected:
   virtual Check check(const Action& a, const PhysicalPlant& plant) const = 0;
@@ -76,9 +67,15 @@ class SimulatedDevice : public Device {
 
  private:
   static Begun refuse(std::string why) { return Begun{false, std::move(why), 0, false}; }
+  void stop(const Action& a, PhysicalPlant& plant) {
+    if (!busy_ || a.id != current_)
+      throw std::logic_error("end or halt of an action that was not begun on " + core::to_string(id_));
+    busy_ = false;
+    finished(a, plant);
+  }
   AgentId id_;
+  bool busy_{false};
   core::ActionId current_{0};
-  bool failing_{false};
 };
 
 class LinearElementDevice final : public SimulatedDevice {

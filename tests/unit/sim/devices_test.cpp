@@ -1,5 +1,7 @@
 #include "mhm/sim/devices.hpp"
 
+#include "mhm/agents/faulty_device.hpp"
+
 #include <gtest/gtest.h>
 
 namespace mhm::sim {
@@ -18,6 +20,14 @@ class DevicesTest : public ::testing::Test {
   Device& carousel() { return *devices[5]; }
   Device& player(int p) { return *devices[static_cast<std::size_t>(6 + p)]; }
   Device& matrix() { return *devices[21]; }
+  // Column c's gripper behind fault injection, from here on.
+  agents::FaultyDevice& faulty_gripper(int c) {
+    auto& d = devices[static_cast<std::size_t>(c)];
+    auto wrapped = std::make_unique<agents::FaultyDevice>(std::move(d));
+    auto& out = *wrapped;
+    d = std::move(wrapped);
+    return out;
+  }
 
   Action act(ActionKind k, AgentId agent) {
     Action a;
@@ -197,7 +207,7 @@ TEST_F(DevicesTest, WrongAgentWrongKindAndBusyAreRefused) {
 }
 
 TEST_F(DevicesTest, FailNextFailsAtTheEndWithoutEffect) {
-  gripper(0).inject(Fault::FailNext);
+  faulty_gripper(0).inject(agents::Fault::FailNext);
   const std::string why = run(gripper(0), pick(0, core::shelf_place(0, 0)));
   EXPECT_NE(why.find("injected"), std::string::npos);
   EXPECT_EQ(plant.truth.shelf(0, 0), 0);
@@ -206,7 +216,7 @@ TEST_F(DevicesTest, FailNextFailsAtTheEndWithoutEffect) {
 }
 
 TEST_F(DevicesTest, HangNextNeverEndsAndFreesTheDevice) {
-  gripper(0).inject(Fault::HangNext);
+  faulty_gripper(0).inject(agents::Fault::HangNext);
   const Begun b = gripper(0).begin(move(0, 30), plant);
   EXPECT_TRUE(b.ok);
   EXPECT_TRUE(b.hangs);
@@ -217,10 +227,12 @@ TEST_F(DevicesTest, HangNextNeverEndsAndFreesTheDevice) {
 
 TEST_F(DevicesTest, JamRefusesEverything) {
   ASSERT_EQ(run(gripper(0), pick(0, core::shelf_place(0, 0))), "");
-  gripper(0).inject(Fault::Jam);
+  agents::FaultyDevice& faulty = faulty_gripper(0);
+  faulty.inject(agents::Fault::Jam);
   EXPECT_NE(refusal(gripper(0), move(0, 5)).find("jammed"), std::string::npos);
   EXPECT_EQ(plant.truth.gripper(0), 0) << "still holding its disc";
-  gripper(0).inject(Fault::None);
+  EXPECT_NE(refusal(gripper(0), move(1, 5)).find("sent to"), std::string::npos) << "routing comes first";
+  faulty.inject(agents::Fault::None);
   EXPECT_EQ(run(gripper(0), move(0, 5)), "");
 }
 

@@ -1,22 +1,24 @@
 #pragma once
 // The one agent skeleton (DESIGN.md section 2): a DDS node with commands in,
-// end-of-action reports and status out, liveliness; a simulated Device from
-// sim/ in place of the hardware.
+// end-of-action reports and status out, liveliness; a Device (device.hpp)
+// behind an AgentLoop (agent_loop.hpp), which holds all of the agent's logic.
+// This shell is thin: it connects the loop to DDS and to the clock.
 //
 // Threads: Fast DDS listener callbacks only validate and enqueue; the agent's
-// own thread (run()) executes device actions, waits their scaled duration,
-// and publishes. So device work never blocks a DDS thread.
+// own thread (run()) feeds the loop those events and the time, writes what the
+// loop gives out, and sleeps until the loop next needs waking. So device work
+// never blocks a DDS thread.
 //
-// Every agent keeps a PhysicalPlant: its own truth plus a mirror of its
-// peers', kept by applying their successful reports (a report echoes its
-// command). So hand-offs are known locally: the player learns a disc is on its
-// tray, a gripper learns what is in a carousel slot, and the carousel learns a
-// gripper is engaged from a peer's pick/place at the carousel until its report.
+// Seams: rejoin() makes a new participant (after a stall; a link watch may
+// call it too); publish_status() is the one place a status is written (the
+// loop only says it may have changed; the shell adds the matched endpoints,
+// skips an unchanged one and refreshes it every fifth of the lease).
 
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
 #include <deque>
+#include <fastdds/dds/common/InstanceHandle.hpp>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -25,9 +27,7 @@
 #include <string>
 #include <variant>
 
-#include <fastdds/dds/common/InstanceHandle.hpp>
-
-#include "mhm/sim/devices.hpp"
+#include "mhm/agents/agent_loop.hpp"
 #include "mhm/wire/agent_status.hpp"
 #include "mhm/wire/node.hpp"
 #include "mhm/wire/qos.hpp"
@@ -37,22 +37,23 @@ namespace mhm::agents {
 using Clock = std::chrono::steady_clock;
 
 struct AgentOptions {
-  double time_scale{1.0};               // 50: actions take a fiftieth of their real time
-  std::chrono::milliseconds lease{1000};  // liveliness lease of the status: refreshed every fifth of it
-  sim::Fault inject{sim::Fault::None};  // armed at start
-  std::string state_file;               // the hardware's own record (state_file.hpp); empty: none
+  LoopOptions loop;  // time scale, cause wait, fault armed at start
+  // Liveliness lease of the status: refreshed every fifth of it.
+  std::chrono::milliseconds lease{1000};
+  std::string state_file;  // the hardware's own record (state_file.hpp); empty: none
 };
 
 // Process-wide requests from signal handlers, polled by run().
 struct AgentSignals {
   std::atomic<bool> stop{false};
-  std::atomic<int> arm{0};  // a sim::Fault to arm, 0 none
+  std::atomic<int> arm{0};  // a Fault to arm, 0 none
 };
 
 class Agent {
  public:
   // Takes the node: it is destroyed first, so no listener outlives the agent.
-  Agent(core::AgentId id, const core::PlantConfig& cfg, AgentOptions options, std::unique_ptr<wire::Node> node);
+  Agent(core::AgentId id, const core::PlantConfig& cfg, AgentOptions options,
+        std::unique_ptr<Device> device, std::unique_ptr<wire::Node> node);
   ~Agent();
   Agent(const Agent&) = delete;
   Agent& operator=(const Agent&) = delete;
@@ -86,6 +87,7 @@ class Agent {
   struct PeerReport {
     core::Action action;
     bool ok;
+    std::string reason;
   };
   struct PeerStatus {
     wire::AgentStatus status;
@@ -98,42 +100,23 @@ class Agent {
   };
   using Event = std::variant<Malformed, OwnCommand, PeerCommand, PeerReport, PeerStatus, Match>;
 
-  struct Pending {
-    core::Action action;
-    Clock::time_point received;
-  };
-  struct InFlight {
-    core::Action action;
-    Clock::time_point ends;
-  };
-
   class Listener;
 
   void enqueue(Event e);
   std::deque<Event> wait_events(Clock::time_point until);
-  void handle(const Event& e);
-  void handle(const Malformed& m);
-  void handle(const OwnCommand& c);
-  void handle(const PeerCommand& c);
-  void handle(const PeerReport& r);
-  void handle(const PeerStatus& s);
+  void handle(const Event& e, Clock::time_point now);
   void handle(const Match& m);
   void open_endpoints();
   void rejoin(const AgentSignals& signals);
-  void start_next();
-  void finish_current();
   void arm_from(AgentSignals& signals);
-  void publish_report(const core::Action& a, bool ok, const std::string& reason);
+  void flush();  // writes what the loop gave out
   void publish_status(bool force = false);
-  void interlock(const core::Action& peer_action, bool on);
-  Clock::duration scaled(core::TimeUs duration) const;
   Clock::duration status_refresh() const;
   void log(const std::string& line) const;
 
   core::AgentId id_;
   AgentOptions options_;
-  sim::PhysicalPlant plant_;
-  std::unique_ptr<sim::Device> device_;
+  AgentLoop loop_;
 
   // Written by DDS threads, read by run().
   std::mutex mutex_;
@@ -141,13 +124,9 @@ class Agent {
   std::deque<Event> events_;
 
   // The agent thread's own state.
-  std::deque<Pending> pending_;               // own commands waiting for the device
-  std::optional<Clock::time_point> retry_at_; // a refused command waits for peers' reports
-  std::optional<InFlight> current_;
-  std::set<core::AgentId> synced_peers_;      // peers whose first status was adopted
-  wire::AgentActivity activity_;
+  wire::MatchedBy matched_;  // what our endpoints matched, said in our status
   std::optional<wire::AgentStatus> last_status_;
-  Clock::time_point status_written_{};         // refreshed every status_refresh()
+  Clock::time_point status_written_{};           // refreshed every status_refresh()
   std::optional<wire::AgentStatus> last_saved_;  // what the --state-file holds
 
   std::unique_ptr<Listener> listener_;
@@ -159,8 +138,9 @@ class Agent {
   std::unique_ptr<wire::Node> node_;  // last: destroyed first
 };
 
-// The whole of an agent's main: flags, config, node, run. `kind` decides
-// whether --id is needed (linear element, player).
+// The whole of an agent's main: flags, config, node, run, on the simulated
+// device of `kind` (sim/devices). `kind` decides whether --id is needed
+// (linear element, player).
 int agent_main(int argc, char** argv, core::AgentKind kind);
 
 }  // namespace mhm::agents

@@ -6,6 +6,7 @@
 #include <compare>
 #include <cstdint>
 #include <string>
+#include <vector>
 
 namespace mhm::core {
 
@@ -91,6 +92,10 @@ struct Action {
   std::int32_t player{-1};
   PostId post{-1};
   TimeUs estimate{0};  // expected duration from the timing model
+  // Its parents addressed to other agents, as at dispatch: the peers' ends
+  // that enable it (the carousel's rotation a place at the port waits for).
+  // The agent holds the command until it has heard their reports.
+  std::vector<ActionId> causes;
 };
 
 // End-of-action report sent by the agent that executed `id`.

@@ -1,0 +1,137 @@
+#pragma once
+// The agent's loop (DESIGN.md section 2) with no DDS and no clock: it is fed
+// events and the time they are handled at, and says what to publish and when
+// it next needs waking. The DDS shell (agent.hpp) posts its listeners' news
+// to one thread, which feeds this loop; unit tests feed it directly.
+//
+// It keeps a PhysicalPlant: its own device's truth plus a mirror of its
+// peers', kept by applying their successful reports (a report echoes its
+// command). So hand-offs are known locally: the player learns a disc is on its
+// tray, a gripper learns what is in a carousel slot, and the carousel learns a
+// gripper is engaged from a peer's pick/place at the carousel until its report.
+//
+// Commands carry their causes (core::Action::causes): the peers' actions whose
+// ends enable them. The manager sends a command as soon as it has those
+// reports; they reach this agent on other paths and may come later. So a
+// command the device refuses while a cause is unheard is held, and tried again
+// whenever the mirror changes, until it begins or `cause_wait` has passed.
+// A cause is satisfied by its report or by its effect in the mirror (the
+// device accepts the command): an agent that restarted, or that does not hear
+// that peer, never heard old reports, but it learnt their effects from its
+// peers' statuses, so a cause in the past never holds a command. A cause heard
+// as failed refuses the command at once; a refusal with every cause heard is
+// the device's own and is reported at once.
+
+#include <chrono>
+#include <deque>
+#include <map>
+#include <memory>
+#include <optional>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "mhm/agents/device.hpp"
+#include "mhm/agents/faulty_device.hpp"
+#include "mhm/wire/agent_status.hpp"
+
+namespace mhm::agents {
+
+using Clock = std::chrono::steady_clock;
+
+struct LoopOptions {
+  double time_scale{1.0};  // 50: actions take a fiftieth of their real time
+  // How long a command waits for the reports of its unheard causes before
+  // its refusal is reported. Below the manager's timeout margin, so the
+  // manager hears the refusal before it calls the action missing.
+  Clock::duration cause_wait{std::chrono::milliseconds(1500)};
+  Fault inject{Fault::None};  // armed at start
+};
+
+// What to publish, gathered since the last take().
+struct Outbox {
+  std::vector<wire::Report> reports;
+  bool status_changed{false};    // our status may differ from the last one published
+  std::vector<std::string> log;  // one line each
+};
+
+class AgentLoop {
+ public:
+  // Any device: a board's driver or a simulated one. Fault injection
+  // (FaultyDevice) is put around it here.
+  AgentLoop(core::AgentId id, const core::PlantConfig& cfg, LoopOptions options,
+            std::unique_ptr<Device> device);
+
+  // --- events
+  void command(const core::Action& a, Clock::time_point now);         // addressed to us
+  void malformed(const wire::Command& c, const std::string& reason);  // addressed to us, unreadable
+  void peer_command(const core::Action& a,
+                    Clock::time_point now);  // a peer's: may hold an interlock
+  void peer_report(const core::Action& a, bool ok, const std::string& reason,
+                   Clock::time_point now);
+  void peer_status(const wire::AgentStatus& s, Clock::time_point now);
+  void arm(Fault f);
+  // The device's action due ends; a hold past its bound is refused.
+  void tick(Clock::time_point now);
+  // We joined again as a new participant: peers' reports of the gap are lost
+  // to us, so their parts are learnt again from their statuses, as at a
+  // start, and no interlock from before is held.
+  void forget_peers();
+
+  // --- what to do
+  // When tick() is next due; none: only on an event.
+  std::optional<Clock::time_point> next_wake() const;
+  Outbox take();
+
+  // --- what we are
+  core::AgentId id() const { return id_; }
+  // For the status: everything but the matched endpoints (the shell's).
+  wire::AgentActivity activity() const;
+  const PhysicalPlant& plant() const { return plant_; }
+  PhysicalPlant& plant() { return plant_; }  // to resume from a record at start
+  Fault fault() const { return device_->fault(); }
+  std::size_t waiting() const { return pending_.size(); }  // commands not begun
+  core::ActionId current_action() const { return current_ ? current_->action.id : 0; }
+
+ private:
+  struct Pending {
+    core::Action action;
+    Clock::time_point received;
+  };
+  struct InFlight {
+    core::Action action;
+    Clock::time_point ends;
+  };
+
+  void start_next(Clock::time_point now);
+  void finish_current();
+  void refuse(const core::Action& a, const std::string& reason);
+  void report(const core::Action& a, bool ok, const std::string& reason);
+  void interlock(const core::Action& peer_action, bool on);
+  void heard(core::ActionId id, bool ok, const std::string& reason);
+  std::optional<std::string> failed_cause(const core::Action& a) const;
+  std::vector<core::ActionId> unheard_causes(const core::Action& a) const;
+  Clock::duration scaled(core::TimeUs duration) const;
+  void log(std::string line) { out_.log.push_back(std::move(line)); }
+
+  core::AgentId id_;
+  LoopOptions options_;
+  PhysicalPlant plant_;
+  std::unique_ptr<FaultyDevice> device_;
+
+  std::deque<Pending> pending_;  // own commands waiting for the device
+  std::optional<InFlight> current_;
+  std::set<core::AgentId> synced_peers_;  // peers whose first status was adopted
+  wire::AgentActivity activity_;
+  // Peers' reports heard, by action id: the latest ones (kHeardKept),
+  // oldest first in heard_order_.
+  struct Heard {
+    bool ok;
+    std::string reason;
+  };
+  std::map<core::ActionId, Heard> heard_;
+  std::deque<core::ActionId> heard_order_;
+  Outbox out_;
+};
+
+}  // namespace mhm::agents

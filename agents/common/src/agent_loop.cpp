@@ -1,0 +1,237 @@
+#include "mhm/agents/agent_loop.hpp"
+
+#include <algorithm>
+
+namespace mhm::agents {
+
+using core::ActionKind;
+using core::AgentKind;
+using core::PlaceKind;
+
+namespace {
+
+// Causes are recent (the manager sends a command once it has their reports):
+// this many peers' reports are remembered.
+constexpr std::size_t kHeardKept = 4096;
+
+// Peer actions that hold an interlock while they run.
+bool engages_carousel(const core::Action& a) {
+  return a.agent.kind == AgentKind::LinearElement &&
+         (a.kind == ActionKind::Pick || a.kind == ActionKind::Place) &&
+         a.place.kind == PlaceKind::CarouselSlot;
+}
+
+std::string ids_text(const std::vector<core::ActionId>& ids) {
+  std::string out;
+  for (core::ActionId id : ids) out += (out.empty() ? "" : ", ") + std::to_string(id);
+  return out;
+}
+
+}  // namespace
+
+AgentLoop::AgentLoop(core::AgentId id, const core::PlantConfig& cfg, LoopOptions options,
+                     std::unique_ptr<Device> device)
+    : id_(id),
+      options_(options),
+      plant_(cfg),
+      device_(std::make_unique<FaultyDevice>(std::move(device))) {
+  device_->inject(options_.inject);
+}
+
+// ---------------------------------------------------------------- events
+
+void AgentLoop::command(const core::Action& a, Clock::time_point now) {
+  pending_.push_back(Pending{a, now});
+  if (!current_) start_next(now);
+}
+
+void AgentLoop::malformed(const wire::Command& c, const std::string& reason) {
+  log("malformed command " + std::to_string(c.action_id()) + ": " + reason);
+  ++activity_.actions_failed;
+  wire::Report r;
+  r.action(c);
+  r.ok(false);
+  r.reason(reason.substr(0, 256));
+  out_.reports.push_back(std::move(r));
+  out_.status_changed = true;
+}
+
+void AgentLoop::peer_command(const core::Action& a, Clock::time_point now) {
+  // Commands and reports come from different writers: a report heard before
+  // its command ended the interlock the command would start.
+  if (a.agent == id_ || heard_.contains(a.id)) return;
+  interlock(a, true);
+  if (!current_) start_next(now);
+}
+
+void AgentLoop::peer_report(const core::Action& a, bool ok, const std::string& reason,
+                            Clock::time_point now) {
+  if (a.agent == id_) return;
+  interlock(a, false);
+  heard(a.id, ok, reason);
+  if (ok) {
+    // We hear only our peers (mhm/wire/partitions.hpp): the report is the
+    // truth even where our picture of the rest of the plant is stale.
+    plant_.truth.mirror(a);
+    out_.status_changed =
+        true;  // only published if our own part changed (a disc on our tray, in our slot)
+  }
+  if (!current_) start_next(now);
+}
+
+void AgentLoop::peer_status(const wire::AgentStatus& s, Clock::time_point now) {
+  wire::AgentRef ref;
+  ref.kind(s.kind());
+  ref.index(s.index());
+  const auto checked = wire::from_wire(ref, plant_.config);
+  const core::AgentId* peer = wire::value(checked);
+  if (peer == nullptr || *peer == id_ || synced_peers_.count(*peer)) return;
+  synced_peers_.insert(*peer);
+  // A late starter learns its peers' parts; our own part stays our own truth.
+  const wire::AgentStatus mine = wire::status_of(id_, plant_.truth, activity_);
+  if (auto err = wire::adopt_status(s, plant_.config, plant_.truth))
+    log("status of " + core::to_string(*peer) + " refused: " + *err);
+  wire::adopt_status(mine, plant_.config, plant_.truth);
+  out_.status_changed = true;
+  if (!current_) start_next(now);
+}
+
+void AgentLoop::arm(Fault f) {
+  device_->inject(f);
+  log(std::string("fault armed: ") + to_string(f));
+  out_.status_changed = true;
+}
+
+void AgentLoop::tick(Clock::time_point now) {
+  if (current_ && now >= current_->ends) finish_current();
+  if (!current_) start_next(now);
+}
+
+void AgentLoop::forget_peers() {
+  synced_peers_.clear();
+  std::fill(plant_.engaged_with_carousel.begin(), plant_.engaged_with_carousel.end(), false);
+  plant_.carousel_rotating = false;
+}
+
+// ---------------------------------------------------------------- outputs
+
+std::optional<Clock::time_point> AgentLoop::next_wake() const {
+  if (current_) return current_->ends;
+  if (!pending_.empty()) return pending_.front().received + options_.cause_wait;
+  return std::nullopt;
+}
+
+Outbox AgentLoop::take() {
+  Outbox out;
+  std::swap(out, out_);
+  return out;
+}
+
+wire::AgentActivity AgentLoop::activity() const {
+  wire::AgentActivity act = activity_;
+  act.state = device_->fault() == Fault::Jam ? wire::AgentState::Jammed
+              : current_                     ? wire::AgentState::Busy
+                                             : wire::AgentState::Idle;
+  act.current_action = current_action();
+  return act;
+}
+
+// ---------------------------------------------------------------- the device
+
+void AgentLoop::start_next(Clock::time_point now) {
+  while (!current_ && !pending_.empty()) {
+    const Pending p = pending_.front();
+    const core::Action& a = p.action;
+    if (auto why = failed_cause(a)) {
+      pending_.pop_front();
+      refuse(a, *why);
+      continue;
+    }
+    const Begun b = device_->begin(a, plant_);
+    if (!b.ok) {
+      const std::vector<core::ActionId> unheard = unheard_causes(a);
+      // Held: a report still on its way may make it possible. A jammed
+      // device refuses whatever comes.
+      const bool jammed = device_->fault() == Fault::Jam;
+      if (!unheard.empty() && !jammed && now < p.received + options_.cause_wait) return;
+      pending_.pop_front();
+      const auto waited =
+          std::chrono::duration_cast<std::chrono::milliseconds>(now - p.received).count();
+      refuse(a, unheard.empty() || jammed
+                    ? b.reason
+                    : b.reason + " (waited " + std::to_string(waited) +
+                          " ms for the report of cause " + ids_text(unheard) + ", not heard)");
+      continue;
+    }
+    pending_.pop_front();
+    if (b.hangs) {
+      log(std::string(core::to_string(a.kind)) + " " + std::to_string(a.id) +
+          " hangs (injected): no report");
+      continue;
+    }
+    current_ = InFlight{a, now + scaled(b.duration)};
+    out_.status_changed = true;
+  }
+}
+
+void AgentLoop::finish_current() {
+  const core::Action a = current_->action;
+  current_.reset();
+  const auto failure = device_->end(a, plant_);
+  if (failure)
+    ++activity_.actions_failed;
+  else
+    ++activity_.actions_done;
+  log(std::string(core::to_string(a.kind)) + " " + std::to_string(a.id) +
+      (failure ? " failed: " + *failure : " done"));
+  report(a, !failure, failure.value_or(""));
+}
+
+void AgentLoop::refuse(const core::Action& a, const std::string& reason) {
+  log("refused " + std::string(core::to_string(a.kind)) + " " + std::to_string(a.id) + ": " +
+      reason);
+  ++activity_.actions_failed;
+  report(a, false, reason);
+}
+
+void AgentLoop::report(const core::Action& a, bool ok, const std::string& reason) {
+  out_.reports.push_back(wire::to_wire(a, core::ActionReport{a.id, a.agent, ok, reason}));
+  out_.status_changed = true;
+}
+
+void AgentLoop::interlock(const core::Action& peer_action, bool on) {
+  if (engages_carousel(peer_action))
+    plant_.engaged_with_carousel[static_cast<std::size_t>(peer_action.agent.index)] = on;
+  if (peer_action.kind == ActionKind::Rotate) plant_.carousel_rotating = on;
+}
+
+// ---------------------------------------------------------------- causes
+
+void AgentLoop::heard(core::ActionId id, bool ok, const std::string& reason) {
+  if (heard_.insert_or_assign(id, Heard{ok, reason}).second) heard_order_.push_back(id);
+  while (heard_order_.size() > kHeardKept) {
+    heard_.erase(heard_order_.front());
+    heard_order_.pop_front();
+  }
+}
+
+std::optional<std::string> AgentLoop::failed_cause(const core::Action& a) const {
+  for (core::ActionId c : a.causes)
+    if (auto it = heard_.find(c); it != heard_.end() && !it->second.ok)
+      return "cause " + std::to_string(c) + " failed: " + it->second.reason;
+  return std::nullopt;
+}
+
+std::vector<core::ActionId> AgentLoop::unheard_causes(const core::Action& a) const {
+  std::vector<core::ActionId> out;
+  for (core::ActionId c : a.causes)
+    if (!heard_.contains(c)) out.push_back(c);
+  return out;
+}
+
+Clock::duration AgentLoop::scaled(core::TimeUs duration) const {
+  const double us = static_cast<double>(duration) / options_.time_scale;
+  return std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double, std::micro>(us));
+}
+
+}  // namespace mhm::agents

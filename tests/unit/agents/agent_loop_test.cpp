@@ -1,0 +1,251 @@
+// The agent's loop (agent_loop.hpp) fed events and the time, on the simulated
+// devices: no DDS, no clock. Commands held for their causes, peers' reports
+// mirrored, interlocks, holds that time out into refusals.
+#include "mhm/agents/agent_loop.hpp"
+
+#include <gtest/gtest.h>
+
+#include "mhm/sim/devices.hpp"
+
+namespace mhm::agents {
+namespace {
+
+using core::ActionKind;
+using std::chrono::milliseconds;
+
+// The default plant: 5 columns, players 0..2 on column 0, disc d on shelf
+// (d % 5, d / 5); the carousel port at level -1.
+class AgentLoopTest : public ::testing::Test {
+ protected:
+  static constexpr auto kWait = milliseconds(1500);
+
+  AgentLoop make(core::AgentId id) {
+    LoopOptions o;
+    o.time_scale = 50.0;
+    o.cause_wait = kWait;
+    return AgentLoop(id, cfg, o, sim::make_device(id, cfg));
+  }
+  core::Action act(ActionKind k, core::AgentId agent) {
+    core::Action a;
+    a.id = ++next_id;
+    a.kind = k;
+    a.agent = agent;
+    return a;
+  }
+  // Gripper 0 places disc 0 on player 0's tray (it picked it from shelf 0 of
+  // column 0 before, and moved to the player's level).
+  core::Action place_on_tray() {
+    core::Action a = act(ActionKind::Place, core::linear_element(0));
+    a.place = core::player_place(0, 0);
+    a.level = cfg.player_level(0);
+    a.disc = 0;
+    return a;
+  }
+  core::Action pick_at_port(int column, int slot) {
+    core::Action a = act(ActionKind::Pick, core::linear_element(column));
+    a.place = core::slot_place(slot);
+    a.level = cfg.column.carousel_level;
+    return a;
+  }
+  core::Action rotate(double deg) {
+    core::Action a = act(ActionKind::Rotate, core::carousel());
+    a.angle_deg = deg;
+    return a;
+  }
+  // The reports in `out`: "id ok" or "id refused: reason".
+  static std::vector<std::string> reports(const Outbox& out) {
+    std::vector<std::string> r;
+    for (const auto& w : out.reports)
+      r.push_back(std::to_string(w.action().action_id()) +
+                  (w.ok() ? " ok" : " refused: " + w.reason().to_string()));
+    return r;
+  }
+
+  core::PlantConfig cfg;
+  core::ActionId next_id{100};
+  Clock::time_point t0{};
+};
+
+TEST_F(AgentLoopTest, ACommandIsHeldForItsCauseAndReleasedByThePeersReport) {
+  AgentLoop player = make(core::player(0));
+  const core::Action place = place_on_tray();
+  core::Action load = act(ActionKind::Load, core::player(0));
+  load.causes = {place.id};
+
+  // The manager heard the place's report first: the load reaches the player
+  // before the report does, and the tray is still empty in its mirror.
+  player.command(load, t0);
+  EXPECT_TRUE(reports(player.take()).empty()) << "held, not refused";
+  EXPECT_EQ(player.waiting(), 1u);
+  EXPECT_EQ(player.next_wake(), t0 + kWait);
+  player.tick(t0 + milliseconds(100));
+  EXPECT_TRUE(reports(player.take()).empty());
+
+  player.peer_report(place, true, "", t0 + milliseconds(200));
+  EXPECT_EQ(player.current_action(), load.id) << "begun on the report";
+  EXPECT_EQ(player.waiting(), 0u);
+  ASSERT_TRUE(player.next_wake());
+  player.tick(*player.next_wake());
+  EXPECT_EQ(reports(player.take()), std::vector<std::string>{std::to_string(load.id) + " ok"});
+  EXPECT_EQ(player.plant().truth.player_mode(0), core::PlayerMode::Loaded);
+}
+
+TEST_F(AgentLoopTest, APeersReportIsMirrored) {
+  AgentLoop player = make(core::player(0));
+  player.peer_report(place_on_tray(), true, "", t0);
+  EXPECT_EQ(player.plant().truth.player_disc(0), 0);
+  EXPECT_EQ(player.plant().truth.player_mode(0), core::PlayerMode::Tray);
+  EXPECT_TRUE(player.take().status_changed) << "a disc on our tray is our own part";
+
+  // A failed report changes nothing.
+  AgentLoop other = make(core::player(1));
+  core::Action place = place_on_tray();
+  place.place = core::player_place(0, 1);
+  other.peer_report(place, false, "place failed (injected fault)", t0);
+  EXPECT_EQ(other.plant().truth.player_mode(1), core::PlayerMode::Empty);
+}
+
+TEST_F(AgentLoopTest, TheCarouselRefusesToRotateWhileAGripperIsEngaged) {
+  AgentLoop carousel = make(core::carousel());
+  const core::Action pick = pick_at_port(2, 0);
+  carousel.peer_command(pick, t0);  // heard on the gripper's command partition
+  EXPECT_TRUE(carousel.plant().engaged_with_carousel[2]);
+
+  // No cause: the refusal is the device's own, reported at once.
+  const core::Action bare = rotate(72.0);
+  carousel.command(bare, t0);
+  EXPECT_EQ(reports(carousel.take()),
+            std::vector<std::string>{
+                std::to_string(bare.id) +
+                " refused: rotate: gripper of column 2 is engaged with the carousel"});
+
+  // With the pick as its cause, the same rotation waits for the pick's end.
+  core::Action after = rotate(72.0);
+  after.causes = {pick.id};
+  carousel.command(after, t0);
+  EXPECT_TRUE(reports(carousel.take()).empty());
+  carousel.peer_report(pick, true, "", t0 + milliseconds(30));
+  EXPECT_FALSE(carousel.plant().engaged_with_carousel[2]);
+  EXPECT_EQ(carousel.current_action(), after.id);
+}
+
+TEST_F(AgentLoopTest, APeersCommandHeardAfterItsReportHoldsNoInterlock) {
+  AgentLoop carousel = make(core::carousel());
+  const core::Action pick = pick_at_port(2, 0);
+  carousel.peer_report(pick, true, "", t0);
+  carousel.peer_command(pick, t0);  // late, on the manager's writer
+  EXPECT_FALSE(carousel.plant().engaged_with_carousel[2]);
+}
+
+TEST_F(AgentLoopTest, AGripperWaitsForTheRotationItsPlaceAtThePortNeeds) {
+  AgentLoop gripper = make(core::linear_element(1));
+  core::Action r = rotate(cfg.column_angle_deg(1) - cfg.slot_angle_deg(3));
+  gripper.peer_command(r, t0);  // the carousel turns
+  core::Action pick = pick_at_port(1, 3);
+  pick.disc = core::kNoDisc;
+  pick.causes = {r.id};
+  gripper.command(pick, t0);
+  EXPECT_TRUE(reports(gripper.take()).empty()) << "held while the carousel turns";
+  gripper.peer_report(r, true, "", t0 + milliseconds(10));
+  // The gripper is at level 0, not at the port: the device's refusal, now
+  // with every cause heard, is reported at once.
+  const auto out = reports(gripper.take());
+  ASSERT_EQ(out.size(), 1u);
+  EXPECT_NE(out[0].find("gripper at level 0"), std::string::npos) << out[0];
+  EXPECT_EQ(out[0].find("cause"), std::string::npos) << out[0];
+}
+
+TEST_F(AgentLoopTest, AHoldPastItsBoundIsRefusedNamingTheMissingCause) {
+  AgentLoop player = make(core::player(0));
+  core::Action load = act(ActionKind::Load, core::player(0));
+  load.causes = {7, 9};
+  player.command(load, t0);
+  core::Action elsewhere = place_on_tray();  // cause 9: a place on player 1's tray
+  elsewhere.id = 9;
+  elsewhere.place = core::player_place(0, 1);
+  player.peer_report(elsewhere, true, "", t0 + milliseconds(5));
+  player.tick(t0 + kWait - milliseconds(1));
+  EXPECT_TRUE(reports(player.take()).empty());
+  player.tick(t0 + kWait);
+  EXPECT_EQ(reports(player.take()),
+            std::vector<std::string>{
+                std::to_string(load.id) +
+                " refused: load: no disc on the tray (waited 1500 ms for the report of cause 7, "
+                "not heard)"});
+  EXPECT_EQ(player.waiting(), 0u);
+  EXPECT_FALSE(player.next_wake());
+}
+
+TEST_F(AgentLoopTest, ACauseHeardFailedRefusesAtOnce) {
+  AgentLoop player = make(core::player(0));
+  const core::Action place = place_on_tray();
+  player.peer_report(place, false, "place failed (injected fault)", t0);
+  core::Action load = act(ActionKind::Load, core::player(0));
+  load.causes = {place.id};
+  player.command(load, t0 + milliseconds(1));
+  EXPECT_EQ(reports(player.take()),
+            std::vector<std::string>{std::to_string(load.id) + " refused: cause " +
+                                     std::to_string(place.id) +
+                                     " failed: place failed (injected fault)"});
+}
+
+TEST_F(AgentLoopTest, ACauseInThePastHoldsNothing) {
+  // A gripper that started after the rotation: it never heard the report,
+  // but the carousel's status showed slot 3 aligned with column 1, holding
+  // disc 5.
+  AgentLoop gripper = make(core::linear_element(1));
+  core::Action to_port = act(ActionKind::Move, core::linear_element(1));
+  to_port.level = cfg.column.carousel_level;
+  gripper.command(to_port, t0);
+  gripper.tick(*gripper.next_wake());
+  ASSERT_EQ(reports(gripper.take()), std::vector<std::string>{std::to_string(to_port.id) + " ok"});
+
+  const core::Action r = rotate(cfg.column_angle_deg(1) - cfg.slot_angle_deg(3));
+  core::Action into_slot = act(ActionKind::Place, core::linear_element(2));
+  into_slot.place = core::slot_place(3);
+  into_slot.disc = 5;
+  core::PlantState seen = core::PlantState::initial(cfg);
+  seen.mirror(r);
+  seen.mirror(into_slot);
+  gripper.peer_status(wire::status_of(core::carousel(), seen, {}), t0);
+
+  core::Action pick = pick_at_port(1, 3);
+  pick.disc = 5;
+  pick.causes = {r.id};
+  gripper.command(pick, t0);
+  EXPECT_EQ(gripper.current_action(), pick.id)
+      << "its effect is in the mirror: the cause is satisfied";
+}
+
+TEST_F(AgentLoopTest, AJammedDeviceRefusesWithoutHolding) {
+  AgentLoop player = make(core::player(0));
+  player.arm(Fault::Jam);
+  core::Action load = act(ActionKind::Load, core::player(0));
+  load.causes = {3};
+  player.command(load, t0);
+  EXPECT_EQ(reports(player.take()),
+            std::vector<std::string>{std::to_string(load.id) + " refused: jammed"});
+  EXPECT_EQ(player.activity().state, wire::AgentState::Jammed);
+}
+
+TEST_F(AgentLoopTest, AnActionEndsAtItsScaledDuration) {
+  AgentLoop gripper = make(core::linear_element(0));
+  core::Action move = act(ActionKind::Move, core::linear_element(0));
+  move.level = 50;
+  gripper.command(move, t0);
+  EXPECT_EQ(gripper.activity().state, wire::AgentState::Busy);
+  const auto ends = gripper.next_wake();
+  ASSERT_TRUE(ends);
+  const auto expected = std::chrono::duration<double, std::micro>(
+      static_cast<double>(gripper.plant().timing.move(0, 50)) / 50.0);
+  EXPECT_EQ(*ends - t0, std::chrono::duration_cast<Clock::duration>(expected));
+  gripper.tick(*ends - milliseconds(1));
+  EXPECT_TRUE(reports(gripper.take()).empty());
+  gripper.tick(*ends);
+  EXPECT_EQ(reports(gripper.take()), std::vector<std::string>{std::to_string(move.id) + " ok"});
+  EXPECT_EQ(gripper.plant().truth.gripper_level(0), 50);
+  EXPECT_EQ(gripper.activity().actions_done, 1u);
+}
+
+}  // namespace
+}  // namespace mhm::agents
