@@ -105,6 +105,12 @@ Command to_wire(const core::Action& a) {
   c.player(a.player);
   c.post(a.post);
   c.estimate_us(a.estimate);
+  std::vector<core::ActionId> causes = a.causes;
+  if (causes.size() > kMaxCauses) {
+    std::sort(causes.begin(), causes.end());
+    causes.erase(causes.begin(), causes.end() - static_cast<std::ptrdiff_t>(kMaxCauses));
+  }
+  c.causes(std::vector<uint64_t>(causes.begin(), causes.end()));
   return c;
 }
 
@@ -131,6 +137,11 @@ Checked<core::Action> from_wire(const Command& c, const core::PlantConfig& cfg) 
   if (!problem) problem = optional_index("player", c.player(), cfg.players());
   if (!problem) problem = optional_index("post", c.post(), cfg.posts);
   if (!problem && c.estimate_us() < 0) problem = "estimate is negative";
+  if (!problem && c.causes().size() > kMaxCauses)
+    problem = std::to_string(c.causes().size()) + " causes, at most " + std::to_string(kMaxCauses);
+  for (std::size_t i = 0; !problem && i < c.causes().size(); ++i)
+    if (c.causes()[i] == 0 || c.causes()[i] == c.action_id())
+      problem = "cause " + std::to_string(c.causes()[i]) + " is not another action";
   if (problem) return "command " + std::to_string(c.action_id()) + ": " + *problem;
 
   a.level = c.level();
@@ -139,6 +150,7 @@ Checked<core::Action> from_wire(const Command& c, const core::PlantConfig& cfg) 
   a.player = c.player();
   a.post = c.post();
   a.estimate = c.estimate_us();
+  a.causes.assign(c.causes().begin(), c.causes().end());
   return a;
 }
 

@@ -597,7 +597,7 @@ struct Manager::Impl {
         if (it != requests.end() && it->second.status.state == RequestState::Assigned)
           publish(it->second, RequestState::Executing, it->second.status.reason, now);
       }
-      out.send(n->action);
+      out.send(net.with_causes(id));
     }
   }
 

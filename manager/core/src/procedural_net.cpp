@@ -51,7 +51,21 @@ void ProceduralNet::mark_sent(NodeId id, TimeUs now, TimeUs deadline) {
 
 void ProceduralNet::set_estimate(NodeId id, TimeUs estimate) { nodes_.at(id).action.estimate = estimate; }
 
-void ProceduralNet::complete(NodeId id) { remove(id); }
+void ProceduralNet::complete(NodeId id) {
+  if (const NetNode* n = find(id))
+    for (NodeId c : n->children) {
+      NetNode& child = nodes_.at(c);
+      if (child.action.agent != n->action.agent) child.foreign_done.push_back(id);
+    }
+  remove(id);
+}
+
+Action ProceduralNet::with_causes(NodeId id) const {
+  const NetNode& n = nodes_.at(id);
+  Action a = n.action;
+  a.causes = n.foreign_done;
+  return a;
+}
 
 void ProceduralNet::remove(NodeId id) {
   auto it = nodes_.find(id);

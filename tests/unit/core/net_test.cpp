@@ -42,6 +42,23 @@ TEST(ProceduralNet, CrossAgentArcsHoldTheHandOff) {
   EXPECT_EQ(net.last_on(carousel()), pick);  // the pick holds the carousel
 }
 
+TEST(ProceduralNet, AnActionIsSentWithItsPeersEndsAsCauses) {
+  ProceduralNet net;
+  const NodeId rotate = net.add(act(carousel()), 1, {}, {carousel()});
+  const NodeId move = net.add(act(linear_element(3)), 1, {}, {linear_element(3)});
+  const NodeId failed = net.add(act(player(9)), 1, {}, {player(9)});
+  const std::vector<NodeId> after{rotate, failed};
+  const NodeId pick = net.add(act(linear_element(3)), 1, after, {linear_element(3), carousel()});
+  for (NodeId id : {rotate, move, failed}) net.mark_sent(id, 0, 1);
+  net.complete(move);
+  net.complete(rotate);
+  net.remove(failed);  // not an end that enables anything
+  ASSERT_TRUE(net.ready().contains(pick));
+  const Action sent = net.with_causes(pick);
+  EXPECT_EQ(sent.id, pick);
+  EXPECT_EQ(sent.causes, (std::vector<ActionId>{rotate})) << "its own agent's move is no cause";
+}
+
 TEST(ProceduralNet, RemovingANodeKeepsTheOrderOfWhatFollows) {
   ProceduralNet net;
   const NodeId a = net.add(act(player(0)), 1, {}, {player(0)});

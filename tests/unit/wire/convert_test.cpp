@@ -35,6 +35,7 @@ TEST(Convert, ActionRoundTripsThroughCommand) {
   a.angle_deg = 72.0;
   a.player = 10;
   a.post = 29;
+  a.causes = {40, 41};
   const auto back = from_wire(to_wire(a), plant());
   ASSERT_NE(value(back), nullptr) << error(back);
   const core::Action& b = std::get<0>(back);
@@ -48,6 +49,25 @@ TEST(Convert, ActionRoundTripsThroughCommand) {
   EXPECT_EQ(b.player, a.player);
   EXPECT_EQ(b.post, a.post);
   EXPECT_EQ(b.estimate, a.estimate);
+  EXPECT_EQ(b.causes, a.causes);
+}
+
+TEST(Convert, CausesPastTheWiresBoundKeepTheLatest) {
+  core::Action a = pick_from_shelf();
+  for (core::ActionId id = 30; id > 20; --id) a.causes.push_back(id);
+  const auto back = from_wire(to_wire(a), plant());
+  ASSERT_NE(value(back), nullptr) << error(back);
+  EXPECT_EQ(std::get<0>(back).causes, (std::vector<core::ActionId>{23, 24, 25, 26, 27, 28, 29, 30}));
+}
+
+TEST(Convert, RefusesTooManyOrSenselessCauses) {
+  Command c = to_wire(pick_from_shelf());
+  c.causes(std::vector<uint64_t>(9, 7));
+  EXPECT_NE(refusal(from_wire(c, plant())).find("9 causes, at most 8"), std::string::npos);
+  c.causes({0});
+  EXPECT_NE(refusal(from_wire(c, plant())).find("cause 0 is not another action"), std::string::npos);
+  c.causes({42});
+  EXPECT_NE(refusal(from_wire(c, plant())).find("cause 42 is not another action"), std::string::npos);
 }
 
 TEST(Convert, EveryAgentAndPlaceKindRoundTrips) {

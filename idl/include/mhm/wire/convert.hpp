@@ -32,6 +32,11 @@ Checked<core::AgentId> from_wire(const AgentRef& a, const core::PlantConfig& cfg
 PlaceRef to_wire(const core::Place& p);
 Checked<core::Place> from_wire(const PlaceRef& p, const core::PlantConfig& cfg);
 
+// The wire's bound on Command::causes. Going to the wire keeps the latest
+// (highest) ids: an agent checks the physical precondition anyway, a cause
+// left off only shortens its wait.
+inline constexpr std::size_t kMaxCauses = 8;
+
 Command to_wire(const core::Action& a);
 Checked<core::Action> from_wire(const Command& c, const core::PlantConfig& cfg);
 

@@ -30,6 +30,7 @@ struct NetNode {
   TaskId task{0};
   NodeState state{NodeState::Waiting};
   std::vector<NodeId> parents;   // unfinished ones only
+  std::vector<NodeId> foreign_done;  // parents of other agents reported done
   std::vector<NodeId> children;
   // Agents whose chains this node is on: its own agent (unless unchained)
   // plus those it holds, e.g. the carousel during a pick at its port.
@@ -51,6 +52,9 @@ class ProceduralNet {
   void set_estimate(NodeId id, TimeUs estimate);
   // Removes a node reported done; its children lose a parent.
   void complete(NodeId id);
+  // The node's action as it is sent: its causes are its parents addressed to
+  // other agents, all reported done by then (core::Action::causes).
+  Action with_causes(NodeId id) const;
   // Removes a node (failed, or abandoned with its task); the nodes that came
   // after it on an agent chain inherit its parents, so order is kept.
   void remove(NodeId id);
