@@ -9,7 +9,7 @@ foreach(dir unit/config unit/core unit/sim unit/store sim)
 endforeach()
 if(MHM_WITH_DDS)
   # The wire types come with the DDS build.
-  foreach(dir unit/wire unit/clients unit/dashboard integration faults compose dashboard network)
+  foreach(dir unit/wire unit/agents unit/clients unit/dashboard integration faults compose dashboard network)
     add_subdirectory(${dir})
   endforeach()
 endif()
