@@ -420,7 +420,7 @@ struct Manager::Impl {
         if (it != requests.end() && it->second.status.state == RequestState::Assigned)
           publish(it->second, RequestState::Executing, it->second.status.reason, now);
       }
-      out.send(net.with_causes(id));
+      out.send(plan.net().with_causes(id));
     }
   }
 
