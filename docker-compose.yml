@@ -28,6 +28,7 @@ services:
     volumes:
       - "./launch/plant.yaml:/opt/mhm/plant.yaml:ro"
       - manager_state:/state
+    cpu_shares: 16384
   linear_element_0:
     <<: *mhm
     hostname: linear_element_0

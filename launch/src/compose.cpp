@@ -12,6 +12,11 @@ namespace {
 constexpr const char* kPlantInContainer = "/opt/mhm/plant.yaml";
 constexpr const char* kStateInContainer = "/state";
 constexpr int kDashboardPort = 8080;
+// The manager's CPU weight against the other containers' (1024 each): each
+// container is a CFS group of its own, so at 1024 a woken manager waits for
+// two dozen groups' turns (dispatch p99 158-167 ms on a loaded 2-core host,
+// 35-39 ms at this weight: docs/RESULTS.md, "Compose like a deployment").
+constexpr int kManagerCpuShares = 16384;
 
 std::string service_name(const std::string& process_name) {
   std::string s = process_name;
@@ -109,6 +114,7 @@ std::string compose_file(const core::PlantConfig& cfg, const std::string& plant_
       volumes.push_back(name + "_state");
       y << "      - " << volumes.back() << ":" << kStateInContainer << "\n";
     }
+    if (p.name == "manager") y << "    cpu_shares: " << kManagerCpuShares << "\n";
     if (p.name == kDashboardName)
       y << "    ports: [\"127.0.0.1:${MHM_DASHBOARD_PORT:-" << kDashboardPort
         << "}:" << kDashboardPort << "\"]\n";
