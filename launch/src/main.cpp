@@ -150,6 +150,8 @@ bool Launcher::on_exit(const Child& c, bool starting) {
     return true;
   }
   console.note(c.spec.name + " ended (" + how + ")" + (starting ? " while starting" : ""));
+  // The plant runs on without its view (a port in use, say): the line above says why.
+  if (c.spec.name == kDashboardName) return true;
   return !starting && c.spec.name != "manager";
 }
 
