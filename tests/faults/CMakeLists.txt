@@ -19,3 +19,23 @@ if(TARGET mhm_sim AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/overload_test.cpp)
                                                    MHM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_dependencies(overload_test mhm_sim)
 endif()
+# Device refusals counted in the loaded plant (issue 14): one run of each
+# under `faults`, ten of each under `soak`.
+if(TARGET mhm_it_support AND TARGET mhm_loadgen)
+  foreach(variant faults soak)
+    if(variant STREQUAL "faults")
+      set(runs 1)
+      set(timeout 300)
+    else()
+      set(runs 10)
+      set(timeout 2400)
+    endif()
+    mhm_gtest(refusal_${variant}_test LABEL ${variant} SOURCES refusal_test.cpp LIBS mhm_it_support
+      TIMEOUT ${timeout} PROPERTIES RESOURCE_LOCK mhm_whole_plant)
+    target_include_directories(refusal_${variant}_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+    target_compile_definitions(refusal_${variant}_test PRIVATE MHM_REFUSAL_RUNS=${runs}
+      MHM_LOADGEN_BIN="$<TARGET_FILE:mhm_loadgen>")
+    target_link_libraries(refusal_${variant}_test PRIVATE nlohmann_json::nlohmann_json)
+    add_dependencies(refusal_${variant}_test ${plant_binaries} mhm_loadgen)
+  endforeach()
+endif()

@@ -3,9 +3,12 @@
 // mirrored, interlocks, holds that time out into refusals.
 #include "mhm/agents/agent_loop.hpp"
 
+#include <algorithm>
+
 #include <gtest/gtest.h>
 
 #include "mhm/sim/devices.hpp"
+#include "mhm/wire/partitions.hpp"
 
 namespace mhm::agents {
 namespace {
@@ -245,6 +248,31 @@ TEST_F(AgentLoopTest, AnActionEndsAtItsScaledDuration) {
   EXPECT_EQ(reports(gripper.take()), std::vector<std::string>{std::to_string(move.id) + " ok"});
   EXPECT_EQ(gripper.plant().truth.gripper_level(0), 50);
   EXPECT_EQ(gripper.activity().actions_done, 1u);
+}
+
+// A cause is waited for only if its report can reach the agent: each agent
+// reads the reports of every peer whose ends its device's checks depend on.
+TEST(CauseReaders, EveryAgentReadsThePeersWhoseEndsItWaitsFor) {
+  const core::PlantConfig cfg;
+  const auto reads = [&](core::AgentId reader, core::AgentId peer) {
+    const auto peers = wire::peer_partitions(reader, cfg);
+    return std::find(peers.begin(), peers.end(), wire::partition_of(peer).front()) != peers.end();
+  };
+  for (int c = 0; c < cfg.columns; ++c) {
+    const auto gripper = core::linear_element(c);
+    EXPECT_TRUE(reads(gripper, core::carousel())) << "the rotation a pick or place at the port waits for";
+    for (int o = 0; o < cfg.columns; ++o) {
+      if (o != c) {
+        EXPECT_TRUE(reads(gripper, core::linear_element(o))) << "a disc another gripper put in a slot";
+      }
+    }
+    EXPECT_TRUE(reads(core::carousel(), gripper)) << "the pick or place at the port a rotation waits for";
+  }
+  for (int p = 0; p < cfg.players(); ++p) {
+    const auto gripper = core::linear_element(cfg.column_of_player(p));
+    EXPECT_TRUE(reads(core::player(p), gripper)) << "the place on the tray a load waits for";
+    EXPECT_TRUE(reads(gripper, core::player(p))) << "the eject a pick from the tray waits for";
+  }
 }
 
 }  // namespace
