@@ -230,7 +230,7 @@ int Agent::run(AgentSignals& signals) {
     if (current_ && Clock::now() >= current_->ends) finish_current();
     if (!current_) start_next();
     // A status every fifth of the lease, changed or not: the manager takes
-    // us for alive while they come (AgentDirectory in manager_node.hpp).
+    // us for alive while they come (AgentDirectory in agent_directory.hpp).
     if (Clock::now() >= status_written_ + status_refresh()) publish_status(true);
   }
   log("stopping");

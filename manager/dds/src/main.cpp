@@ -51,6 +51,8 @@ int main(int argc, char** argv) {
   options.time_scale = common.time_scale;
   // A restart waits for the agents' statuses up to a couple of lease periods.
   options.restart_wait_us = 3 * mhm::wire::limits_for(cfg).liveliness_lease.count() * 1000;
+  options.self = node.self();
+  options.lease = mhm::wire::limits_for(cfg).liveliness_lease;
   mhm::manager_dds::ManagerService service(cfg, node, options, std::move(store));
   node.listen([&service](mhm::manager_dds::ManagerEvent e) { service.post(std::move(e)); });
 

@@ -18,7 +18,8 @@ ManagerService::ManagerService(const core::PlantConfig& cfg, WireSink& sink, Ser
       sink_(sink),
       config_(cfg),
       store_(std::move(store)),
-      truth_(cfg) {
+      truth_(cfg),
+      agents_(cfg, options.self, options.lease) {
   if (!(options_.time_scale > 0.0)) throw std::invalid_argument("time_scale must be positive");
   if (!store_.store) {
     manager_ = std::make_unique<core::Manager>(cfg, static_cast<core::ManagerOutputs&>(*this), core_time(wall_clock()));
@@ -53,7 +54,8 @@ void ManagerService::run() {
     const auto steady = Clock::now();
     const auto until = deadline == core::kNever ? steady + std::chrono::hours(24 * 365)
                                                 : steady + std::chrono::microseconds(std::max<TimeUs>(0, deadline - wall));
-    if (auto event = queue_.pop_until(until)) {
+    // Silence is judged only after every queued fact is handled (below).
+    if (auto event = queue_.pop_until(std::min(until, agents_.next_deadline()))) {
       if (!handle(event->event, wall_clock(), event->at)) return;
       // Drain what arrived meanwhile before planning timers, so a burst of
       // reports is handled in order without a tick between each.
@@ -77,10 +79,10 @@ bool ManagerService::handle(const ManagerEvent& event, TimeUs wall_now) {
   now_wall_ = wall_now;
   const TimeUs now = core_time(wall_now);
   if (std::holds_alternative<Shutdown>(event)) return false;
-  if (const auto* status = std::get_if<wire::AgentStatus>(&event)) {
-    // Kept for a restart and an audit; not in the snapshot, so no new one
-    // for it (every agent refreshes its status each fifth of its lease).
-    if (auto why = truth_.saw(*status)) spdlog::warn("ignored an agent status: {}", *why);
+  if (std::holds_alternative<StatusHeard>(event) || std::holds_alternative<StatusLost>(event) ||
+      std::holds_alternative<CommandReaderMatch>(event) || std::holds_alternative<ReportWriterMatch>(event)) {
+    // Heard when handled: a status still queued is not silence.
+    on_fact(event, Clock::now());
     return true;
   }
   changed_ = true;
@@ -90,26 +92,51 @@ bool ManagerService::handle(const ManagerEvent& event, TimeUs wall_now) {
     handle_request_event(*request, now);
   } else if (const auto* report = std::get_if<wire::Report>(&event)) {
     call(now, [&] { on_report(*report); });
-  } else if (const auto* alive = std::get_if<AgentLiveliness>(&event)) {
-    on_liveliness(*alive, wall_now);
   }
   return true;
 }
 
+// Not in service until seen; that an agent not yet seen is out is no news,
+// so the core's notes of it are not logged.
 void ManagerService::mark_agents_unknown(TimeUs now) {
   if (!options_.agents_start_unknown) return;
+  quiet_ = true;
   for (const core::AgentId a : all_agents(config_)) manager_->on_agent_alive(a, false, now);
+  quiet_ = false;
+  spdlog::info("{} agents not yet seen: each enters service once ready", all_agents(config_).size());
 }
 
-void ManagerService::on_liveliness(const AgentLiveliness& a, TimeUs wall_now) {
-  if (a.seq != 0) {
-    std::uint64_t& latest = liveliness_seq_[a.agent];
-    if (a.seq <= latest) return;  // overtaken by a later change
-    latest = a.seq;
+void ManagerService::on_fact(const ManagerEvent& event, Clock::time_point steady_now) {
+  std::vector<Readiness> changes;
+  if (const auto* heard = std::get_if<StatusHeard>(&event)) {
+    // Kept for a restart and an audit; not in the snapshot, so no new one
+    // for it (every agent refreshes its status each fifth of its lease).
+    if (auto why = truth_.saw(heard->status)) spdlog::warn("ignored an agent status: {}", *why);
+    const bool first = agents_.never_seen(heard->agent);
+    changes = agents_.saw_status(heard->participant, heard->agent, heard->matched, steady_now);
+    if (first) spdlog::info("{} seen for the first time", core::to_string(heard->agent));
+  } else if (const auto* lost = std::get_if<StatusLost>(&event)) {
+    changes = agents_.status_lost(lost->participant);
+  } else if (const auto* command = std::get_if<CommandReaderMatch>(&event)) {
+    changes = agents_.command_reader(command->participant, command->partition, command->matched);
+  } else if (const auto* report = std::get_if<ReportWriterMatch>(&event)) {
+    changes = agents_.report_writer(report->participant, report->matched);
   }
-  spdlog::info("{} is {}", core::to_string(a.agent), a.alive ? "alive" : "gone");
+  on_readiness(changes, now_wall_);
+}
+
+void ManagerService::on_readiness(const std::vector<Readiness>& changes, TimeUs wall_now) {
+  if (changes.empty()) return;
+  changed_ = true;
+  if (restarting()) {
+    deferred_readiness_.insert(deferred_readiness_.end(), changes.begin(), changes.end());
+    return;
+  }
   const TimeUs now = core_time(wall_now);
-  call(now, [&] { manager_->on_agent_alive(a.agent, a.alive, now); });
+  for (const Readiness& r : changes) {
+    spdlog::info("{} is {}", core::to_string(r.agent), r.ready ? "alive" : "gone");
+    call(now, [&] { manager_->on_agent_alive(r.agent, r.ready, now); });
+  }
 }
 
 void ManagerService::on_report(const wire::Report& report) {
@@ -123,10 +150,21 @@ void ManagerService::on_report(const wire::Report& report) {
   manager_->on_report(received->report, core_time(now_wall_));
 }
 
-void ManagerService::on_time(TimeUs wall_now) {
+void ManagerService::on_time(TimeUs wall_now, Clock::time_point steady_now) {
   now_wall_ = wall_now;
   const TimeUs now = core_time(wall_now);
   if (restarting()) return;
+  on_readiness(agents_.judge(steady_now), wall_now);
+  if (agents_.host_suspected() != host_stalled_) {
+    host_stalled_ = agents_.host_suspected();
+    if (host_stalled_)
+      spdlog::warn("several agents silent together: the host or the network stalls; their verdict waits up to {} s",
+                   AgentDirectory::kHostStallLeases * options_.lease.count() / 1000.0);
+    else
+      spdlog::info("the agents are heard again");
+  }
+  // An agent that stays out of service for a missing link says which.
+  for (const auto& why : agents_.overdue(steady_now, std::chrono::seconds(5))) spdlog::warn("{}", why);
   if (manager_->next_wakeup() <= now) call(now, [&] { manager_->tick(now); });
   forget_old(wall_now);
   const bool due_on_change = changed_ && wall_now - last_snapshot_wall_ >= options_.snapshot_min_interval_us;
@@ -163,6 +201,7 @@ void ManagerService::publish(const core::RequestStatus& status) {
 }
 
 void ManagerService::note(TimeUs now, const std::string& text) {
+  if (quiet_) return;
   spdlog::info("[{:.3f}] {}", core::to_seconds(now), text);
 }
 

@@ -2,6 +2,8 @@
 // restart's wait for the agents, and the audit (issue 5).
 #include <spdlog/spdlog.h>
 
+#include <utility>
+
 #include "mhm/manager_dds/manager_service.hpp"
 #include "mhm/manager_dds/protocol.hpp"
 #include "mhm/manager_dds/request_handler.hpp"
@@ -29,6 +31,8 @@ void ManagerService::restart(TimeUs wall_now) {
   store_.stored.reset();
   // What arrived meanwhile, in order; an agent not heard from is taken for
   // dead until its status comes (the liveliness events then bring it back).
+  // Readiness first: the core's agents as the directory has them meanwhile.
+  on_readiness(std::exchange(deferred_readiness_, {}), wall_now);
   while (!deferred_.empty()) {
     const ManagerEvent e = std::move(deferred_.front());
     deferred_.pop_front();

@@ -3,3 +3,4 @@
 include(GoogleTest)
 include(MhmTests)
 mhm_gtest(manager_dds_test LABEL unit SOURCES adapter_test.cpp LIBS mhm_manager_dds TIMEOUT 30)
+mhm_gtest(agent_directory_test LABEL unit SOURCES agent_directory_test.cpp LIBS mhm_manager_dds TIMEOUT 30)

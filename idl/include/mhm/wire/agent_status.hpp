@@ -16,6 +16,7 @@
 #include "mhm/core/plant_state.hpp"
 #include "mhm/core/types.hpp"
 #include "mhm/wire/convert.hpp"
+#include "mhm/wire/matched.hpp"
 
 namespace mhm::wire {
 
@@ -23,13 +24,6 @@ enum class AgentState : std::uint8_t { Idle, Busy, Jammed, OutOfService };
 
 inline constexpr std::size_t kMaxStatusContents = 1024;  // the IDL's sequence bound
 
-// What the agent's endpoints matched of one participant (mhm.idl EndpointMatch).
-struct Matched {
-  std::uint16_t command_writers{0};
-  std::uint16_t report_readers{0};
-  std::uint16_t report_writers{0};
-  bool operator==(const Matched&) const = default;
-};
 using Participant = eprosima::fastrtps::rtps::GuidPrefix_t;
 using MatchedBy = std::map<Participant, Matched>;
 inline constexpr std::size_t kMaxStatusMatched = 32;  // the IDL's sequence bound

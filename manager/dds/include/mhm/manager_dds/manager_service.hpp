@@ -21,6 +21,7 @@
 
 #include "mhm/wire/types.hpp"
 #include "mhm/core/manager.hpp"
+#include "mhm/manager_dds/agent_directory.hpp"
 #include "mhm/manager_dds/event_queue.hpp"
 #include "mhm/manager_dds/latency.hpp"
 #include "mhm/manager_dds/store_bridge.hpp"
@@ -30,17 +31,33 @@ namespace mhm::manager_dds {
 
 using core::TimeUs;
 
-// An agent's liveliness as the AgentStatus reader saw it.
-struct AgentLiveliness {
+// Facts the DDS listeners post for the AgentDirectory, GUIDs already plain.
+// An agent's status: its truth (a restart, an audit) and what it matched.
+struct StatusHeard {
+  Participant participant;
   core::AgentId agent;
-  bool alive{true};
-  // AgentDirectory's order of its changes: they are posted from several
-  // threads, so an older one may arrive later and is then dropped. 0: none.
-  std::uint64_t seq{0};
+  MatchedBy matched;
+  wire::AgentStatus status;
+};
+// A status writer removed (an orderly stop).
+struct StatusLost {
+  Participant participant;
+};
+// The manager's command writer of `partition` matched (or lost) a reader.
+struct CommandReaderMatch {
+  Participant participant;
+  core::AgentId partition;
+  bool matched{false};
+};
+// The manager's report reader matched (or lost) a writer.
+struct ReportWriterMatch {
+  Participant participant;
+  bool matched{false};
 };
 struct Shutdown {};
 
-using ManagerEvent = std::variant<wire::UserRequest, wire::Report, AgentLiveliness, Shutdown, wire::AgentStatus>;
+using ManagerEvent = std::variant<wire::UserRequest, wire::Report, StatusHeard, StatusLost, CommandReaderMatch,
+                                  ReportWriterMatch, Shutdown>;
 
 // Everything the manager writes. Calls come from the manager thread only.
 class WireSink {
@@ -65,6 +82,8 @@ struct ServiceOptions {
   // sent before would be lost.
   bool agents_start_unknown{true};
   TimeUs restart_wait_us{3'000'000};         // a restart waits this long at most for every agent's status
+  Participant self{};                        // the manager's own participant (AgentDirectory)
+  std::chrono::milliseconds lease{1000};     // an agent status's lease (QosLimits::liveliness_lease)
 };
 
 class ManagerService : private core::ManagerOutputs {
@@ -89,8 +108,10 @@ class ManagerService : private core::ManagerOutputs {
   bool handle(const ManagerEvent& event, TimeUs wall_now, Clock::time_point arrived);
   const LatencyWindow& request_latency() const { return request_latency_; }
   const LatencyWindow& report_latency() const { return report_latency_; }
-  void on_time(TimeUs wall_now);
+  // Timers, and the agents' silence judged at `steady_now` (AgentDirectory::judge).
+  void on_time(TimeUs wall_now, Clock::time_point steady_now = Clock::now());
   TimeUs next_deadline(TimeUs wall_now) const;
+  const AgentDirectory& agents() const { return agents_; }
 
   const core::Manager& manager() const { return *manager_; }
   // A restart waits for the agents' statuses before the Manager exists.
@@ -106,8 +127,9 @@ class ManagerService : private core::ManagerOutputs {
   void note(TimeUs now, const std::string& text) override;
 
   void on_report(const wire::Report& report);
-  void on_liveliness(const AgentLiveliness& a, TimeUs wall_now);
-  std::map<core::AgentId, std::uint64_t> liveliness_seq_;  // the latest applied, per agent
+  // A fact for the directory; its readiness changes reach the core.
+  void on_fact(const ManagerEvent& event, Clock::time_point steady_now);
+  void on_readiness(const std::vector<Readiness>& changes, TimeUs wall_now);
   void mark_agents_unknown(TimeUs now);
   void handle_request_event(const wire::UserRequest& request, TimeUs now);
   wire::UserReply audit(const wire::UserRequest& request, TimeUs now);
@@ -151,7 +173,11 @@ class ManagerService : private core::ManagerOutputs {
   StoreStart store_;
   std::unique_ptr<store::StoreOutputs> store_outputs_;
   AgentTruth truth_;
-  std::deque<ManagerEvent> deferred_;  // arrived while restarting
+  AgentDirectory agents_;
+  bool host_stalled_{false};             // many agents silent together, as last told
+  bool quiet_{false};                    // the core's notes of agents never seen are not news
+  std::deque<ManagerEvent> deferred_;    // arrived while restarting
+  std::vector<Readiness> deferred_readiness_;  // changed while restarting
   std::unique_ptr<core::Manager> manager_;
   std::deque<Finished> finished_;
   std::optional<core::ManagerSnapshot> last_snapshot_;
