@@ -155,13 +155,15 @@ void ManagerService::on_time(TimeUs wall_now, Clock::time_point steady_now) {
   const TimeUs now = core_time(wall_now);
   if (restarting()) return;
   on_readiness(agents_.judge(steady_now), wall_now);
-  if (agents_.host_suspected() != host_stalled_) {
-    host_stalled_ = agents_.host_suspected();
-    if (host_stalled_)
-      spdlog::warn("several agents silent together: the host or the network stalls; their verdict waits up to {} s",
-                   AgentDirectory::kHostStallLeases * options_.lease.count() / 1000.0);
-    else
-      spdlog::info("the agents are heard again");
+  // Told when it starts, at most every 10 s: a loaded host stalls often.
+  if (agents_.host_suspected() && !host_stalled_ && steady_now - stall_told_ >= std::chrono::seconds(10)) {
+    stall_told_ = steady_now;
+    host_stalled_ = true;
+    spdlog::warn("several agents silent together: the host or the network stalls; their verdict waits up to {} s",
+                 AgentDirectory::kHostStallLeases * options_.lease.count() / 1000.0);
+  } else if (!agents_.host_suspected() && host_stalled_) {
+    host_stalled_ = false;
+    spdlog::info("the agents are heard again");
   }
   // An agent that stays out of service for a missing link says which.
   for (const auto& why : agents_.overdue(steady_now, std::chrono::seconds(5))) spdlog::warn("{}", why);

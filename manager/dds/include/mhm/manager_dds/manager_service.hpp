@@ -175,6 +175,7 @@ class ManagerService : private core::ManagerOutputs {
   AgentTruth truth_;
   AgentDirectory agents_;
   bool host_stalled_{false};             // many agents silent together, as last told
+  Clock::time_point stall_told_{};       // when that was last told
   bool quiet_{false};                    // the core's notes of agents never seen are not news
   std::deque<ManagerEvent> deferred_;    // arrived while restarting
   std::vector<Readiness> deferred_readiness_;  // changed while restarting
