@@ -213,7 +213,7 @@ int Agent::run(AgentSignals& signals) {
     loop_.tick(Clock::now());
     flush();
     // A status every fifth of the lease, changed or not: the manager takes
-    // us for alive while they come (AgentDirectory in manager_node.hpp).
+    // us for alive while they come (AgentDirectory in agent_directory.hpp).
     if (Clock::now() >= status_written_ + status_refresh()) publish_status(true);
   }
   log("stopping");
