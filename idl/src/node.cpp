@@ -8,9 +8,11 @@
 #include <algorithm>
 #include <cctype>
 #include <iostream>
+#include <sstream>
 #include <stdexcept>
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <fastdds/rtps/attributes/ServerAttributes.h>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
@@ -111,6 +113,29 @@ std::vector<std::string> own_addresses() {
   return out;
 }
 
+// Discovery events of other participants into the LinkWatch (a Fast DDS
+// thread: it only records).
+class Node::DiscoveryListener : public dds::DomainParticipantListener {
+ public:
+  explicit DiscoveryListener(Node& node) : node_(node) {}
+  void on_participant_discovery(dds::DomainParticipant*,
+                                eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override {
+    using Status = eprosima::fastrtps::rtps::ParticipantDiscoveryInfo::DISCOVERY_STATUS;
+    std::ostringstream guid;
+    guid << info.info.m_guid.guidPrefix;
+    std::lock_guard<std::mutex> lock(node_.watch_mutex_);
+    switch (info.status) {
+      case Status::DISCOVERED_PARTICIPANT: node_.watch_.discovered(guid.str()); break;
+      case Status::DROPPED_PARTICIPANT: node_.watch_.dropped(guid.str(), info.info.m_participantName.to_string()); break;
+      case Status::REMOVED_PARTICIPANT: node_.watch_.left(guid.str()); break;
+      case Status::CHANGED_QOS_PARTICIPANT: break;
+    }
+  }
+
+ private:
+  Node& node_;
+};
+
 std::variant<std::unique_ptr<Node>, NodeError> Node::create(const NodeOptions& options) {
   if (options.domain < 0 || options.domain > kMaxDomain) {
     return NodeError{"DDS domain " + std::to_string(options.domain) + " is out of range (0.." +
@@ -145,8 +170,10 @@ std::optional<NodeError> Node::start() {
   qos.wire_protocol().builtin.discovery_config.leaseDuration_announcementperiod =
       eprosima::fastrtps::Duration_t(1, 0);
   if (auto err = choose_discovery(qos)) return err;
+  // Discovery events only (no status mask): data stays with each entity's own listener.
+  discovery_listener_ = std::make_unique<DiscoveryListener>(*this);
   participant_ = dds::DomainParticipantFactory::get_instance()->create_participant(
-      static_cast<dds::DomainId_t>(options_.domain), qos);
+      static_cast<dds::DomainId_t>(options_.domain), qos, discovery_listener_.get(), dds::StatusMask::none());
   if (!participant_) {
     return NodeError{"cannot create a DDS participant on domain " + std::to_string(options_.domain) +
                      " with transport " + to_string(options_.transport)};
@@ -201,6 +228,8 @@ std::optional<NodeError> Node::choose_discovery(dds::DomainParticipantQos& qos) 
                " (no multicast, participant ids 0.." + std::to_string(kInitialPeersRange - 1) + " probed)";
   return std::nullopt;
 }
+
+Node::Node(NodeOptions options) : options_(std::move(options)) {}
 
 Node::~Node() {
   if (!participant_) return;

@@ -78,8 +78,8 @@ finish_load() {
 import json, sys
 s = json.load(sys.stdin)
 answered = s["accepted"] + s["rejected"] + s["no_free_post"]
-# A request on a column whose board was cut ends failed, with the
-# manager's reason (a withdrawal); none may go unanswered.
+# A request on a column whose board was cut ends failed, with the reason
+# the manager gives (a withdrawal); none may go unanswered.
 ok = answered == s["requests"] and s["served"] > 0
 sys.exit(0 if ok else 1)' || fail "$1: requests unanswered or none served: $summary"
 }

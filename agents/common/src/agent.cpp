@@ -123,8 +123,8 @@ void Agent::open_endpoints() {
 // never delivers our statuses again (docs/ARCHITECTURE.md, "When an agent is
 // dead"). A new participant is discovered afresh by everyone; our own state
 // is kept.
-void Agent::rejoin(const AgentSignals& signals) {
-  log("stalled for about the participant lease: joining again as a new participant");
+void Agent::rejoin(const AgentSignals& signals, const std::string& why) {
+  log(why + ": joining again as a new participant");
   const wire::NodeOptions options = node_->options();
   report_writer_ = {};
   status_writer_ = {};
@@ -218,7 +218,10 @@ int Agent::run(AgentSignals& signals) {
   Clock::time_point last_turn = Clock::now();
   while (!signals.stop.load()) {
     // A turn takes at most kPollPeriod; a gap this long is the whole process stalled.
-    if (Clock::now() - last_turn > wire::kParticipantLease - std::chrono::seconds(2)) rejoin(signals);
+    if (Clock::now() - last_turn > wire::kParticipantLease - std::chrono::seconds(2))
+      rejoin(signals, "stalled for about the participant lease");
+    // A link lost one way past the participant lease (mhm/wire/link_watch.hpp).
+    else if (auto why = node_->one_sided()) rejoin(signals, *why);
     if (!node_) break;
     last_turn = Clock::now();
     arm_from(signals);

@@ -7,6 +7,7 @@
 #include <chrono>
 #include <map>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <string>
 #include <variant>
@@ -23,6 +24,7 @@
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
+#include "mhm/wire/link_watch.hpp"
 #include "mhm/wire/types.hpp"
 
 namespace mhm::wire {
@@ -138,9 +140,15 @@ class Node {
   // the unicast peers it probes (with the own host's), or the server.
   const std::string& discovery() const { return discovery_; }
   dds::DomainParticipant* participant() const { return participant_; }
+  // Why this participant should be replaced by a new one (LinkWatch: a
+  // participant dropped by its lease is heard again), once; nullopt if not.
+  std::optional<std::string> one_sided() {
+    std::lock_guard<std::mutex> lock(watch_mutex_);
+    return watch_.take_reason();
+  }
 
  private:
-  explicit Node(NodeOptions options) : options_(std::move(options)) {}
+  explicit Node(NodeOptions options);
   std::optional<NodeError> start();
 
   template <class T>
@@ -156,9 +164,13 @@ class Node {
   dds::Subscriber* subscriber_in(const Partitions& partitions);
 
   std::optional<NodeError> choose_discovery(dds::DomainParticipantQos& qos);
+  class DiscoveryListener;
 
   NodeOptions options_;
   std::string discovery_{"multicast"};
+  std::mutex watch_mutex_;  // the discovery thread feeds watch_
+  LinkWatch watch_;
+  std::unique_ptr<DiscoveryListener> discovery_listener_;  // outlives participant_
   dds::DomainParticipant* participant_{nullptr};
   std::map<Partitions, dds::Publisher*> publishers_;   // {} is the default partition
   std::map<Partitions, dds::Subscriber*> subscribers_;

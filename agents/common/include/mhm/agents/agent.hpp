@@ -119,7 +119,7 @@ class Agent {
   void handle(const PeerStatus& s);
   void handle(const Match& m);
   void open_endpoints();
-  void rejoin(const AgentSignals& signals);
+  void rejoin(const AgentSignals& signals, const std::string& why);
   void start_next();
   void finish_current();
   void arm_from(AgentSignals& signals);
