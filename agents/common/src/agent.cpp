@@ -138,6 +138,7 @@ void Agent::rejoin(const AgentSignals& signals, const std::string& why) {
     std::erase_if(events_, [](const Event& e) { return std::holds_alternative<Match>(e); });
   }
   activity_.matched.clear();
+  manager_link_.reset();
   // Peers' reports of the stall are lost to us: learn their parts again from
   // their statuses, as at a start, and hold no interlock from before (the
   // manager gives us nothing until we are back in service).
@@ -222,6 +223,7 @@ int Agent::run(AgentSignals& signals) {
       rejoin(signals, "stalled for about the participant lease");
     // A link lost one way past the participant lease (mhm/wire/link_watch.hpp).
     else if (auto why = node_->one_sided()) rejoin(signals, *why);
+    else if (auto gap = manager_link_.check(activity_.matched, Clock::now())) rejoin(signals, *gap);
     if (!node_) break;
     last_turn = Clock::now();
     arm_from(signals);

@@ -27,6 +27,7 @@
 
 #include <fastdds/dds/common/InstanceHandle.hpp>
 
+#include "mhm/agents/manager_link_watch.hpp"
 #include "mhm/sim/devices.hpp"
 #include "mhm/wire/agent_status.hpp"
 #include "mhm/wire/node.hpp"
@@ -149,6 +150,8 @@ class Agent {
   std::optional<wire::AgentStatus> last_status_;
   Clock::time_point status_written_{};         // refreshed every status_refresh()
   std::optional<wire::AgentStatus> last_saved_;  // what the --state-file holds
+
+  ManagerLinkWatch manager_link_{std::chrono::seconds(3)};  // a manager that reads us but no longer writes
 
   std::unique_ptr<Listener> listener_;
   wire::Writer<wire::Report> report_writer_;
