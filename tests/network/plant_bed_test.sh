@@ -69,7 +69,11 @@ cut_both() {
   say "cut both ways $secs s: player/3 out after $((out - cut)) ms, back $((back - healed)) ms after the link returned"
   # Bounds with room for a loaded host (the figures are measured, not the test).
   [ $((out - cut)) -le "${MHM_BED_OUT_MS:-3000}" ] || fail "cut $secs s: out of service after $((out - cut)) ms"
-  [ $((back - healed)) -le "${MHM_BED_BACK_MS:-4000}" ] || fail "cut $secs s: back after $((back - healed)) ms"
+  # Past the participant lease every agent joins again as a new participant
+  # (wire::LinkWatch), which costs a rediscovery: a longer bound.
+  local bound=${MHM_BED_BACK_MS:-4000}
+  [ "$secs" -lt 10 ] || bound=${MHM_BED_BACK_LONG_MS:-8000}
+  [ $((back - healed)) -le "$bound" ] || fail "cut $secs s: back after $((back - healed)) ms"
   wait_status '"out_of_service":\[\]' 10 || fail "cut $secs s: not every agent is back: $(status_json)"
 }
 
