@@ -28,6 +28,7 @@
 #include <variant>
 
 #include "mhm/agents/agent_loop.hpp"
+#include "mhm/agents/manager_link_watch.hpp"
 #include "mhm/wire/agent_status.hpp"
 #include "mhm/wire/node.hpp"
 #include "mhm/wire/qos.hpp"
@@ -107,7 +108,7 @@ class Agent {
   void handle(const Event& e, Clock::time_point now);
   void handle(const Match& m);
   void open_endpoints();
-  void rejoin(const AgentSignals& signals);
+  void rejoin(const AgentSignals& signals, const std::string& why);
   void arm_from(AgentSignals& signals);
   void flush();  // writes what the loop gave out
   void publish_status(bool force = false);
@@ -128,6 +129,8 @@ class Agent {
   std::optional<wire::AgentStatus> last_status_;
   Clock::time_point status_written_{};           // refreshed every status_refresh()
   std::optional<wire::AgentStatus> last_saved_;  // what the --state-file holds
+
+  ManagerLinkWatch manager_link_{std::chrono::seconds(3)};  // a manager that reads us but no longer writes
 
   std::unique_ptr<Listener> listener_;
   wire::Writer<wire::Report> report_writer_;
