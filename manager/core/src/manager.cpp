@@ -19,6 +19,7 @@
 #include <unordered_map>
 
 #include "mhm/core/agent_service.hpp"
+#include "mhm/core/executor.hpp"
 #include "mhm/core/high_level_planner.hpp"
 #include "mhm/core/housekeeper.hpp"
 #include "mhm/core/low_level_planner.hpp"
@@ -85,6 +86,7 @@ struct Manager::Impl {
         current(std::move(initial)),
         plan(current),
         low_level(cfg, timing, plan, out),
+        executor(cfg, timing, plan, service, out),
         by_disc(ix(c.discs), 0),
         by_post(ix(c.posts), 0),
         uncertain(ix(c.discs), false),
@@ -100,8 +102,10 @@ struct Manager::Impl {
   UserRegistry users;
   HighLevelPlanner planner;
   PlantState current;
+  AgentService service;
   Plan plan;
   LowLevelPlanner low_level;
+  Executor executor;
 
   std::map<RequestId, RequestRecord> requests;
   std::deque<RequestStatus> finals;
@@ -109,10 +113,8 @@ struct Manager::Impl {
   std::vector<RequestId> by_disc;
   std::vector<RequestId> by_post;
   std::vector<bool> uncertain;
-  AgentService service;
   std::map<AgentId, int> failures;
   std::map<DiscId, int> disc_failures;  // failed actions on a disc since its last success
-  std::set<AgentId> busy;
   std::vector<TimeUs> idle_since;
   std::vector<bool> settled;
 
@@ -396,48 +398,18 @@ struct Manager::Impl {
 
   // ------------------------------------------------------------- executor
   void dispatch(TimeUs now) {
-    // Copy: sending never changes readiness, but a synchronous refusal might.
-    const std::vector<NodeId> ready(plan.net().ready().begin(), plan.net().ready().end());
-    for (NodeId id : ready) {
-      const NetNode* n = plan.net().find(id);
-      if (n == nullptr || n->state != NodeState::Waiting) continue;
-      const AgentId agent = n->action.agent;
-      if (busy.contains(agent) || !in_service(agent)) continue;
-      // The agent is idle and every action before it on its chain is done,
-      // so the current state says exactly where it starts from: estimate the
-      // motion again (an earlier plan may have been withdrawn since).
-      if (n->action.kind == ActionKind::Move)
-        plan.set_estimate(id, timing.move(current.gripper_level(agent.index), n->action.level));
-      else if (n->action.kind == ActionKind::Rotate)
-        plan.set_estimate(id, timing.rotate(current.carousel_angle(), n->action.angle_deg));
-      const double allowed = cfg.planner.timeout_factor * to_seconds(n->action.estimate) +
-                             cfg.planner.timeout_margin_s;
-      plan.mark_sent(id, now, now + from_seconds(allowed));
-      busy.insert(agent);
-      const Task task = plan.task_copy(n->task);
-      if (task.kind == TaskKind::Deliver) {
-        auto it = requests.find(task.request);
-        if (it != requests.end() && it->second.status.state == RequestState::Assigned)
-          publish(it->second, RequestState::Executing, it->second.status.reason, now);
-      }
-      out.send(n->action);
-    }
+    executor.dispatch(now, [&](const Task& task) {
+      if (task.kind != TaskKind::Deliver) return;
+      auto it = requests.find(task.request);
+      if (it != requests.end() && it->second.status.state == RequestState::Assigned)
+        publish(it->second, RequestState::Executing, it->second.status.reason, now);
+    });
   }
 
   void on_report(const ActionReport& r, TimeUs now) {
-    const NetNode* found = plan.net().find(r.id);
-    if (found == nullptr || found->state != NodeState::Sent) {
-      note(now, "ignored a report for unknown or unsent action " + std::to_string(r.id) + " from " +
-                    to_string(r.agent));
-      return;
-    }
-    if (found->action.agent != r.agent) {
-      note(now, "ignored a report for action " + std::to_string(r.id) + " from " +
-                    to_string(r.agent) + ": it was sent to " + to_string(found->action.agent));
-      return;
-    }
-    const NetNode n = *found;
-    busy.erase(n.action.agent);
+    auto accepted = executor.accept(r);
+    if (const auto* ignored = std::get_if<std::string>(&accepted)) return note(now, *ignored);
+    const NetNode n = std::get<NetNode>(std::move(accepted));
     if (!r.ok) {
       fault(n, r.reason.empty() ? "failed" : r.reason, false, now);
     } else {
@@ -675,12 +647,9 @@ struct Manager::Impl {
   }
 
   void check_timeouts(TimeUs now) {
-    std::vector<NetNode> late;
-    for (const auto& [id, n] : plan.net().nodes())
-      if (n.state == NodeState::Sent && n.deadline <= now) late.push_back(n);
-    for (const NetNode& n : late) {
+    for (const NetNode& n : executor.overdue(now)) {
       if (plan.net().find(n.action.id) == nullptr) continue;
-      busy.erase(n.action.agent);
+      executor.release(n.action.agent);
       fault(n, "timed out", true, now);
     }
   }
@@ -693,7 +662,7 @@ struct Manager::Impl {
   bool column_idle(int c) const {
     const AgentId le = linear_element(c);
     return in_service(le) && planner.pending(c).empty() && plan.net().waiting_on(le) == 0 &&
-           !busy.contains(le) && plan.predicted().gripper(c) == kNoDisc;
+           !executor.busy(le) && plan.predicted().gripper(c) == kNoDisc;
   }
 
   void housekeep(TimeUs now) {
@@ -1141,11 +1110,8 @@ void Manager::on_agent_alive(AgentId a, bool alive, TimeUs now) {
     // unknown outcome that makes its disc uncertain (so its request fails
     // with the reason rather than being planned again for a disc nobody can
     // promise); then the rest of its work goes back to the planner.
-    std::vector<NetNode> lost;
-    for (const auto& [id, n] : impl_->plan.net().nodes())
-      if (n.state == NodeState::Sent && n.action.agent == a) lost.push_back(n);
-    for (const NetNode& n : lost) {
-      impl_->busy.erase(a);
+    for (const NetNode& n : impl_->executor.in_flight_on(a)) {
+      impl_->executor.release(a);
       impl_->fault(n, "agent died during the action", true, now);
     }
     impl_->take_out(a, OutOfService::Dead, "its process is gone (liveliness lost)", now);
@@ -1165,10 +1131,7 @@ void Manager::tick(TimeUs now) {
 }
 
 TimeUs Manager::next_wakeup() const {
-  TimeUs due = impl_->housekeeping_due();
-  for (const auto& [id, n] : impl_->plan.net().nodes())
-    if (n.state == NodeState::Sent) due = std::min(due, n.deadline);
-  return due;
+  return std::min(impl_->housekeeping_due(), impl_->executor.next_deadline());
 }
 
 const PlantConfig& Manager::config() const { return impl_->cfg; }

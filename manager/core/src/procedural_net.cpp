@@ -22,7 +22,11 @@ NodeId ProceduralNet::add(Action a, TaskId task, std::span<const NodeId> after,
     ++waiting_[agent];
   }
   for (NodeId p : after) add_parent(p);
-  for (NodeId p : n.parents) nodes_.at(p).children.push_back(id);
+  for (NodeId p : n.parents) {
+    NetNode& parent = nodes_.at(p);
+    parent.children.push_back(id);
+    if (parent.action.agent != n.action.agent) n.causes.push_back(p);
+  }
   update_ready(id, n);
   nodes_.emplace(id, std::move(n));
   return id;
@@ -31,6 +35,11 @@ NodeId ProceduralNet::add(Action a, TaskId task, std::span<const NodeId> after,
 const NetNode* ProceduralNet::find(NodeId id) const {
   auto it = nodes_.find(id);
   return it == nodes_.end() ? nullptr : &it->second;
+}
+
+std::vector<ActionId> ProceduralNet::causes_of(NodeId id) const {
+  const NetNode* n = find(id);
+  return n == nullptr ? std::vector<ActionId>{} : n->causes;
 }
 
 void ProceduralNet::update_ready(NodeId id, const NetNode& n) {

@@ -77,6 +77,7 @@ class Plan {
 
   const ProceduralNet& net() const { return net_; }
   const PlantState& predicted() const { return predicted_; }
+  const PlantState& current() const { return current_; }
   // The current state after the actions in flight.
   PlantState virtual_state() const;
   // Changes whenever the predicted state may have: caches keyed on it are valid while it holds.

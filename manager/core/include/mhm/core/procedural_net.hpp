@@ -34,6 +34,8 @@ struct NetNode {
   // Agents whose chains this node is on: its own agent (unless unchained)
   // plus those it holds, e.g. the carousel during a pick at its port.
   std::vector<AgentId> chains;
+  // Its parents when added that are addressed to other agents (the hand-offs it waits for).
+  std::vector<NodeId> causes;
   TimeUs sent_at{0};
   TimeUs deadline{kNever};
 };
@@ -45,6 +47,8 @@ class ProceduralNet {
   NodeId add(Action a, TaskId task, std::span<const NodeId> after, std::vector<AgentId> chains);
 
   const NetNode* find(NodeId id) const;
+  // The actions of other agents `id` waits for (or waited for, once they are done).
+  std::vector<ActionId> causes_of(NodeId id) const;
   // Nodes waiting whose parents are all done, in the order they were added.
   const std::set<NodeId>& ready() const { return ready_; }
   void mark_sent(NodeId id, TimeUs now, TimeUs deadline);

@@ -6,6 +6,7 @@
 #include <compare>
 #include <cstdint>
 #include <string>
+#include <vector>
 
 namespace mhm::core {
 
@@ -91,6 +92,9 @@ struct Action {
   std::int32_t player{-1};
   PostId post{-1};
   TimeUs estimate{0};  // expected duration from the timing model
+  // Filled at dispatch: the actions of other agents this one waited for in
+  // the procedural net (its parents there addressed to other agents).
+  std::vector<ActionId> causes;
 };
 
 // End-of-action report sent by the agent that executed `id`.
