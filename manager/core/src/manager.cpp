@@ -20,6 +20,7 @@
 
 #include "mhm/core/agent_service.hpp"
 #include "mhm/core/executor.hpp"
+#include "mhm/core/fault_policy.hpp"
 #include "mhm/core/high_level_planner.hpp"
 #include "mhm/core/housekeeper.hpp"
 #include "mhm/core/low_level_planner.hpp"
@@ -43,13 +44,6 @@ struct RequestRecord {
   int attempts{0};
 };
 
-constexpr int kMaxAttempts = 2;         // a request is tried again once after a fault
-constexpr int kFailuresOutOfService = 3;  // consecutive failed actions take an agent out
-// Consecutive failed actions on one disc (by any agents) make it uncertain:
-// the devices disagree with where the manager believes it is (a gripper
-// finds a player empty that should hold it), and retrying the same plan
-// would go on for ever. An audit finds it.
-constexpr int kFailuresUncertain = 3;
 constexpr std::size_t kFinalKept = 2048;  // ended requests still answered by request()
 
 const char* mode_name(PlayerMode m) {
@@ -89,7 +83,7 @@ struct Manager::Impl {
         executor(cfg, timing, plan, service, out),
         by_disc(ix(c.discs), 0),
         by_post(ix(c.posts), 0),
-        uncertain(ix(c.discs), false),
+        faults(c.discs),
         idle_since(ix(c.columns), kNever),
         settled(ix(c.columns), false),
         start(now) {}
@@ -112,9 +106,7 @@ struct Manager::Impl {
   std::unordered_map<UserId, RequestId> by_user;
   std::vector<RequestId> by_disc;
   std::vector<RequestId> by_post;
-  std::vector<bool> uncertain;
-  std::map<AgentId, int> failures;
-  std::map<DiscId, int> disc_failures;  // failed actions on a disc since its last success
+  FaultPolicy faults;
   std::vector<TimeUs> idle_since;
   std::vector<bool> settled;
 
@@ -284,7 +276,7 @@ struct Manager::Impl {
 
   std::optional<Route> route_deliver(const MacroAction& m) const {
     const DiscId d = m.disc;
-    if (uncertain[ix(d)]) return std::nullopt;
+    if (faults.uncertain(d)) return std::nullopt;
     const Place src = plan.predicted().where(d);
     if (src.kind == PlaceKind::Player || src.kind == PlaceKind::None) return std::nullopt;  // in transit
     const int a = acquiring_column(d, m.column);
@@ -413,8 +405,7 @@ struct Manager::Impl {
     if (!r.ok) {
       fault(n, r.reason.empty() ? "failed" : r.reason, false, now);
     } else {
-      failures[n.action.agent] = 0;
-      if (n.action.disc != kNoDisc) disc_failures.erase(n.action.disc);
+      faults.on_success(n.action);
       if (auto err = current.apply(n.action))
         note(now, "report of " + to_string(n.action.agent) + " contradicts the manager's state: " + *err);
       else if (n.action.disc != kNoDisc &&
@@ -473,20 +464,18 @@ struct Manager::Impl {
     const AgentId agent = n.action.agent;
     const std::string what = to_string(agent) + " " + to_string(n.action.kind) + ": " + reason;
     note(now, "fault: " + what);
+    // The order matters: a timeout's disc is uncertain before its agent goes
+    // out of service; a failure takes the agent out before its disc's doubt.
     if (timed_out) {
       // The outcome is unknown: the disc it handled is not promised to
       // anyone until an audit finds it, and the agent is out of service.
-      if (n.action.disc != kNoDisc && current.known_disc(n.action.disc)) uncertain[ix(n.action.disc)] = true;
+      (void)faults.disc_failed(n.action, true);
       fail_waiting_for_uncertain(now);
-      take_out(agent, OutOfService::Faulted, "no end-of-action report for action " + std::to_string(n.action.id), now);
+      take_out(agent, OutOfService::Faulted, *faults.agent_failed(n.action, true), now);
     } else {
-      if (++failures[agent] >= kFailuresOutOfService)
-        take_out(agent, OutOfService::Faulted, std::to_string(failures[agent]) + " failed actions in a row", now);
-      const DiscId d = n.action.disc;
-      if (d != kNoDisc && current.known_disc(d) && ++disc_failures[d] >= kFailuresUncertain && !uncertain[ix(d)]) {
-        note(now, "disc " + std::to_string(d) + ": " + std::to_string(disc_failures[d]) +
-                      " failed actions in a row: its whereabouts are uncertain until an audit");
-        uncertain[ix(d)] = true;
+      if (auto why = faults.agent_failed(n.action, false)) take_out(agent, OutOfService::Faulted, *why, now);
+      if (auto why = faults.disc_failed(n.action, false)) {
+        note(now, *why);
         fail_waiting_for_uncertain(now);
       }
     }
@@ -501,7 +490,7 @@ struct Manager::Impl {
   void fail_waiting_for_uncertain(TimeUs now) {
     std::vector<RequestId> doomed;
     for (const auto& [id, rec] : requests)
-      if (rec.macro != 0 && uncertain[ix(rec.status.disc)]) doomed.push_back(id);
+      if (rec.macro != 0 && faults.uncertain(rec.status.disc)) doomed.push_back(id);
     for (RequestId id : doomed) {
       auto it = requests.find(id);
       planner.remove(it->second.macro);
@@ -526,7 +515,7 @@ struct Manager::Impl {
       finish_record(rit);
       return;
     }
-    if (++rec.attempts < kMaxAttempts && !uncertain[ix(rec.status.disc)]) {
+    if (++rec.attempts < FaultPolicy::kMaxAttempts && !faults.uncertain(rec.status.disc)) {
       queue_deliver(rec, now);
       publish(rec, RequestState::Queued, "replanned after a fault: " + why, now);
     } else {
@@ -564,7 +553,7 @@ struct Manager::Impl {
   void recover_orphans(TimeUs now) {
     for (DiscId d = 0; d < plan.predicted().discs(); ++d) {
       const Place w = plan.predicted().where(d);
-      if (w.kind == PlaceKind::Shelf || w.kind == PlaceKind::None || uncertain[ix(d)]) continue;
+      if (w.kind == PlaceKind::Shelf || w.kind == PlaceKind::None || faults.uncertain(d)) continue;
       if (disc_has_work(d)) continue;
       note(now, "recovering disc " + std::to_string(d) + " from " + to_string(w));
       if (w.kind == PlaceKind::Player) {
@@ -624,7 +613,7 @@ struct Manager::Impl {
   void bring_in(AgentId a, OutOfService reason, TimeUs now) {
     const std::optional<bool> back = service.bring_in(a, reason);
     if (!back) return;
-    failures[a] = 0;
+    faults.trust(a);
     if (*back) {
       note(now, to_string(a) + " back in service");
       explain_waits(now);
@@ -778,7 +767,7 @@ struct Manager::Impl {
                                                 (o.status.state == RequestState::Playing ? "playing" : "in transit") +
                                                 " for request " + std::to_string(other));
     }
-    if (uncertain[ix(req.disc)])
+    if (faults.uncertain(req.disc))
       return reject(RejectReason::DiscUnavailable, "disc " + std::to_string(req.disc) + "'s whereabouts are uncertain until an audit");
     const Place w = plan.predicted().where(req.disc);
     if (w.kind == PlaceKind::Shelf && !in_service(linear_element(w.column)))
@@ -875,8 +864,7 @@ struct Manager::Impl {
     if (!stored.statistics.empty()) stats.restore(stored.statistics, stored.statistics_reference);
     next_request = std::max<RequestId>(stored.next_request, 1);
     plan.resume_ids_from(stored.next_action);
-    for (DiscId d : stored.uncertain)
-      if (current.known_disc(d)) uncertain[ix(d)] = true;
+    for (DiscId d : stored.uncertain) faults.set_uncertain(d, true);
     adopt_truth(truth, now);
     for (RequestStatus st : stored.requests) {
       if (is_final(st.state) || !current.known_disc(st.disc) || st.post < 0 || st.post >= cfg.posts) continue;
@@ -888,7 +876,7 @@ struct Manager::Impl {
       by_disc[ix(st.disc)] = st.id;
       auto it = requests.find(st.id);
       if (carry_on_in_player(rec, now)) continue;
-      if (uncertain[ix(st.disc)]) {
+      if (faults.uncertain(st.disc)) {
         end_request(it, RequestState::Failed, "disc " + std::to_string(st.disc) +
                                                   "'s whereabouts are uncertain after a manager restart", now);
       } else {
@@ -957,8 +945,7 @@ struct Manager::Impl {
     for (DiscId d = 0; d < current.discs(); ++d) {
       const Place was = current.where(d);
       const Place is = truth.where(d);
-      if (is.kind == PlaceKind::None) uncertain[ix(d)] = true;
-      else uncertain[ix(d)] = false;
+      faults.set_uncertain(d, is.kind == PlaceKind::None);
       if (was != is) {
         note(now, "disc " + std::to_string(d) + " was at " + to_string(was) + ", agents say " + to_string(is));
         out.disc_moved(d, is);
@@ -992,7 +979,7 @@ struct Manager::Impl {
       const Place m = current.where(d);
       const Place a = truth.where(d);
       const bool idle_player = a.kind == PlaceKind::Player && !player_has_work(a.index);
-      if (const auto kind = audit_finding(m, a, uncertain[ix(d)])) {
+      if (const auto kind = audit_finding(m, a, faults.uncertain(d))) {
         report.differences.push_back({.disc = d, .manager = m, .agents = a, .kind = *kind});
       } else if (idle_player && current.player_mode(a.index) != truth.player_mode(a.index)) {
         report.differences.push_back({.disc = d, .manager = m, .agents = a, .kind = AuditDifference::Kind::Mode,
@@ -1004,8 +991,7 @@ struct Manager::Impl {
         current.put(d, a);
         out.disc_moved(d, a);
       }
-      uncertain[ix(d)] = a.kind == PlaceKind::None;
-      disc_failures.erase(d);
+      faults.set_uncertain(d, a.kind == PlaceKind::None);
       if (idle_player) current.set_player_mode(a.index, truth.player_mode(a.index));
     }
     if (repair) {
@@ -1028,8 +1014,7 @@ struct Manager::Impl {
     p.statistics_reference = stats.reference_time();
     p.next_request = next_request;
     p.next_action = plan.net().next_id();
-    for (DiscId d = 0; d < current.discs(); ++d)
-      if (uncertain[ix(d)]) p.uncertain.push_back(d);
+    p.uncertain = faults.uncertain_discs();
     (void)now;
     return p;
   }
