@@ -26,6 +26,7 @@
 #include "mhm/core/low_level_planner.hpp"
 #include "mhm/core/plan.hpp"
 #include "mhm/core/route.hpp"
+#include "mhm/core/route_estimator.hpp"
 #include "mhm/core/statistics.hpp"
 #include "mhm/core/timing.hpp"
 #include "mhm/core/users.hpp"
@@ -78,12 +79,15 @@ struct Manager::Impl {
         users(c.users),
         planner(c.columns, make_policy(c.planner.policy)),
         current(std::move(initial)),
+        faults(c.discs),
         plan(current),
         low_level(cfg, timing, plan, out),
         executor(cfg, timing, plan, service, out),
+        routes(cfg, timing, plan, service, faults, housekeeper, [this](TimeUs t) -> const std::vector<double>& {
+          return popularity(t);
+        }),
         by_disc(ix(c.discs), 0),
         by_post(ix(c.posts), 0),
-        faults(c.discs),
         idle_since(ix(c.columns), kNever),
         settled(ix(c.columns), false),
         start(now) {}
@@ -96,17 +100,18 @@ struct Manager::Impl {
   UserRegistry users;
   HighLevelPlanner planner;
   PlantState current;
+  FaultPolicy faults;
   AgentService service;
   Plan plan;
   LowLevelPlanner low_level;
   Executor executor;
+  RouteEstimator routes;
 
   std::map<RequestId, RequestRecord> requests;
   std::deque<RequestStatus> finals;
   std::unordered_map<UserId, RequestId> by_user;
   std::vector<RequestId> by_disc;
   std::vector<RequestId> by_post;
-  FaultPolicy faults;
   std::vector<TimeUs> idle_since;
   std::vector<bool> settled;
 
@@ -118,16 +123,6 @@ struct Manager::Impl {
   TimeUs start;
   TimeUs popularity_at{-1};
   std::vector<double> popularity_cache;
-  // Per column, what a transfer into it needs (a free player near the port,
-  // a spare shelf), valid while the predicted state is unchanged: the planner
-  // asks it for every pending macro action, and under overload there are many.
-  struct Intake {
-    int player{-1};
-    bool spare{false};
-  };
-  mutable std::uint64_t intake_plan{~0ULL};
-  mutable std::uint64_t intake_service{~0ULL};
-  mutable std::vector<Intake> intake_cache;
 
   // ---------------------------------------------------------------- helpers
   bool in_service(AgentId a) const { return service.in_service(a); }
@@ -156,186 +151,6 @@ struct Manager::Impl {
     out.publish(r.status);
   }
 
-  // ------------------------------------------------------ player and route
-  bool player_free(int p) const {
-    return in_service(player(p)) && plan.predicted().player_mode(p) == PlayerMode::Empty &&
-           plan.predicted().player_disc(p) == kNoDisc;
-  }
-
-  // The nearest free player of a column to a level, -1 when none.
-  int nearest_free_player(int column, int from_level) const {
-    int best = -1;
-    int best_d = std::numeric_limits<int>::max();
-    const int ppc = cfg.players_per_column();
-    for (int i = 0; i < ppc; ++i) {
-      const int p = column * ppc + i;
-      if (!player_free(p)) continue;
-      const int d = std::abs(cfg.player_level(p) - from_level);
-      if (d < best_d) best = p, best_d = d;
-    }
-    return best;
-  }
-
-  // A column can take a disc from elsewhere only if it keeps a shelf for it
-  // once every disc now out on its players is back.
-  bool has_spare_shelf(int column) const {
-    int free_shelves = 0;
-    for (int l = 0; l < cfg.column.shelves; ++l)
-      if (plan.predicted().shelf(column, l) == kNoDisc) ++free_shelves;
-    int out_discs = plan.predicted().gripper(column) != kNoDisc ? 1 : 0;
-    const int ppc = cfg.players_per_column();
-    for (int i = 0; i < ppc; ++i)
-      if (plan.predicted().player_disc(column * ppc + i) != kNoDisc) ++out_discs;
-    return free_shelves > out_discs;
-  }
-
-  const std::vector<Intake>& intake() const {
-    if (intake_plan == plan.version() && intake_service == service.version()) return intake_cache;
-    intake_cache.assign(ix(cfg.columns), Intake{});
-    for (int b = 0; b < cfg.columns; ++b) {
-      if (!in_service(linear_element(b)) || plan.predicted().gripper(b) != kNoDisc) continue;
-      intake_cache[ix(b)] = {nearest_free_player(b, cfg.column.carousel_level), has_spare_shelf(b)};
-    }
-    intake_plan = plan.version();
-    intake_service = service.version();
-    return intake_cache;
-  }
-
-  int empty_slot_nearest(int column) const {
-    int best = -1;
-    TimeUs best_t = kNever;
-    for (int k = 0; k < plan.predicted().slots(); ++k) {
-      if (plan.predicted().slot(k) != kNoDisc) continue;
-      const TimeUs t = timing.rotate(plan.predicted().carousel_angle(), port_angle(cfg, k, column));
-      if (t < best_t) best = k, best_t = t;
-    }
-    return best;
-  }
-
-  // Seconds for gripper `column`, from its predicted level, to hold the disc at `src`.
-  // Sets `at_level` to where it then is.
-  double acquire_s(int column, const Place& src, int& at_level) const {
-    const int g = plan.predicted().gripper_level(column);
-    const int cl = cfg.column.carousel_level;
-    switch (src.kind) {
-      case PlaceKind::Shelf:
-        at_level = src.index;
-        return to_seconds(timing.move(g, src.index) + timing.pick());
-      case PlaceKind::Player:
-        at_level = cfg.player_level(src.index);
-        return to_seconds(timing.move(g, at_level) + timing.pick());
-      case PlaceKind::CarouselSlot: {
-        at_level = cl;
-        const TimeUs rot = timing.rotate(plan.predicted().carousel_angle(), port_angle(cfg, src.index, column));
-        return to_seconds(std::max(rot, timing.move(g, cl)) + timing.pick());
-      }
-      case PlaceKind::Gripper:
-      case PlaceKind::None: break;
-    }
-    at_level = g;
-    return 0.0;
-  }
-
-  // The remaining seconds of a route after acquisition, ending at a player or shelf.
-  void finish_estimate(Route& r, double acquired_s, int level) const {
-    const int cl = cfg.column.carousel_level;
-    double t = acquired_s;
-    if (r.to_column != r.column) {
-      const TimeUs rot1 = timing.rotate(plan.predicted().carousel_angle(), port_angle(cfg, r.slot, r.column));
-      t = std::max(t + to_seconds(timing.move(level, cl)), to_seconds(rot1)) +
-          to_seconds(timing.place());
-      t += to_seconds(timing.rotate(port_angle(cfg, r.slot, r.column), port_angle(cfg, r.slot, r.to_column)));
-      const TimeUs approach = timing.move(plan.predicted().gripper_level(r.to_column), cl);
-      t = std::max(t, to_seconds(approach)) + to_seconds(timing.pick());
-      level = cl;
-    }
-    const int dest = r.player >= 0 ? cfg.player_level(r.player) : r.shelf;
-    t += to_seconds(timing.move(level, dest) + timing.place());
-    if (r.player >= 0) t += to_seconds(timing.load());
-    r.estimate_s = t;
-  }
-
-  bool gripper_can_carry(int column, DiscId d) const {
-    const DiscId held = plan.predicted().gripper(column);
-    return in_service(linear_element(column)) && (held == kNoDisc || held == d);
-  }
-
-  // The column whose gripper can acquire the disc, -1 if none can now.
-  int acquiring_column(DiscId d, int preferred) const {
-    const Place w = plan.predicted().where(d);
-    switch (w.kind) {
-      case PlaceKind::Shelf:
-      case PlaceKind::Gripper: return w.column;
-      case PlaceKind::Player: return cfg.column_of_player(w.index);
-      case PlaceKind::CarouselSlot:
-        return in_service(carousel()) ? preferred : -1;
-      case PlaceKind::None: break;
-    }
-    return -1;
-  }
-
-  std::optional<Route> route_deliver(const MacroAction& m) const {
-    const DiscId d = m.disc;
-    if (faults.uncertain(d)) return std::nullopt;
-    const Place src = plan.predicted().where(d);
-    if (src.kind == PlaceKind::Player || src.kind == PlaceKind::None) return std::nullopt;  // in transit
-    const int a = acquiring_column(d, m.column);
-    if (a != m.column || !gripper_can_carry(a, d)) return std::nullopt;
-    if (!in_service(switching_matrix())) return std::nullopt;
-    int level = 0;
-    const double acquired = acquire_s(a, src, level);
-    Route r{.source = src, .column = a, .to_column = a};
-    if (const int p = nearest_free_player(a, level); p >= 0) {
-      r.player = p;
-      finish_estimate(r, acquired, level);
-      return r;
-    }
-    // No free player in the disc's column: one in another column, through the carousel.
-    if (!in_service(carousel()) || src.kind == PlaceKind::CarouselSlot) return std::nullopt;
-    const int slot = empty_slot_nearest(a);
-    if (slot < 0) return std::nullopt;
-    std::optional<Route> best;
-    const std::vector<Intake>& intakes = intake();
-    for (int b = 0; b < cfg.columns; ++b) {
-      if (b == a) continue;
-      const int p = intakes[ix(b)].player;
-      if (p < 0 || !intakes[ix(b)].spare) continue;
-      Route cand{.source = src, .column = a, .to_column = b, .player = p, .slot = slot};
-      finish_estimate(cand, acquired, level);
-      if (!best || cand.estimate_s < best->estimate_s) best = cand;
-    }
-    return best;
-  }
-
-  // Return (player -> shelf) and Stow (gripper or slot -> shelf) in the macro's column.
-  std::optional<Route> route_home(const MacroAction& m, TimeUs now) {
-    const DiscId d = m.disc;
-    const Place src = plan.predicted().where(d);
-    const int c = m.column;
-    if (!gripper_can_carry(c, d)) return std::nullopt;
-    if (m.kind == MacroKind::Return) {
-      if (src.kind != PlaceKind::Player || src.index != m.player ||
-          plan.predicted().player_mode(m.player) != PlayerMode::Tray)
-        return std::nullopt;
-    } else if (src.kind == PlaceKind::CarouselSlot) {
-      if (!in_service(carousel())) return std::nullopt;
-    } else if (src.kind != PlaceKind::Gripper || src.column != c) {
-      return std::nullopt;
-    }
-    const int shelf = housekeeper.return_shelf(c, d, plan.predicted(), popularity(now));
-    if (shelf < 0) return std::nullopt;
-    int level = 0;
-    const double acquired = acquire_s(c, src, level);
-    Route r{.source = src, .column = c, .to_column = c, .shelf = shelf};
-    finish_estimate(r, acquired, level);
-    return r;
-  }
-
-  std::optional<Route> route(const MacroAction& m, TimeUs now) {
-    if (m.kind == MacroKind::Deliver) return route_deliver(m);
-    return route_home(m, now);
-  }
-
   // ------------------------------------------------------------- planning
   // A gripper takes its next macro action once nothing of its own is left to
   // start: the decision is made as late as possible, with the most requests
@@ -351,14 +166,15 @@ struct Manager::Impl {
       for (int c = 0; c < cfg.columns; ++c) {
         if (!can_commit(c) || planner.pending(c).empty()) continue;
         auto estimate = [&](const MacroAction& m) -> std::optional<double> {
-          auto r = route(m, now);
+          auto r = routes.route(m, now);
           if (!r) return std::nullopt;
           return r->estimate_s;
         };
         const auto chosen = planner.select(c, estimate, now);
         if (!chosen) continue;
         const MacroAction m = *planner.take(*chosen);
-        commit(m, *route(m, now), now);  // the same route: nothing changed since select
+        // The same route as select's: nothing changed since.
+        if (const auto r = routes.route(m, now)) commit(m, *r, now);
         progress = true;
       }
     }
@@ -571,7 +387,7 @@ struct Manager::Impl {
       m.disc = d;
       m.created = now;
       m.kind = MacroKind::Stow;
-      m.column = w.kind == PlaceKind::Gripper ? w.column : first_column_in_service();
+      m.column = w.kind == PlaceKind::Gripper ? w.column : routes.first_column_in_service();
       if (m.column < 0) continue;
       planner.add(m);
     }
@@ -587,12 +403,6 @@ struct Manager::Impl {
       const TaskId t = plan.open(Task{.kind = TaskKind::Stop});
       low_level.switching(t, ActionKind::Disconnect, q, p, {}, now);
     }
-  }
-
-  int first_column_in_service() const {
-    for (int c = 0; c < cfg.columns; ++c)
-      if (in_service(linear_element(c))) return c;
-    return -1;
   }
 
   void take_out(AgentId a, OutOfService reason, const std::string& why, TimeUs now) {
@@ -708,8 +518,8 @@ struct Manager::Impl {
     m.priority = users.priority(rec.status.user);
     m.created = rec.status.accepted_at;
     const Place w = plan.predicted().where(m.disc);
-    m.column = acquiring_column(m.disc, w.kind == PlaceKind::CarouselSlot ? first_column_in_service() : 0);
-    if (m.column < 0) m.column = std::max(0, first_column_in_service());
+    m.column = routes.acquiring_column(m.disc, w.kind == PlaceKind::CarouselSlot ? routes.first_column_in_service() : 0);
+    if (m.column < 0) m.column = std::max(0, routes.first_column_in_service());
     (void)now;
     rec.macro = m.id;
     planner.add(m);

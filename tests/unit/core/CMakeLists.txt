@@ -12,3 +12,4 @@ mhm_gtest(low_level_planner_test LABEL unit SOURCES low_level_planner_test.cpp L
 mhm_gtest(agent_service_test LABEL unit SOURCES agent_service_test.cpp LIBS mhm_core)
 mhm_gtest(executor_test LABEL unit SOURCES executor_test.cpp LIBS mhm_core)
 mhm_gtest(fault_policy_test LABEL unit SOURCES fault_policy_test.cpp LIBS mhm_core)
+mhm_gtest(route_estimator_test LABEL unit SOURCES route_estimator_test.cpp LIBS mhm_core)
