@@ -25,6 +25,7 @@
 #include "mhm/core/housekeeper.hpp"
 #include "mhm/core/low_level_planner.hpp"
 #include "mhm/core/plan.hpp"
+#include "mhm/core/reconciler.hpp"
 #include "mhm/core/route.hpp"
 #include "mhm/core/route_estimator.hpp"
 #include "mhm/core/statistics.hpp"
@@ -47,26 +48,6 @@ struct RequestRecord {
 
 constexpr std::size_t kFinalKept = 2048;  // ended requests still answered by request()
 
-const char* mode_name(PlayerMode m) {
-  switch (m) {
-    case PlayerMode::Empty: return "empty";
-    case PlayerMode::Tray: return "on the tray";
-    case PlayerMode::Loaded: return "loaded";
-    case PlayerMode::Playing: return "playing";
-  }
-  return "?";
-}
-
-// What an audit finds for one disc, nullopt when its record is right. A repair
-// makes the record the agents' place, uncertain exactly when no agent has it.
-std::optional<AuditDifference::Kind> audit_finding(const Place& manager, const Place& agents,
-                                                   bool uncertain) {
-  if (agents.kind == PlaceKind::None) return AuditDifference::Kind::Missing;
-  if (uncertain) return AuditDifference::Kind::Found;
-  if (manager != agents) return AuditDifference::Kind::Moved;
-  return std::nullopt;
-}
-
 }  // namespace
 
 struct Manager::Impl {
@@ -86,6 +67,7 @@ struct Manager::Impl {
         routes(cfg, timing, plan, service, faults, housekeeper, [this](TimeUs t) -> const std::vector<double>& {
           return popularity(t);
         }),
+        reconciler(current, plan, faults, out),
         by_disc(ix(c.discs), 0),
         by_post(ix(c.posts), 0),
         idle_since(ix(c.columns), kNever),
@@ -106,6 +88,7 @@ struct Manager::Impl {
   LowLevelPlanner low_level;
   Executor executor;
   RouteEstimator routes;
+  Reconciler reconciler;
 
   std::map<RequestId, RequestRecord> requests;
   std::deque<RequestStatus> finals;
@@ -356,13 +339,6 @@ struct Manager::Impl {
     return false;
   }
 
-  bool player_has_work(int p) const {
-    if (plan.net().last_on(player(p)) != 0) return true;
-    for (const auto& [id, n] : plan.net().nodes())
-      if (n.action.player == p || n.action.place == player_place(cfg.column_of_player(p), p)) return true;
-    return false;
-  }
-
   // A disc left where nobody will take it (in a gripper, a slot, a player)
   // gets the work that brings it home; a post left connected to no listener
   // is disconnected.
@@ -373,7 +349,7 @@ struct Manager::Impl {
       if (disc_has_work(d)) continue;
       note(now, "recovering disc " + std::to_string(d) + " from " + to_string(w));
       if (w.kind == PlaceKind::Player) {
-        if (player_has_work(w.index)) continue;
+        if (plan.player_has_work(w.index, cfg.column_of_player(w.index))) continue;
         const PlayerMode mode = plan.predicted().player_mode(w.index);
         if (mode == PlayerMode::Loaded || mode == PlayerMode::Playing) {
           const TaskId t = plan.open(Task{.kind = TaskKind::Stop});
@@ -675,7 +651,7 @@ struct Manager::Impl {
     next_request = std::max<RequestId>(stored.next_request, 1);
     plan.resume_ids_from(stored.next_action);
     for (DiscId d : stored.uncertain) faults.set_uncertain(d, true);
-    adopt_truth(truth, now);
+    reconciler.adopt(truth, now);
     for (RequestStatus st : stored.requests) {
       if (is_final(st.state) || !current.known_disc(st.disc) || st.post < 0 || st.post >= cfg.posts) continue;
       next_request = std::max(next_request, st.id + 1);
@@ -750,64 +726,9 @@ struct Manager::Impl {
     return true;
   }
 
-  // Adopts the agents' truth wholesale (no action is in flight at a restart).
-  void adopt_truth(const PlantState& truth, TimeUs now) {
-    for (DiscId d = 0; d < current.discs(); ++d) {
-      const Place was = current.where(d);
-      const Place is = truth.where(d);
-      faults.set_uncertain(d, is.kind == PlaceKind::None);
-      if (was != is) {
-        note(now, "disc " + std::to_string(d) + " was at " + to_string(was) + ", agents say " + to_string(is));
-        out.disc_moved(d, is);
-      }
-    }
-    current = truth;
-    plan.rebase();
-  }
-
-  std::set<DiscId> discs_in_flight() const {
-    std::set<DiscId> out_discs;
-    for (const auto& [id, n] : plan.net().nodes()) {
-      if (n.state != NodeState::Sent) continue;
-      if (n.action.disc != kNoDisc) out_discs.insert(n.action.disc);
-      if (n.action.agent.kind == AgentKind::Player) {
-        const DiscId d = current.player_disc(n.action.agent.index);
-        if (d != kNoDisc) out_discs.insert(d);
-      }
-    }
-    return out_discs;
-  }
-
   AuditReport audit(const PlantState& truth, bool repair, TimeUs now) {
-    AuditReport report;
-    const std::set<DiscId> moving = discs_in_flight();
-    for (DiscId d = 0; d < current.discs() && d < truth.discs(); ++d) {
-      if (moving.contains(d)) {
-        report.skipped.push_back(d);
-        continue;
-      }
-      const Place m = current.where(d);
-      const Place a = truth.where(d);
-      const bool idle_player = a.kind == PlaceKind::Player && !player_has_work(a.index);
-      if (const auto kind = audit_finding(m, a, faults.uncertain(d))) {
-        report.differences.push_back({.disc = d, .manager = m, .agents = a, .kind = *kind});
-      } else if (idle_player && current.player_mode(a.index) != truth.player_mode(a.index)) {
-        report.differences.push_back({.disc = d, .manager = m, .agents = a, .kind = AuditDifference::Kind::Mode,
-                                      .manager_mode = current.player_mode(a.index),
-                                      .agents_mode = truth.player_mode(a.index)});
-      }
-      if (!repair) continue;
-      if (m != a) {
-        current.put(d, a);
-        out.disc_moved(d, a);
-      }
-      faults.set_uncertain(d, a.kind == PlaceKind::None);
-      if (idle_player) current.set_player_mode(a.index, truth.player_mode(a.index));
-    }
+    AuditReport report = reconciler.audit(truth, repair, now);
     if (repair) {
-      report.repaired = true;
-      note(now, "audit repaired " + std::to_string(report.differences.size()) + " difference(s)");
-      plan.rebase();
       recover_orphans(now);
       after_change(now);
     }
@@ -850,38 +771,6 @@ AuditReport Manager::audit(const PlantState& agents_truth, bool repair, TimeUs n
 }
 
 PersistedState Manager::persisted(TimeUs now) const { return impl_->persisted(now); }
-
-std::string AuditReport::text() const {
-  std::string t;
-  for (const AuditDifference& d : differences) {
-    t += "disc " + std::to_string(d.disc) + ": ";
-    switch (d.kind) {
-      case AuditDifference::Kind::Moved:
-        t += "manager says " + to_string(d.manager) + ", agents say " + to_string(d.agents);
-        break;
-      case AuditDifference::Kind::Missing:
-        t += "manager says " + to_string(d.manager) + ", no agent has it";
-        break;
-      case AuditDifference::Kind::Found:
-        t += "was uncertain, found at " + to_string(d.agents);
-        if (d.manager != d.agents) t += " (manager says " + to_string(d.manager) + ")";
-        break;
-      case AuditDifference::Kind::Mode:
-        t += "in " + to_string(d.agents) + ", manager says " + mode_name(d.manager_mode) + ", the player says " +
-             mode_name(d.agents_mode);
-        break;
-    }
-    t += "\n";
-  }
-  if (differences.empty()) {
-    t = "no differences\n";
-  } else {
-    t += std::to_string(differences.size()) + " difference(s)" +
-         (repaired ? " repaired from the agents' truth" : "") + "\n";
-  }
-  if (!skipped.empty()) t += std::to_string(skipped.size()) + " disc(s) in motion not compared\n";
-  return t;
-}
 
 Result<RequestId> Manager::play(const PlayRequest& r, TimeUs now) { return impl_->play(r, now); }
 Result<RequestId> Manager::stop(const UserId& u, TimeUs now) { return impl_->stop(u, now); }

@@ -87,6 +87,13 @@ void Plan::rebase() {
   for (const auto& [id, n] : net_.nodes()) (void)predicted_.apply(n.action);
 }
 
+bool Plan::player_has_work(int p, int column) const {
+  if (net_.last_on(player(p)) != 0) return true;
+  for (const auto& [id, n] : net_.nodes())
+    if (n.action.player == p || n.action.place == player_place(column, p)) return true;
+  return false;
+}
+
 PlantState Plan::virtual_state() const {
   PlantState v = current_;
   for (const auto& [id, n] : net_.nodes())

@@ -13,3 +13,4 @@ mhm_gtest(agent_service_test LABEL unit SOURCES agent_service_test.cpp LIBS mhm_
 mhm_gtest(executor_test LABEL unit SOURCES executor_test.cpp LIBS mhm_core)
 mhm_gtest(fault_policy_test LABEL unit SOURCES fault_policy_test.cpp LIBS mhm_core)
 mhm_gtest(route_estimator_test LABEL unit SOURCES route_estimator_test.cpp LIBS mhm_core)
+mhm_gtest(reconciler_test LABEL unit SOURCES reconciler_test.cpp LIBS mhm_core)

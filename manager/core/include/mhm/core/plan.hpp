@@ -78,6 +78,8 @@ class Plan {
   const ProceduralNet& net() const { return net_; }
   const PlantState& predicted() const { return predicted_; }
   const PlantState& current() const { return current_; }
+  // Some action in the net is on player `p` (of `column`), or at its tray.
+  bool player_has_work(int p, int column) const;
   // The current state after the actions in flight.
   PlantState virtual_state() const;
   // Changes whenever the predicted state may have: caches keyed on it are valid while it holds.
