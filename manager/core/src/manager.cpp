@@ -19,11 +19,15 @@
 #include <unordered_map>
 
 #include "mhm/core/agent_service.hpp"
+#include "mhm/core/executor.hpp"
+#include "mhm/core/fault_policy.hpp"
 #include "mhm/core/high_level_planner.hpp"
 #include "mhm/core/housekeeper.hpp"
 #include "mhm/core/low_level_planner.hpp"
 #include "mhm/core/plan.hpp"
+#include "mhm/core/reconciler.hpp"
 #include "mhm/core/route.hpp"
+#include "mhm/core/route_estimator.hpp"
 #include "mhm/core/statistics.hpp"
 #include "mhm/core/timing.hpp"
 #include "mhm/core/users.hpp"
@@ -42,34 +46,7 @@ struct RequestRecord {
   int attempts{0};
 };
 
-constexpr int kMaxAttempts = 2;         // a request is tried again once after a fault
-constexpr int kFailuresOutOfService = 3;  // consecutive failed actions take an agent out
-// Consecutive failed actions on one disc (by any agents) make it uncertain:
-// the devices disagree with where the manager believes it is (a gripper
-// finds a player empty that should hold it), and retrying the same plan
-// would go on for ever. An audit finds it.
-constexpr int kFailuresUncertain = 3;
 constexpr std::size_t kFinalKept = 2048;  // ended requests still answered by request()
-
-const char* mode_name(PlayerMode m) {
-  switch (m) {
-    case PlayerMode::Empty: return "empty";
-    case PlayerMode::Tray: return "on the tray";
-    case PlayerMode::Loaded: return "loaded";
-    case PlayerMode::Playing: return "playing";
-  }
-  return "?";
-}
-
-// What an audit finds for one disc, nullopt when its record is right. A repair
-// makes the record the agents' place, uncertain exactly when no agent has it.
-std::optional<AuditDifference::Kind> audit_finding(const Place& manager, const Place& agents,
-                                                   bool uncertain) {
-  if (agents.kind == PlaceKind::None) return AuditDifference::Kind::Missing;
-  if (uncertain) return AuditDifference::Kind::Found;
-  if (manager != agents) return AuditDifference::Kind::Moved;
-  return std::nullopt;
-}
 
 }  // namespace
 
@@ -83,11 +60,16 @@ struct Manager::Impl {
         users(c.users),
         planner(c.columns, make_policy(c.planner.policy)),
         current(std::move(initial)),
+        faults(c.discs),
         plan(current),
         low_level(cfg, timing, plan, out),
+        executor(cfg, timing, plan, service, out),
+        routes(cfg, timing, plan, service, faults, housekeeper, [this](TimeUs t) -> const std::vector<double>& {
+          return popularity(t);
+        }),
+        reconciler(current, plan, faults, out),
         by_disc(ix(c.discs), 0),
         by_post(ix(c.posts), 0),
-        uncertain(ix(c.discs), false),
         idle_since(ix(c.columns), kNever),
         settled(ix(c.columns), false),
         start(now) {}
@@ -100,19 +82,19 @@ struct Manager::Impl {
   UserRegistry users;
   HighLevelPlanner planner;
   PlantState current;
+  FaultPolicy faults;
+  AgentService service;
   Plan plan;
   LowLevelPlanner low_level;
+  Executor executor;
+  RouteEstimator routes;
+  Reconciler reconciler;
 
   std::map<RequestId, RequestRecord> requests;
   std::deque<RequestStatus> finals;
   std::unordered_map<UserId, RequestId> by_user;
   std::vector<RequestId> by_disc;
   std::vector<RequestId> by_post;
-  std::vector<bool> uncertain;
-  AgentService service;
-  std::map<AgentId, int> failures;
-  std::map<DiscId, int> disc_failures;  // failed actions on a disc since its last success
-  std::set<AgentId> busy;
   std::vector<TimeUs> idle_since;
   std::vector<bool> settled;
 
@@ -124,16 +106,6 @@ struct Manager::Impl {
   TimeUs start;
   TimeUs popularity_at{-1};
   std::vector<double> popularity_cache;
-  // Per column, what a transfer into it needs (a free player near the port,
-  // a spare shelf), valid while the predicted state is unchanged: the planner
-  // asks it for every pending macro action, and under overload there are many.
-  struct Intake {
-    int player{-1};
-    bool spare{false};
-  };
-  mutable std::uint64_t intake_plan{~0ULL};
-  mutable std::uint64_t intake_service{~0ULL};
-  mutable std::vector<Intake> intake_cache;
 
   // ---------------------------------------------------------------- helpers
   bool in_service(AgentId a) const { return service.in_service(a); }
@@ -162,186 +134,6 @@ struct Manager::Impl {
     out.publish(r.status);
   }
 
-  // ------------------------------------------------------ player and route
-  bool player_free(int p) const {
-    return in_service(player(p)) && plan.predicted().player_mode(p) == PlayerMode::Empty &&
-           plan.predicted().player_disc(p) == kNoDisc;
-  }
-
-  // The nearest free player of a column to a level, -1 when none.
-  int nearest_free_player(int column, int from_level) const {
-    int best = -1;
-    int best_d = std::numeric_limits<int>::max();
-    const int ppc = cfg.players_per_column();
-    for (int i = 0; i < ppc; ++i) {
-      const int p = column * ppc + i;
-      if (!player_free(p)) continue;
-      const int d = std::abs(cfg.player_level(p) - from_level);
-      if (d < best_d) best = p, best_d = d;
-    }
-    return best;
-  }
-
-  // A column can take a disc from elsewhere only if it keeps a shelf for it
-  // once every disc now out on its players is back.
-  bool has_spare_shelf(int column) const {
-    int free_shelves = 0;
-    for (int l = 0; l < cfg.column.shelves; ++l)
-      if (plan.predicted().shelf(column, l) == kNoDisc) ++free_shelves;
-    int out_discs = plan.predicted().gripper(column) != kNoDisc ? 1 : 0;
-    const int ppc = cfg.players_per_column();
-    for (int i = 0; i < ppc; ++i)
-      if (plan.predicted().player_disc(column * ppc + i) != kNoDisc) ++out_discs;
-    return free_shelves > out_discs;
-  }
-
-  const std::vector<Intake>& intake() const {
-    if (intake_plan == plan.version() && intake_service == service.version()) return intake_cache;
-    intake_cache.assign(ix(cfg.columns), Intake{});
-    for (int b = 0; b < cfg.columns; ++b) {
-      if (!in_service(linear_element(b)) || plan.predicted().gripper(b) != kNoDisc) continue;
-      intake_cache[ix(b)] = {nearest_free_player(b, cfg.column.carousel_level), has_spare_shelf(b)};
-    }
-    intake_plan = plan.version();
-    intake_service = service.version();
-    return intake_cache;
-  }
-
-  int empty_slot_nearest(int column) const {
-    int best = -1;
-    TimeUs best_t = kNever;
-    for (int k = 0; k < plan.predicted().slots(); ++k) {
-      if (plan.predicted().slot(k) != kNoDisc) continue;
-      const TimeUs t = timing.rotate(plan.predicted().carousel_angle(), port_angle(cfg, k, column));
-      if (t < best_t) best = k, best_t = t;
-    }
-    return best;
-  }
-
-  // Seconds for gripper `column`, from its predicted level, to hold the disc at `src`.
-  // Sets `at_level` to where it then is.
-  double acquire_s(int column, const Place& src, int& at_level) const {
-    const int g = plan.predicted().gripper_level(column);
-    const int cl = cfg.column.carousel_level;
-    switch (src.kind) {
-      case PlaceKind::Shelf:
-        at_level = src.index;
-        return to_seconds(timing.move(g, src.index) + timing.pick());
-      case PlaceKind::Player:
-        at_level = cfg.player_level(src.index);
-        return to_seconds(timing.move(g, at_level) + timing.pick());
-      case PlaceKind::CarouselSlot: {
-        at_level = cl;
-        const TimeUs rot = timing.rotate(plan.predicted().carousel_angle(), port_angle(cfg, src.index, column));
-        return to_seconds(std::max(rot, timing.move(g, cl)) + timing.pick());
-      }
-      case PlaceKind::Gripper:
-      case PlaceKind::None: break;
-    }
-    at_level = g;
-    return 0.0;
-  }
-
-  // The remaining seconds of a route after acquisition, ending at a player or shelf.
-  void finish_estimate(Route& r, double acquired_s, int level) const {
-    const int cl = cfg.column.carousel_level;
-    double t = acquired_s;
-    if (r.to_column != r.column) {
-      const TimeUs rot1 = timing.rotate(plan.predicted().carousel_angle(), port_angle(cfg, r.slot, r.column));
-      t = std::max(t + to_seconds(timing.move(level, cl)), to_seconds(rot1)) +
-          to_seconds(timing.place());
-      t += to_seconds(timing.rotate(port_angle(cfg, r.slot, r.column), port_angle(cfg, r.slot, r.to_column)));
-      const TimeUs approach = timing.move(plan.predicted().gripper_level(r.to_column), cl);
-      t = std::max(t, to_seconds(approach)) + to_seconds(timing.pick());
-      level = cl;
-    }
-    const int dest = r.player >= 0 ? cfg.player_level(r.player) : r.shelf;
-    t += to_seconds(timing.move(level, dest) + timing.place());
-    if (r.player >= 0) t += to_seconds(timing.load());
-    r.estimate_s = t;
-  }
-
-  bool gripper_can_carry(int column, DiscId d) const {
-    const DiscId held = plan.predicted().gripper(column);
-    return in_service(linear_element(column)) && (held == kNoDisc || held == d);
-  }
-
-  // The column whose gripper can acquire the disc, -1 if none can now.
-  int acquiring_column(DiscId d, int preferred) const {
-    const Place w = plan.predicted().where(d);
-    switch (w.kind) {
-      case PlaceKind::Shelf:
-      case PlaceKind::Gripper: return w.column;
-      case PlaceKind::Player: return cfg.column_of_player(w.index);
-      case PlaceKind::CarouselSlot:
-        return in_service(carousel()) ? preferred : -1;
-      case PlaceKind::None: break;
-    }
-    return -1;
-  }
-
-  std::optional<Route> route_deliver(const MacroAction& m) const {
-    const DiscId d = m.disc;
-    if (uncertain[ix(d)]) return std::nullopt;
-    const Place src = plan.predicted().where(d);
-    if (src.kind == PlaceKind::Player || src.kind == PlaceKind::None) return std::nullopt;  // in transit
-    const int a = acquiring_column(d, m.column);
-    if (a != m.column || !gripper_can_carry(a, d)) return std::nullopt;
-    if (!in_service(switching_matrix())) return std::nullopt;
-    int level = 0;
-    const double acquired = acquire_s(a, src, level);
-    Route r{.source = src, .column = a, .to_column = a};
-    if (const int p = nearest_free_player(a, level); p >= 0) {
-      r.player = p;
-      finish_estimate(r, acquired, level);
-      return r;
-    }
-    // No free player in the disc's column: one in another column, through the carousel.
-    if (!in_service(carousel()) || src.kind == PlaceKind::CarouselSlot) return std::nullopt;
-    const int slot = empty_slot_nearest(a);
-    if (slot < 0) return std::nullopt;
-    std::optional<Route> best;
-    const std::vector<Intake>& intakes = intake();
-    for (int b = 0; b < cfg.columns; ++b) {
-      if (b == a) continue;
-      const int p = intakes[ix(b)].player;
-      if (p < 0 || !intakes[ix(b)].spare) continue;
-      Route cand{.source = src, .column = a, .to_column = b, .player = p, .slot = slot};
-      finish_estimate(cand, acquired, level);
-      if (!best || cand.estimate_s < best->estimate_s) best = cand;
-    }
-    return best;
-  }
-
-  // Return (player -> shelf) and Stow (gripper or slot -> shelf) in the macro's column.
-  std::optional<Route> route_home(const MacroAction& m, TimeUs now) {
-    const DiscId d = m.disc;
-    const Place src = plan.predicted().where(d);
-    const int c = m.column;
-    if (!gripper_can_carry(c, d)) return std::nullopt;
-    if (m.kind == MacroKind::Return) {
-      if (src.kind != PlaceKind::Player || src.index != m.player ||
-          plan.predicted().player_mode(m.player) != PlayerMode::Tray)
-        return std::nullopt;
-    } else if (src.kind == PlaceKind::CarouselSlot) {
-      if (!in_service(carousel())) return std::nullopt;
-    } else if (src.kind != PlaceKind::Gripper || src.column != c) {
-      return std::nullopt;
-    }
-    const int shelf = housekeeper.return_shelf(c, d, plan.predicted(), popularity(now));
-    if (shelf < 0) return std::nullopt;
-    int level = 0;
-    const double acquired = acquire_s(c, src, level);
-    Route r{.source = src, .column = c, .to_column = c, .shelf = shelf};
-    finish_estimate(r, acquired, level);
-    return r;
-  }
-
-  std::optional<Route> route(const MacroAction& m, TimeUs now) {
-    if (m.kind == MacroKind::Deliver) return route_deliver(m);
-    return route_home(m, now);
-  }
-
   // ------------------------------------------------------------- planning
   // A gripper takes its next macro action once nothing of its own is left to
   // start: the decision is made as late as possible, with the most requests
@@ -357,14 +149,15 @@ struct Manager::Impl {
       for (int c = 0; c < cfg.columns; ++c) {
         if (!can_commit(c) || planner.pending(c).empty()) continue;
         auto estimate = [&](const MacroAction& m) -> std::optional<double> {
-          auto r = route(m, now);
+          auto r = routes.route(m, now);
           if (!r) return std::nullopt;
           return r->estimate_s;
         };
         const auto chosen = planner.select(c, estimate, now);
         if (!chosen) continue;
         const MacroAction m = *planner.take(*chosen);
-        commit(m, *route(m, now), now);  // the same route: nothing changed since select
+        // The same route as select's: nothing changed since.
+        if (const auto r = routes.route(m, now)) commit(m, *r, now);
         progress = true;
       }
     }
@@ -396,53 +189,22 @@ struct Manager::Impl {
 
   // ------------------------------------------------------------- executor
   void dispatch(TimeUs now) {
-    // Copy: sending never changes readiness, but a synchronous refusal might.
-    const std::vector<NodeId> ready(plan.net().ready().begin(), plan.net().ready().end());
-    for (NodeId id : ready) {
-      const NetNode* n = plan.net().find(id);
-      if (n == nullptr || n->state != NodeState::Waiting) continue;
-      const AgentId agent = n->action.agent;
-      if (busy.contains(agent) || !in_service(agent)) continue;
-      // The agent is idle and every action before it on its chain is done,
-      // so the current state says exactly where it starts from: estimate the
-      // motion again (an earlier plan may have been withdrawn since).
-      if (n->action.kind == ActionKind::Move)
-        plan.set_estimate(id, timing.move(current.gripper_level(agent.index), n->action.level));
-      else if (n->action.kind == ActionKind::Rotate)
-        plan.set_estimate(id, timing.rotate(current.carousel_angle(), n->action.angle_deg));
-      const double allowed = cfg.planner.timeout_factor * to_seconds(n->action.estimate) +
-                             cfg.planner.timeout_margin_s;
-      plan.mark_sent(id, now, now + from_seconds(allowed));
-      busy.insert(agent);
-      const Task task = plan.task_copy(n->task);
-      if (task.kind == TaskKind::Deliver) {
-        auto it = requests.find(task.request);
-        if (it != requests.end() && it->second.status.state == RequestState::Assigned)
-          publish(it->second, RequestState::Executing, it->second.status.reason, now);
-      }
-      out.send(plan.net().with_causes(id));
-    }
+    executor.dispatch(now, [&](const Task& task) {
+      if (task.kind != TaskKind::Deliver) return;
+      auto it = requests.find(task.request);
+      if (it != requests.end() && it->second.status.state == RequestState::Assigned)
+        publish(it->second, RequestState::Executing, it->second.status.reason, now);
+    });
   }
 
   void on_report(const ActionReport& r, TimeUs now) {
-    const NetNode* found = plan.net().find(r.id);
-    if (found == nullptr || found->state != NodeState::Sent) {
-      note(now, "ignored a report for unknown or unsent action " + std::to_string(r.id) + " from " +
-                    to_string(r.agent));
-      return;
-    }
-    if (found->action.agent != r.agent) {
-      note(now, "ignored a report for action " + std::to_string(r.id) + " from " +
-                    to_string(r.agent) + ": it was sent to " + to_string(found->action.agent));
-      return;
-    }
-    const NetNode n = *found;
-    busy.erase(n.action.agent);
+    auto accepted = executor.accept(r);
+    if (const auto* ignored = std::get_if<std::string>(&accepted)) return note(now, *ignored);
+    const NetNode n = std::get<NetNode>(std::move(accepted));
     if (!r.ok) {
       fault(n, r.reason.empty() ? "failed" : r.reason, false, now);
     } else {
-      failures[n.action.agent] = 0;
-      if (n.action.disc != kNoDisc) disc_failures.erase(n.action.disc);
+      faults.on_success(n.action);
       if (auto err = current.apply(n.action))
         note(now, "report of " + to_string(n.action.agent) + " contradicts the manager's state: " + *err);
       else if (n.action.disc != kNoDisc &&
@@ -501,20 +263,18 @@ struct Manager::Impl {
     const AgentId agent = n.action.agent;
     const std::string what = to_string(agent) + " " + to_string(n.action.kind) + ": " + reason;
     note(now, "fault: " + what);
+    // The order matters: a timeout's disc is uncertain before its agent goes
+    // out of service; a failure takes the agent out before its disc's doubt.
     if (timed_out) {
       // The outcome is unknown: the disc it handled is not promised to
       // anyone until an audit finds it, and the agent is out of service.
-      if (n.action.disc != kNoDisc && current.known_disc(n.action.disc)) uncertain[ix(n.action.disc)] = true;
+      (void)faults.disc_failed(n.action, true);
       fail_waiting_for_uncertain(now);
-      take_out(agent, OutOfService::Faulted, "no end-of-action report for action " + std::to_string(n.action.id), now);
+      take_out(agent, OutOfService::Faulted, *faults.agent_failed(n.action, true), now);
     } else {
-      if (++failures[agent] >= kFailuresOutOfService)
-        take_out(agent, OutOfService::Faulted, std::to_string(failures[agent]) + " failed actions in a row", now);
-      const DiscId d = n.action.disc;
-      if (d != kNoDisc && current.known_disc(d) && ++disc_failures[d] >= kFailuresUncertain && !uncertain[ix(d)]) {
-        note(now, "disc " + std::to_string(d) + ": " + std::to_string(disc_failures[d]) +
-                      " failed actions in a row: its whereabouts are uncertain until an audit");
-        uncertain[ix(d)] = true;
+      if (auto why = faults.agent_failed(n.action, false)) take_out(agent, OutOfService::Faulted, *why, now);
+      if (auto why = faults.disc_failed(n.action, false)) {
+        note(now, *why);
         fail_waiting_for_uncertain(now);
       }
     }
@@ -529,7 +289,7 @@ struct Manager::Impl {
   void fail_waiting_for_uncertain(TimeUs now) {
     std::vector<RequestId> doomed;
     for (const auto& [id, rec] : requests)
-      if (rec.macro != 0 && uncertain[ix(rec.status.disc)]) doomed.push_back(id);
+      if (rec.macro != 0 && faults.uncertain(rec.status.disc)) doomed.push_back(id);
     for (RequestId id : doomed) {
       auto it = requests.find(id);
       planner.remove(it->second.macro);
@@ -554,7 +314,7 @@ struct Manager::Impl {
       finish_record(rit);
       return;
     }
-    if (++rec.attempts < kMaxAttempts && !uncertain[ix(rec.status.disc)]) {
+    if (++rec.attempts < FaultPolicy::kMaxAttempts && !faults.uncertain(rec.status.disc)) {
       queue_deliver(rec, now);
       publish(rec, RequestState::Queued, "replanned after a fault: " + why, now);
     } else {
@@ -579,24 +339,17 @@ struct Manager::Impl {
     return false;
   }
 
-  bool player_has_work(int p) const {
-    if (plan.net().last_on(player(p)) != 0) return true;
-    for (const auto& [id, n] : plan.net().nodes())
-      if (n.action.player == p || n.action.place == player_place(cfg.column_of_player(p), p)) return true;
-    return false;
-  }
-
   // A disc left where nobody will take it (in a gripper, a slot, a player)
   // gets the work that brings it home; a post left connected to no listener
   // is disconnected.
   void recover_orphans(TimeUs now) {
     for (DiscId d = 0; d < plan.predicted().discs(); ++d) {
       const Place w = plan.predicted().where(d);
-      if (w.kind == PlaceKind::Shelf || w.kind == PlaceKind::None || uncertain[ix(d)]) continue;
+      if (w.kind == PlaceKind::Shelf || w.kind == PlaceKind::None || faults.uncertain(d)) continue;
       if (disc_has_work(d)) continue;
       note(now, "recovering disc " + std::to_string(d) + " from " + to_string(w));
       if (w.kind == PlaceKind::Player) {
-        if (player_has_work(w.index)) continue;
+        if (plan.player_has_work(w.index, cfg.column_of_player(w.index))) continue;
         const PlayerMode mode = plan.predicted().player_mode(w.index);
         if (mode == PlayerMode::Loaded || mode == PlayerMode::Playing) {
           const TaskId t = plan.open(Task{.kind = TaskKind::Stop});
@@ -610,7 +363,7 @@ struct Manager::Impl {
       m.disc = d;
       m.created = now;
       m.kind = MacroKind::Stow;
-      m.column = w.kind == PlaceKind::Gripper ? w.column : first_column_in_service();
+      m.column = w.kind == PlaceKind::Gripper ? w.column : routes.first_column_in_service();
       if (m.column < 0) continue;
       planner.add(m);
     }
@@ -626,12 +379,6 @@ struct Manager::Impl {
       const TaskId t = plan.open(Task{.kind = TaskKind::Stop});
       low_level.switching(t, ActionKind::Disconnect, q, p, {}, now);
     }
-  }
-
-  int first_column_in_service() const {
-    for (int c = 0; c < cfg.columns; ++c)
-      if (in_service(linear_element(c))) return c;
-    return -1;
   }
 
   void take_out(AgentId a, OutOfService reason, const std::string& why, TimeUs now) {
@@ -652,7 +399,7 @@ struct Manager::Impl {
   void bring_in(AgentId a, OutOfService reason, TimeUs now) {
     const std::optional<bool> back = service.bring_in(a, reason);
     if (!back) return;
-    failures[a] = 0;
+    faults.trust(a);
     if (*back) {
       note(now, to_string(a) + " back in service");
       explain_waits(now);
@@ -675,12 +422,9 @@ struct Manager::Impl {
   }
 
   void check_timeouts(TimeUs now) {
-    std::vector<NetNode> late;
-    for (const auto& [id, n] : plan.net().nodes())
-      if (n.state == NodeState::Sent && n.deadline <= now) late.push_back(n);
-    for (const NetNode& n : late) {
+    for (const NetNode& n : executor.overdue(now)) {
       if (plan.net().find(n.action.id) == nullptr) continue;
-      busy.erase(n.action.agent);
+      executor.release(n.action.agent);
       fault(n, "timed out", true, now);
     }
   }
@@ -693,7 +437,7 @@ struct Manager::Impl {
   bool column_idle(int c) const {
     const AgentId le = linear_element(c);
     return in_service(le) && planner.pending(c).empty() && plan.net().waiting_on(le) == 0 &&
-           !busy.contains(le) && plan.predicted().gripper(c) == kNoDisc;
+           !executor.busy(le) && plan.predicted().gripper(c) == kNoDisc;
   }
 
   void housekeep(TimeUs now) {
@@ -750,8 +494,8 @@ struct Manager::Impl {
     m.priority = users.priority(rec.status.user);
     m.created = rec.status.accepted_at;
     const Place w = plan.predicted().where(m.disc);
-    m.column = acquiring_column(m.disc, w.kind == PlaceKind::CarouselSlot ? first_column_in_service() : 0);
-    if (m.column < 0) m.column = std::max(0, first_column_in_service());
+    m.column = routes.acquiring_column(m.disc, w.kind == PlaceKind::CarouselSlot ? routes.first_column_in_service() : 0);
+    if (m.column < 0) m.column = std::max(0, routes.first_column_in_service());
     (void)now;
     rec.macro = m.id;
     planner.add(m);
@@ -809,7 +553,7 @@ struct Manager::Impl {
                                                 (o.status.state == RequestState::Playing ? "playing" : "in transit") +
                                                 " for request " + std::to_string(other));
     }
-    if (uncertain[ix(req.disc)])
+    if (faults.uncertain(req.disc))
       return reject(RejectReason::DiscUnavailable, "disc " + std::to_string(req.disc) + "'s whereabouts are uncertain until an audit");
     const Place w = plan.predicted().where(req.disc);
     if (w.kind == PlaceKind::Shelf && !in_service(linear_element(w.column)))
@@ -906,9 +650,8 @@ struct Manager::Impl {
     if (!stored.statistics.empty()) stats.restore(stored.statistics, stored.statistics_reference);
     next_request = std::max<RequestId>(stored.next_request, 1);
     plan.resume_ids_from(stored.next_action);
-    for (DiscId d : stored.uncertain)
-      if (current.known_disc(d)) uncertain[ix(d)] = true;
-    adopt_truth(truth, now);
+    for (DiscId d : stored.uncertain) faults.set_uncertain(d, true);
+    reconciler.adopt(truth, now);
     for (RequestStatus st : stored.requests) {
       if (is_final(st.state) || !current.known_disc(st.disc) || st.post < 0 || st.post >= cfg.posts) continue;
       next_request = std::max(next_request, st.id + 1);
@@ -919,7 +662,7 @@ struct Manager::Impl {
       by_disc[ix(st.disc)] = st.id;
       auto it = requests.find(st.id);
       if (carry_on_in_player(rec, now)) continue;
-      if (uncertain[ix(st.disc)]) {
+      if (faults.uncertain(st.disc)) {
         end_request(it, RequestState::Failed, "disc " + std::to_string(st.disc) +
                                                   "'s whereabouts are uncertain after a manager restart", now);
       } else {
@@ -983,66 +726,9 @@ struct Manager::Impl {
     return true;
   }
 
-  // Adopts the agents' truth wholesale (no action is in flight at a restart).
-  void adopt_truth(const PlantState& truth, TimeUs now) {
-    for (DiscId d = 0; d < current.discs(); ++d) {
-      const Place was = current.where(d);
-      const Place is = truth.where(d);
-      if (is.kind == PlaceKind::None) uncertain[ix(d)] = true;
-      else uncertain[ix(d)] = false;
-      if (was != is) {
-        note(now, "disc " + std::to_string(d) + " was at " + to_string(was) + ", agents say " + to_string(is));
-        out.disc_moved(d, is);
-      }
-    }
-    current = truth;
-    plan.rebase();
-  }
-
-  std::set<DiscId> discs_in_flight() const {
-    std::set<DiscId> out_discs;
-    for (const auto& [id, n] : plan.net().nodes()) {
-      if (n.state != NodeState::Sent) continue;
-      if (n.action.disc != kNoDisc) out_discs.insert(n.action.disc);
-      if (n.action.agent.kind == AgentKind::Player) {
-        const DiscId d = current.player_disc(n.action.agent.index);
-        if (d != kNoDisc) out_discs.insert(d);
-      }
-    }
-    return out_discs;
-  }
-
   AuditReport audit(const PlantState& truth, bool repair, TimeUs now) {
-    AuditReport report;
-    const std::set<DiscId> moving = discs_in_flight();
-    for (DiscId d = 0; d < current.discs() && d < truth.discs(); ++d) {
-      if (moving.contains(d)) {
-        report.skipped.push_back(d);
-        continue;
-      }
-      const Place m = current.where(d);
-      const Place a = truth.where(d);
-      const bool idle_player = a.kind == PlaceKind::Player && !player_has_work(a.index);
-      if (const auto kind = audit_finding(m, a, uncertain[ix(d)])) {
-        report.differences.push_back({.disc = d, .manager = m, .agents = a, .kind = *kind});
-      } else if (idle_player && current.player_mode(a.index) != truth.player_mode(a.index)) {
-        report.differences.push_back({.disc = d, .manager = m, .agents = a, .kind = AuditDifference::Kind::Mode,
-                                      .manager_mode = current.player_mode(a.index),
-                                      .agents_mode = truth.player_mode(a.index)});
-      }
-      if (!repair) continue;
-      if (m != a) {
-        current.put(d, a);
-        out.disc_moved(d, a);
-      }
-      uncertain[ix(d)] = a.kind == PlaceKind::None;
-      disc_failures.erase(d);
-      if (idle_player) current.set_player_mode(a.index, truth.player_mode(a.index));
-    }
+    AuditReport report = reconciler.audit(truth, repair, now);
     if (repair) {
-      report.repaired = true;
-      note(now, "audit repaired " + std::to_string(report.differences.size()) + " difference(s)");
-      plan.rebase();
       recover_orphans(now);
       after_change(now);
     }
@@ -1059,8 +745,7 @@ struct Manager::Impl {
     p.statistics_reference = stats.reference_time();
     p.next_request = next_request;
     p.next_action = plan.net().next_id();
-    for (DiscId d = 0; d < current.discs(); ++d)
-      if (uncertain[ix(d)]) p.uncertain.push_back(d);
+    p.uncertain = faults.uncertain_discs();
     (void)now;
     return p;
   }
@@ -1087,38 +772,6 @@ AuditReport Manager::audit(const PlantState& agents_truth, bool repair, TimeUs n
 
 PersistedState Manager::persisted(TimeUs now) const { return impl_->persisted(now); }
 
-std::string AuditReport::text() const {
-  std::string t;
-  for (const AuditDifference& d : differences) {
-    t += "disc " + std::to_string(d.disc) + ": ";
-    switch (d.kind) {
-      case AuditDifference::Kind::Moved:
-        t += "manager says " + to_string(d.manager) + ", agents say " + to_string(d.agents);
-        break;
-      case AuditDifference::Kind::Missing:
-        t += "manager says " + to_string(d.manager) + ", no agent has it";
-        break;
-      case AuditDifference::Kind::Found:
-        t += "was uncertain, found at " + to_string(d.agents);
-        if (d.manager != d.agents) t += " (manager says " + to_string(d.manager) + ")";
-        break;
-      case AuditDifference::Kind::Mode:
-        t += "in " + to_string(d.agents) + ", manager says " + mode_name(d.manager_mode) + ", the player says " +
-             mode_name(d.agents_mode);
-        break;
-    }
-    t += "\n";
-  }
-  if (differences.empty()) {
-    t = "no differences\n";
-  } else {
-    t += std::to_string(differences.size()) + " difference(s)" +
-         (repaired ? " repaired from the agents' truth" : "") + "\n";
-  }
-  if (!skipped.empty()) t += std::to_string(skipped.size()) + " disc(s) in motion not compared\n";
-  return t;
-}
-
 Result<RequestId> Manager::play(const PlayRequest& r, TimeUs now) { return impl_->play(r, now); }
 Result<RequestId> Manager::stop(const UserId& u, TimeUs now) { return impl_->stop(u, now); }
 Result<RequestId> Manager::cancel(RequestId id, TimeUs now) {
@@ -1141,11 +794,8 @@ void Manager::on_agent_alive(AgentId a, bool alive, TimeUs now) {
     // unknown outcome that makes its disc uncertain (so its request fails
     // with the reason rather than being planned again for a disc nobody can
     // promise); then the rest of its work goes back to the planner.
-    std::vector<NetNode> lost;
-    for (const auto& [id, n] : impl_->plan.net().nodes())
-      if (n.state == NodeState::Sent && n.action.agent == a) lost.push_back(n);
-    for (const NetNode& n : lost) {
-      impl_->busy.erase(a);
+    for (const NetNode& n : impl_->executor.in_flight_on(a)) {
+      impl_->executor.release(a);
       impl_->fault(n, "agent died during the action", true, now);
     }
     impl_->take_out(a, OutOfService::Dead, "its process is gone (liveliness lost)", now);
@@ -1165,10 +815,7 @@ void Manager::tick(TimeUs now) {
 }
 
 TimeUs Manager::next_wakeup() const {
-  TimeUs due = impl_->housekeeping_due();
-  for (const auto& [id, n] : impl_->plan.net().nodes())
-    if (n.state == NodeState::Sent) due = std::min(due, n.deadline);
-  return due;
+  return std::min(impl_->housekeeping_due(), impl_->executor.next_deadline());
 }
 
 const PlantConfig& Manager::config() const { return impl_->cfg; }

@@ -22,7 +22,10 @@ NodeId ProceduralNet::add(Action a, TaskId task, std::span<const NodeId> after,
     ++waiting_[agent];
   }
   for (NodeId p : after) add_parent(p);
-  for (NodeId p : n.parents) nodes_.at(p).children.push_back(id);
+  for (NodeId p : n.parents) {
+    NetNode& parent = nodes_.at(p);
+    parent.children.push_back(id);
+  }
   update_ready(id, n);
   nodes_.emplace(id, std::move(n));
   return id;
