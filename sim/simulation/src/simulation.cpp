@@ -69,10 +69,12 @@ Simulation::Simulation(SimSetup setup)
       rng_(setup_.seed * 4 + 4),
       clientele_(setup_.workload, setup_.plant.users.default_priority),
       disc_users_(ix(setup_.plant.discs), 0),
+      motion_(ix(setup_.plant.columns)),
       gripper_busy_(ix(setup_.plant.columns), 0),
       offered_work_s_(ix(setup_.plant.columns), 0.0) {
   for (int p = setup_.plant.posts - 1; p >= 0; --p) free_posts_.push_back(p);
-  manager_ = std::make_unique<core::Manager>(setup_.plant, static_cast<core::ManagerOutputs&>(*this), engine_.now());
+  manager_ = std::make_unique<core::Manager>(
+      setup_.plant, static_cast<core::ManagerOutputs&>(*this), engine_.now());
 }
 
 Simulation::~Simulation() = default;
@@ -81,10 +83,18 @@ Device& Simulation::device(AgentId id) {
   const auto& cfg = setup_.plant;
   int i = 0;
   switch (id.kind) {
-    case core::AgentKind::LinearElement: i = id.index; break;
-    case core::AgentKind::Carousel: i = cfg.columns; break;
-    case core::AgentKind::Player: i = cfg.columns + 1 + id.index; break;
-    case core::AgentKind::SwitchingMatrix: i = cfg.columns + 1 + cfg.players(); break;
+    case core::AgentKind::LinearElement:
+      i = id.index;
+      break;
+    case core::AgentKind::Carousel:
+      i = cfg.columns;
+      break;
+    case core::AgentKind::Player:
+      i = cfg.columns + 1 + id.index;
+      break;
+    case core::AgentKind::SwitchingMatrix:
+      i = cfg.columns + 1 + cfg.players();
+      break;
   }
   Device& d = *devices_.at(ix(i));
   if (d.id() != id) throw std::out_of_range("no device " + core::to_string(id) + " in this plant");
@@ -126,20 +136,28 @@ void Simulation::send(const core::Action& a) {
     d = &device(a.agent);
   } catch (const std::out_of_range& e) {
     ++counts_.device_refusals;
-    schedule(engine_.now(), EventPriority::DeviceEnd, [this, a, why = std::string(e.what())] { report(a, false, why); });
+    schedule(engine_.now(), EventPriority::DeviceEnd,
+             [this, a, why = std::string(e.what())] { report(a, false, why); });
     return;
   }
   const Begun b = d->begin(a, plant_);
   if (!b.ok) {
     ++counts_.device_refusals;
     if (counts_.refusal_examples.size() < kRefusalExamples)
-      counts_.refusal_examples.push_back(core::to_string(a.agent) + " at " + std::to_string(core::to_seconds(engine_.now())) +
+      counts_.refusal_examples.push_back(core::to_string(a.agent) + " at " +
+                                         std::to_string(core::to_seconds(engine_.now())) +
                                          " s: " + b.reason);
-    schedule(engine_.now(), EventPriority::DeviceEnd, [this, a, why = b.reason] { report(a, false, why); });
+    schedule(engine_.now(), EventPriority::DeviceEnd,
+             [this, a, why = b.reason] { report(a, false, why); });
     return;
   }
   if (b.hangs) return;
-  if (a.agent.kind == core::AgentKind::LinearElement) gripper_busy_[ix(a.agent.index)] += b.duration;
+  if (a.agent.kind == core::AgentKind::LinearElement)
+    gripper_busy_[ix(a.agent.index)] += b.duration;
+  if (a.agent.kind == core::AgentKind::LinearElement)
+    motion_[ix(a.agent.index)] = {
+        a.kind == core::ActionKind::Move ? a.level : plant_.truth.gripper_level(a.agent.index),
+        engine_.now() + b.duration};
   schedule(engine_.now() + b.duration, EventPriority::DeviceEnd, [this, a] { action_ended(a); });
 }
 
@@ -174,8 +192,20 @@ void Simulation::publish(const core::RequestStatus& s) {
 DiscId Simulation::choose_disc(const Arrival& a) {
   DiscId d = a.disc;
   if (!setup_.workload.resample_busy_discs) return d;
-  for (int i = 0; i < kResampleTries && disc_users_[ix(d)] > 0; ++i) d = popularity_.draw(rng_, engine_.now());
+  for (int i = 0; i < kResampleTries && disc_users_[ix(d)] > 0; ++i)
+    d = popularity_.draw(rng_, engine_.now());
   return d;
+}
+
+// The least time the gripper of `column` needs to be at `level`, from now: a
+// device action, once begun, runs to its end (the simulated devices have no
+// way to stop one), then it travels from rest where that action leaves it.
+double Simulation::reach_s(int column, int level) const {
+  const Motion& m = motion_[ix(column)];
+  const TimeUs now = engine_.now();
+  if (now >= m.until)
+    return core::to_seconds(plant_.timing.move(plant_.truth.gripper_level(column), level));
+  return core::to_seconds(m.until - now) + core::to_seconds(plant_.timing.move(m.to, level));
 }
 
 BoundRequest Simulation::bound_inputs(DiscId disc) const {
@@ -195,18 +225,28 @@ BoundRequest Simulation::bound_inputs(DiscId disc) const {
   b.load_s = s(tm.load());
   const core::Place w = t.where(disc);
   switch (w.kind) {
-    case core::PlaceKind::Shelf:
+    case core::PlaceKind::Shelf: {
       b.gripper_work_s = std::min(handle + least_to_player(w.index),
                                   handle + s(tm.move(w.index, port)) + from_carousel);
+      b.reach_s = reach_s(w.column, w.index);
+      b.column = w.column;
+      b.column_work_s = handle + std::min(least_to_player(w.index), s(tm.move(w.index, port)));
+      b.setup_s = std::min(least_to_player(w.index), s(tm.move(port, w.index)));
       break;
-    case core::PlaceKind::Gripper: b.gripper_work_s = s(tm.place()); break;
-    case core::PlaceKind::CarouselSlot: b.gripper_work_s = from_carousel; break;
+    }
+    case core::PlaceKind::Gripper:
+      b.gripper_work_s = s(tm.place());
+      break;
+    case core::PlaceKind::CarouselSlot:
+      b.gripper_work_s = from_carousel;
+      break;
     case core::PlaceKind::Player: {
       const auto mode = t.player_mode(w.index);
       if (mode == core::PlayerMode::Loaded || mode == core::PlayerMode::Playing) b.load_s = 0.0;
       break;
     }
-    case core::PlaceKind::None: break;
+    case core::PlaceKind::None:
+      break;
   }
   b.occupancy_s = b.load_s + s(tm.eject());
   return b;
@@ -242,7 +282,8 @@ void Simulation::arrive(const Arrival& a) {
   bound.occupancy_s += core::to_seconds(a.listening);
   l->bound = bound;
   const core::Place w = plant_.truth.where(disc);
-  const int column = w.kind == core::PlaceKind::Player ? setup_.plant.column_of_player(w.index) : w.column;
+  const int column =
+      w.kind == core::PlaceKind::Player ? setup_.plant.column_of_player(w.index) : w.column;
   if (column >= 0) offered_work_s_[ix(column)] += 2.0 * bound.gripper_work_s;
   if (a.patience != core::kNever && a.patience < core::kNever - now) {
     const core::RequestId id = l->id;
@@ -266,8 +307,9 @@ UserId Simulation::user_for(const Arrival& a) {
 // (the last listener gone and the matrix done with it). The manager may still
 // hold such a post for a delivery that is being called off: then the next
 // one, a few times at most (each try counts against the user's limits).
-std::pair<core::Result<core::RequestId>, int> Simulation::play_at_a_free_post(const UserId& user, DiscId disc,
-                                                                               TimeUs now) {
+std::pair<core::Result<core::RequestId>, int> Simulation::play_at_a_free_post(const UserId& user,
+                                                                              DiscId disc,
+                                                                              TimeUs now) {
   core::Result<core::RequestId> result =
       core::Rejection{core::RejectReason::PostBusy, "every free post is still connected"};
   int tries = 0;

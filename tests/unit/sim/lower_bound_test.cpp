@@ -1,10 +1,11 @@
 #include "mhm/sim/lower_bound.hpp"
-#include "mhm/sim/workload.hpp"
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <numeric>
+
+#include "mhm/sim/workload.hpp"
 
 namespace mhm::sim {
 namespace {
@@ -70,7 +71,8 @@ TEST(MeanBusy, NeverAboveAnyNonPreemptiveOrder) {
   for (int instance = 0; instance < 200; ++instance) {
     std::vector<BoundJob> jobs;
     for (int j = 0; j < 5; ++j)
-      jobs.push_back({static_cast<core::TimeUs>(uniform01(rng) * 10 * kS), 0.5 + 5 * uniform01(rng)});
+      jobs.push_back(
+          {static_cast<core::TimeUs>(uniform01(rng) * 10 * kS), 0.5 + 5 * uniform01(rng)});
     const double bound = least_total_mean_busy_s(jobs, 1.0);
     std::vector<int> order = {0, 1, 2, 3, 4};
     double best = 1e18;
@@ -91,6 +93,67 @@ TEST(MeanBusy, NeverAboveAnyNonPreemptiveOrder) {
 TEST(MeanBusy, SingleJobIsItsMidPoint) {
   EXPECT_DOUBLE_EQ(least_total_mean_busy_s({{2 * kS, 4.0}}, 1.0), 4.0);
   EXPECT_DOUBLE_EQ(least_total_mean_busy_s({{0, 4.0}}, 2.0), 1.0);
+}
+
+}  // namespace
+}  // namespace mhm::sim
+
+namespace mhm::sim {
+namespace {
+
+// One gripper, non-preemptive: job j starts at or after its arrival + reach
+// and, unless first, at least its setup after the previous job's end. The
+// bound is never above the best of all orders.
+TEST(OneMachineFlow, NeverAboveAnyOrderWithReachAndSetup) {
+  Rng rng(23);
+  for (int instance = 0; instance < 300; ++instance) {
+    std::vector<SetupJob> jobs;
+    for (int j = 0; j < 5; ++j)
+      jobs.push_back({static_cast<core::TimeUs>(uniform01(rng) * 20 * kS), 3 * uniform01(rng),
+                      3 * uniform01(rng), 0.5 + 5 * uniform01(rng)});
+    const double bound = one_machine_flow_s(jobs);
+    std::vector<int> order = {0, 1, 2, 3, 4};
+    double best = 1e18;
+    do {
+      double t = -1e9, sum = 0;
+      bool first = true;
+      for (int k : order) {
+        const auto& j = jobs[static_cast<std::size_t>(k)];
+        const double release = core::to_seconds(j.release);
+        const double start = std::max(release + j.reach_s, first ? -1e9 : t + j.setup_s);
+        t = start + j.work_s;
+        sum += t - release;
+        first = false;
+      }
+      best = std::min(best, sum);
+    } while (std::next_permutation(order.begin(), order.end()));
+    // The stretched releases are rounded to the clock's microsecond.
+    EXPECT_LE(bound, best + 1e-5) << "instance " << instance;
+  }
+}
+
+TEST(OneMachineFlow, ALoneJobTakesItsReachAndWork) {
+  EXPECT_NEAR(one_machine_flow_s({{2 * kS, 1.5, 0.7, 4.0}}), 5.5, 1e-9);
+}
+
+TEST(OneMachineFlow, TheSetupDelaysTheSecondOfTwoSimultaneousJobs) {
+  // Both at 0, no reach: one runs 0..2, the other needs its 1 s setup, 3..5.
+  EXPECT_NEAR(one_machine_flow_s({{0, 0.0, 1.0, 2.0}, {0, 0.0, 1.0, 2.0}}), 2.0 + 4.0, 1e-9);
+}
+
+TEST(WaitBound, AColumnGripperWorksAlone) {
+  // Two requests at once in column 0, five grippers: the fast machine would
+  // share them out, but only gripper 0 reaches column 0's shelves.
+  std::vector<BoundRequest> rs(2);
+  for (auto& r : rs) {
+    r.gripper_work_s = 4.0;
+    r.column = 0;
+    r.column_work_s = 4.0;
+    r.load_s = 2.0;
+    r.occupancy_s = 100.0;
+  }
+  const WaitBound b = wait_lower_bound(rs, 5, 15);
+  EXPECT_DOUBLE_EQ(b.gripper_mean_s, (4.0 + 8.0 + 4.0) / 2);
 }
 
 }  // namespace

@@ -19,7 +19,15 @@
 // relaxation below gives a second bound for both, much the stronger when
 // jobs are long (a 40-minute listening).
 //
-// The larger of the two sums is the bound.
+// Column relaxation: a disc on a shelf of column c can only be picked by
+// gripper c, so that gripper alone (one unit-speed machine, not a share of a
+// fast one) must do the column's part of each such request: reach the shelf
+// from where it is when the request arrives, pick, carry to the nearest player
+// or down to the carousel port, place. Between two such jobs it also has to
+// come back from a player or the port to the next shelf (the setup). Per
+// column, SRPT and the mean-busy-time bound on these jobs; the columns add up.
+//
+// The larger of the sums is the bound.
 
 #include <string>
 #include <vector>
@@ -47,12 +55,36 @@ double srpt_total_flow_s(std::vector<BoundJob> jobs, double speed);
 // mean busy times is at least this.
 double least_total_mean_busy_s(std::vector<BoundJob> jobs, double speed);
 
+// Sum over jobs of (completion - release) on one unit-speed machine, each job
+// j done at or after release_j + reach_s_j, and, unless it is the machine's
+// first, at least setup_s_j after the previous one ends: the larger of
+// preemptive SRPT and the mean-busy-time bound on the jobs stretched back by
+// min(setup, reach) (the setup is done after the previous job ends, the reach
+// after the release, and both may overlap), and the sum of reach + work.
+struct SetupJob {
+  core::TimeUs release{0};
+  double reach_s{0.0};
+  double setup_s{0.0};
+  double work_s{0.0};
+};
+double one_machine_flow_s(const std::vector<SetupJob>& jobs);
+
 // One request that reached playing, as the bound needs it.
 struct BoundRequest {
   core::TimeUs arrival{0};
   double gripper_work_s{0.0};  // unavoidable gripper work before it can be loaded
-  double load_s{0.0};          // 0 when its disc was already loaded
-  double occupancy_s{0.0};     // least time it holds a player: load + listening + eject
+  // The least time the request's gripper needs to reach the disc from where it
+  // is at the arrival (counted in every relaxation that uses it).
+  double reach_s{0.0};
+  // Column relaxation, when the disc is on a shelf: the column whose gripper
+  // alone can pick it (-1 otherwise), that gripper's part of the work (pick,
+  // least travel to a player or the port, place) and the least travel from
+  // any player or the port back to the shelf.
+  int column{-1};
+  double column_work_s{0.0};
+  double setup_s{0.0};
+  double load_s{0.0};       // 0 when its disc was already loaded
+  double occupancy_s{0.0};  // least time it holds a player: load + listening + eject
 };
 
 struct WaitBound {

@@ -45,24 +45,24 @@ struct SimResult {
   std::string workload;
   double rate_per_min{0};
   std::uint64_t seed{0};
-  std::uint64_t requests{0};   // arrivals
+  std::uint64_t requests{0};  // arrivals
   std::uint64_t accepted{0};
-  std::uint64_t served{0};     // reached playing
+  std::uint64_t served{0};  // reached playing
   std::uint64_t abandoned{0};
-  std::uint64_t rejected{0};   // refused by the manager
-  std::uint64_t no_post{0};    // found every listening post taken
+  std::uint64_t rejected{0};  // refused by the manager
+  std::uint64_t no_post{0};   // found every listening post taken
   std::uint64_t failed{0};
-  std::uint64_t unfinished{0}; // still waiting when the run ended
+  std::uint64_t unfinished{0};                      // still waiting when the run ended
   std::map<std::string, std::uint64_t> rejections;  // by reason code
   WaitStats wait;
   std::vector<double> gripper_utilization;  // per column, busy share of the run
   std::vector<double> offered_load;         // per column, least gripper work per second
   std::uint64_t carousel_transfers{0};
   std::uint64_t actions{0};
-  std::uint64_t device_refusals{0};  // physically impossible commands: planner bugs
+  std::uint64_t device_refusals{0};           // physically impossible commands: planner bugs
   std::vector<std::string> refusal_examples;  // the first few, with agent, time and reason
-  std::uint64_t faults{0};                    // faults the manager noticed (timeouts, failed reports)
-  std::vector<std::string> fault_examples;    // the first few of the manager's notes on them
+  std::uint64_t faults{0};                  // faults the manager noticed (timeouts, failed reports)
+  std::vector<std::string> fault_examples;  // the first few of the manager's notes on them
   // Discs not back on a shelf once every user has gone and the plant has had
   // time to come to rest: a disc stranded in a gripper or on a tray.
   std::uint64_t discs_out_of_place{0};
@@ -98,8 +98,10 @@ class Simulation final : private core::ManagerOutputs {
   void arrive(const Arrival& a);
   DiscId choose_disc(const Arrival& a);
   UserId user_for(const Arrival& a);
-  std::pair<core::Result<core::RequestId>, int> play_at_a_free_post(const UserId& user, DiscId disc, TimeUs now);
+  std::pair<core::Result<core::RequestId>, int> play_at_a_free_post(const UserId& user, DiscId disc,
+                                                                    TimeUs now);
   BoundRequest bound_inputs(DiscId disc) const;
+  double reach_s(int column, int level) const;
   void give_up(core::RequestId id);
   void started_playing(Listener& l);
   void ended(Listener& l, core::RequestState s);
@@ -129,6 +131,13 @@ class Simulation final : private core::ManagerOutputs {
   SimResult counts_;
   std::vector<double> waits_s_;
   std::vector<BoundRequest> served_bounds_;
+  // Each gripper's latest action: the level it leaves the gripper at and its
+  // end, for the reach of the bound.
+  struct Motion {
+    int to{0};
+    TimeUs until{0};
+  };
+  std::vector<Motion> motion_;
   std::vector<TimeUs> gripper_busy_;
   std::vector<TimeUs> measured_busy_;
   TimeUs measured_end_{0};
