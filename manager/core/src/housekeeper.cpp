@@ -20,7 +20,8 @@ Housekeeper::Housekeeper(const PlantConfig& cfg, const TimingModel& timing)
     : timing_(timing),
       shelves_(cfg.column.shelves),
       handling_s_(to_seconds(timing.pick() + timing.place())),
-      hysteresis_(cfg.housekeeper.hysteresis) {
+      hysteresis_(cfg.housekeeper.hysteresis),
+      half_life_s_(cfg.housekeeper.half_life_h * 3600.0) {
   if (cfg.column.player_levels.empty() || shelves_ <= 0)
     throw std::invalid_argument("Housekeeper: a column needs shelves and at least one player");
   for (int l = 0; l < shelves_; ++l) {
@@ -73,7 +74,8 @@ Housekeeper::ColumnDiscs Housekeeper::column_discs(int column, const PlantState&
   }
   // Without any recorded request every disc of the column is equally likely.
   const double n = static_cast<double>(cd.weight.size());
-  for (double w : cd.weight) cd.share.push_back(cd.popularity_sum > 0.0 ? w / cd.popularity_sum : 1.0 / n);
+  for (double w : cd.weight)
+    cd.share.push_back(cd.popularity_sum > 0.0 ? w / cd.popularity_sum : 1.0 / n);
   return cd;
 }
 
@@ -95,7 +97,8 @@ double Housekeeper::expected_service_s(int column, int level, const PlantState& 
   const ColumnDiscs cd = column_discs(column, s, popularity);
   double expected = 0.0;
   for (std::size_t i = 0; i < cd.disc.size(); ++i)
-    expected += cd.share[i] * (move_s(level, cd.level[i]) + handling_s_ + delivery_[ix(cd.level[i])]);
+    expected +=
+        cd.share[i] * (move_s(level, cd.level[i]) + handling_s_ + delivery_[ix(cd.level[i])]);
   return expected;
 }
 
@@ -108,7 +111,8 @@ int Housekeeper::park_level(int column, const PlantState& s,
   double best_cost = std::numeric_limits<double>::infinity();
   for (int level : by_delivery_) {
     double cost = 0.0;
-    for (std::size_t i = 0; i < cd.disc.size(); ++i) cost += cd.share[i] * move_s(level, cd.level[i]);
+    for (std::size_t i = 0; i < cd.disc.size(); ++i)
+      cost += cd.share[i] * move_s(level, cd.level[i]);
     if (cost < best_cost - kEps) {
       best = level;
       best_cost = cost;
@@ -135,19 +139,19 @@ std::optional<Housekeeper::Offer> Housekeeper::owner(const ColumnDiscs& cd, cons
     const std::size_t i = r.order[k];
     const double d_i = delivery_[ix(cd.level[i])];
     const double gain = cd.share[i] * (d_i - d_to);
-    if (d_i > d_to && worth(gain, cd.share[i] * d_i)) return Offer{i, gain, level};
+    if (d_i > d_to && worth(gain, cd.share[i] * d_i)) return Offer{i, gain, level, i};
   }
   return std::nullopt;
 }
 
 // Promotion: each free shelf goes to the most popular disc it is markedly nearer for.
-std::optional<Housekeeper::Offer> Housekeeper::promotion(const ColumnDiscs& cd,
-                                                         const Ranking& r,
+std::optional<Housekeeper::Offer> Housekeeper::promotion(const ColumnDiscs& cd, const Ranking& r,
                                                          const std::vector<int>& free) const {
   std::optional<Offer> best;
   for (int to : free) {
     const auto offer = owner(cd, r, to);
-    if (offer && (!best || offer->gain_s > best->gain_s)) best = Offer{offer->disc, offer->gain_s, to};
+    if (offer && (!best || offer->gain_s > best->gain_s))
+      best = Offer{offer->disc, offer->gain_s, to, offer->disc};
   }
   return best;
 }
@@ -155,8 +159,7 @@ std::optional<Housekeeper::Offer> Housekeeper::promotion(const ColumnDiscs& cd,
 // Eviction: j leaves its shelf for the nearest free shelf beyond it, so that the
 // shelf's owner i (more popular) takes it next, and j comes back to i's old
 // shelf if that is worth it; proposed only when the whole exchange is worth it.
-std::optional<Housekeeper::Offer> Housekeeper::eviction(const ColumnDiscs& cd,
-                                                        const Ranking& r,
+std::optional<Housekeeper::Offer> Housekeeper::eviction(const ColumnDiscs& cd, const Ranking& r,
                                                         const std::vector<int>& free) const {
   std::optional<Offer> best;
   for (std::size_t j = 0; j < cd.disc.size(); ++j) {
@@ -172,9 +175,40 @@ std::optional<Housekeeper::Offer> Housekeeper::eviction(const ColumnDiscs& cd,
     const double d_back = comes_back ? d_i : d_to;
     const double net = cd.share[i] * (d_i - d_j) - cd.share[j] * (d_back - d_j);
     if (worth(net, cd.share[i] * d_i + cd.share[j] * d_j) && (!best || net > best->gain_s))
-      best = Offer{j, net, *beyond};
+      best = Offer{j, net, *beyond, i, 2};
   }
   return best;
+}
+
+double Housekeeper::rate_per_s(const ColumnDiscs& cd) const {
+  return cd.popularity_sum * std::log(2.0) / half_life_s_;
+}
+
+double Housekeeper::column_rate_per_s(int column, const PlantState& s,
+                                      const std::vector<double>& popularity) const {
+  return rate_per_s(column_discs(column, s, popularity));
+}
+
+bool Housekeeper::pays(double saving_s, double cost_s) const {
+  return saving_s > (1.0 + hysteresis_) * cost_s;
+}
+
+// The beneficiary's delivery difference, saved at its next request if that
+// comes while the estimate holds.
+double Housekeeper::relocation_saving_s(const ColumnDiscs& cd, const Offer& o) const {
+  const double share = cd.share[o.beneficiary];
+  if (!(share > 0.0)) return 0.0;
+  return o.gain_s / share * -std::expm1(-cd.weight[o.beneficiary]);
+}
+
+// The approach (when the gripper is elsewhere) and each hand-off are busy
+// spells of their own; an eviction's promotion is counted as long as it.
+double Housekeeper::relocation_cost_s(const ColumnDiscs& cd, const Offer& o,
+                                      int gripper_level) const {
+  const double rate = rate_per_s(cd);
+  const int from = cd.level[o.disc];
+  const double hand_off = handling_s_ + move_s(from, o.to_level);
+  return exposure_s(rate, move_s(gripper_level, from)) + o.hand_offs * exposure_s(rate, hand_off);
 }
 
 std::optional<HousekeepingMove> Housekeeper::relocation(int column, const PlantState& s,
@@ -185,6 +219,16 @@ std::optional<HousekeepingMove> Housekeeper::relocation(int column, const PlantS
   auto offer = promotion(cd, r, free);
   if (!offer) offer = eviction(cd, r, free);
   if (!offer) return std::nullopt;
+  const int at = s.gripper_level(column);
+  if (!pays(relocation_saving_s(cd, *offer), relocation_cost_s(cd, *offer, at)))
+    return std::nullopt;
+  if (at != cd.level[offer->disc]) {
+    // The approach first, alone: a request arriving meanwhile waits for this move only.
+    HousekeepingMove approach{HousekeepingMove::Kind::Park, column};
+    approach.park_level = cd.level[offer->disc];
+    approach.gain_s = offer->gain_s;
+    return approach;
+  }
   HousekeepingMove move{HousekeepingMove::Kind::Relocate, column};
   move.disc = cd.disc[offer->disc];
   move.from_level = cd.level[offer->disc];
@@ -204,6 +248,9 @@ std::optional<HousekeepingMove> Housekeeper::propose(int column, const PlantStat
   if (std::abs(at - park) <= 1) return std::nullopt;
   const double gain = expected_service_s(column, at, s, popularity) -
                       expected_service_s(column, park, s, popularity);
+  // The next request of the column gains; those arriving during the move wait for its end.
+  if (gain < kMinParkGainS || !pays(gain, exposure_s(rate_per_s(cd), move_s(at, park))))
+    return std::nullopt;
   HousekeepingMove move{HousekeepingMove::Kind::Park, column};
   move.park_level = park;
   move.gain_s = gain;

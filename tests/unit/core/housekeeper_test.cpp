@@ -42,6 +42,21 @@ void apply(const HousekeepingMove& m, PlantState& s) {
   s.set_gripper_level(m.column, m.to_level);
 }
 
+// The next proposal, after the approach park that brings the gripper to the
+// disc it relocates (that park is asserted to be one).
+std::optional<HousekeepingMove> after_approach(const Housekeeper& hk, int column, PlantState& s,
+                                               const std::vector<double>& pop) {
+  auto m = hk.propose(column, s, pop);
+  if (!m || m->kind != HousekeepingMove::Kind::Park) return m;
+  apply(*m, s);
+  auto next = hk.propose(column, s, pop);
+  if (next && next->kind == HousekeepingMove::Kind::Relocate) {
+    EXPECT_EQ(next->from_level, m->park_level) << "the approach goes to the disc";
+    return next;
+  }
+  return m;
+}
+
 // Applies proposals until there is none; returns the number of relocations.
 int settle(const Housekeeper& hk, int column, PlantState& s, const std::vector<double>& pop,
            int limit = 2000) {
@@ -90,8 +105,8 @@ TEST(Housekeeper, DeliveryAndServiceComeFromTheTimingModel) {
                           0.25 * (sec(50, 80) + handling + sec(80, 100));
   EXPECT_NEAR(hk.expected_service_s(0, 50, s, pop), expected, 1e-9);
   // No recorded request yet: both discs equally likely.
-  const double uniform = 0.5 * (sec(50, 10) + handling + sec(10, 100)) +
-                         0.5 * (sec(50, 80) + handling + sec(80, 100));
+  const double uniform =
+      0.5 * (sec(50, 10) + handling + sec(10, 100)) + 0.5 * (sec(50, 80) + handling + sec(80, 100));
   EXPECT_NEAR(hk.expected_service_s(0, 50, s, {0.0, 0.0}), uniform, 1e-9);
 }
 
@@ -118,7 +133,7 @@ TEST(Housekeeper, ParkLevelIsNotTheMeanLevel) {
   const Housekeeper hk(cfg, TimingModel(cfg));
   std::vector<int> levels;
   std::vector<double> pop;
-  for (int l = 95; l < 100; ++l) levels.push_back(l), pop.push_back(12.0);   // 60 %
+  for (int l = 95; l < 100; ++l) levels.push_back(l), pop.push_back(12.0);          // 60 %
   for (int l = 0; l < 60; l += 1) levels.push_back(l), pop.push_back(40.0 / 60.0);  // 40 %
   const PlantState s = layout(cfg, levels);
   double mean = 0, total = 0;
@@ -197,7 +212,7 @@ TEST(Housekeeper, NearMeansNearThePlayersWhereverTheyAre) {
   EXPECT_LT(hk.delivery_s(0), hk.delivery_s(99));
   PlantState s = layout(cfg, {99, 50});
   const std::vector<double> pop{10.0, 1.0};
-  const auto m = hk.propose(0, s, pop);
+  const auto m = after_approach(hk, 0, s, pop);
   ASSERT_TRUE(m);
   EXPECT_EQ(m->disc, 0);
   EXPECT_EQ(m->to_level, 0);
@@ -213,7 +228,7 @@ TEST(Housekeeper, TheMostPopularDiscGetsTheNearShelfFirst) {
   // three times as popular: it comes first, disc 1 takes the next shelf.
   PlantState s = layout(cfg, {80, 0});
   const std::vector<double> pop{3.0, 1.0};
-  const auto m = hk.propose(0, s, pop);
+  const auto m = after_approach(hk, 0, s, pop);
   ASSERT_TRUE(m);
   EXPECT_EQ(m->kind, HousekeepingMove::Kind::Relocate);
   EXPECT_EQ(m->disc, 0);
@@ -234,20 +249,60 @@ TEST(Housekeeper, EvictsAnUnpopularDiscToMakeRoom) {
   levels.push_back(19), pop.push_back(0.0);   // disc 1: unpopular, nearest
   for (int l = 2; l < 19; ++l) levels.push_back(l), pop.push_back(5.0);
   PlantState s = layout(cfg, levels);
-  const auto evict = hk.propose(0, s, pop);
+  const auto evict = after_approach(hk, 0, s, pop);
   ASSERT_TRUE(evict);
   EXPECT_EQ(evict->kind, HousekeepingMove::Kind::Relocate);
   EXPECT_EQ(evict->disc, 1);
   EXPECT_EQ(evict->from_level, 19);
   EXPECT_EQ(evict->to_level, 0);
   apply(*evict, s);
-  const auto promote = hk.propose(0, s, pop);
+  const auto promote = after_approach(hk, 0, s, pop);
   ASSERT_TRUE(promote);
   EXPECT_EQ(promote->disc, 0);
   EXPECT_EQ(promote->to_level, 19);
   EXPECT_GE(promote->gain_s, evict->gain_s);
   apply(*promote, s);
   EXPECT_EQ(settle(hk, 0, s, pop), 0);
+}
+
+TEST(Housekeeper, TheApproachComesFirstAloneThenTheHandOff) {
+  const PlantConfig cfg = column_config(100, 3);
+  const Housekeeper hk(cfg, TimingModel(cfg));
+  PlantState s = layout(cfg, {0, 50, 90});
+  s.set_gripper_level(0, 101);
+  const std::vector<double> pop{10.0, 1.0, 1.0};
+  // A request arriving during the approach waits for that move only, not for a
+  // pick, carry and place behind it.
+  const auto approach = hk.propose(0, s, pop);
+  ASSERT_TRUE(approach);
+  EXPECT_EQ(approach->kind, HousekeepingMove::Kind::Park);
+  EXPECT_EQ(approach->park_level, 0);
+  apply(*approach, s);
+  const auto hand_off = hk.propose(0, s, pop);
+  ASSERT_TRUE(hand_off);
+  EXPECT_EQ(hand_off->kind, HousekeepingMove::Kind::Relocate);
+  EXPECT_EQ(hand_off->from_level, 0);
+}
+
+// The column's rate comes from the decayed counts (a steady lambda leaves
+// lambda * half_life / ln 2 of weight); a move pays only while the waiting it
+// may cause (lambda * T^2 / 2) stays below what it saves.
+TEST(Housekeeper, ABusyColumnIsLeftAlone) {
+  PlantConfig cfg = column_config(100, 3);
+  cfg.housekeeper.half_life_h = 1.0;
+  const Housekeeper hk(cfg, TimingModel(cfg));
+  PlantState s = layout(cfg, {0, 50, 90});
+  s.set_gripper_level(0, 0);
+  EXPECT_NEAR(hk.column_rate_per_s(0, s, {3600.0, 0.0, 0.0}), std::log(2.0), 1e-12);
+  // Quiet: 12 requests in the last hour-and-a-half or so; the favourite moves up.
+  const auto quiet = hk.propose(0, s, {10.0, 1.0, 1.0});
+  ASSERT_TRUE(quiet);
+  EXPECT_EQ(quiet->kind, HousekeepingMove::Kind::Relocate);
+  // Busy: the same shares at a request every few seconds; the hand-off would cost more than it
+  // saves.
+  EXPECT_FALSE(hk.propose(0, s, {10000.0, 1000.0, 1000.0}));
+  EXPECT_GT(Housekeeper::exposure_s(1.0, 4.0), Housekeeper::exposure_s(0.5, 4.0));
+  EXPECT_DOUBLE_EQ(Housekeeper::exposure_s(0.1, 4.0), 0.8);
 }
 
 TEST(Housekeeper, StaticPopularityConverges) {
@@ -288,7 +343,8 @@ TEST(Housekeeper, StaticPopularityConverges) {
   double ideal = 0;
   for (int k = 0; k < 90; ++k) ideal += sorted[std::size_t(k)] * hk.delivery_s(99 - k);
   ideal /= std::accumulate(pop.begin(), pop.end(), 0.0);
-  EXPECT_LT(after - ideal, 0.35 * (before - ideal)) << before << " -> " << after << ", best " << ideal;
+  EXPECT_LT(after - ideal, 0.35 * (before - ideal))
+      << before << " -> " << after << ", best " << ideal;
   RecordProperty("mean_delivery_before_s", std::to_string(before));
   RecordProperty("mean_delivery_after_s", std::to_string(after));
 }
@@ -329,9 +385,9 @@ TEST(Housekeeper, ReturnShelfFitsThePopularityRank) {
   PlantState s = layout(cfg, levels);
   std::vector<double> pop(100);
   for (std::size_t k = 0; k < 97; ++k) pop[k] = static_cast<double>(levels[k]);  // as arranged
-  pop[97] = 1000.0;  // the favourite
-  pop[98] = 50.0;    // middling
-  pop[99] = 0.0;     // nobody's
+  pop[97] = 1000.0;                                                              // the favourite
+  pop[98] = 50.0;                                                                // middling
+  pop[99] = 0.0;                                                                 // nobody's
   EXPECT_EQ(hk.return_shelf(0, 97, s, pop), 99);
   EXPECT_EQ(hk.return_shelf(0, 98, s, pop), 50);
   EXPECT_EQ(hk.return_shelf(0, 99, s, pop), 0);
@@ -354,8 +410,9 @@ TEST(Housekeeper, SimulatedDayBringsPopularDiscsNearThePlayers) {
   const auto top20 = [&](const PlantState& state) {
     std::vector<DiscId> order(static_cast<std::size_t>(cfg.discs));
     std::iota(order.begin(), order.end(), 0);
-    std::partial_sort(order.begin(), order.begin() + 20, order.end(),
-                      [&](DiscId a, DiscId b) { return truth[std::size_t(a)] > truth[std::size_t(b)]; });
+    std::partial_sort(order.begin(), order.begin() + 20, order.end(), [&](DiscId a, DiscId b) {
+      return truth[std::size_t(a)] > truth[std::size_t(b)];
+    });
     double sum = 0;
     for (int k = 0; k < 20; ++k) sum += hk.delivery_s(state.where(order[std::size_t(k)]).index);
     return sum / 20;
@@ -364,7 +421,8 @@ TEST(Housekeeper, SimulatedDayBringsPopularDiscsNearThePlayers) {
   double start = 0;
   int moves = 0;
   for (int hour = 0; hour < 24; ++hour) {
-    for (int k = 0; k < 5; ++k) std::swap(truth[std::size_t(any_disc(rng))], truth[std::size_t(any_disc(rng))]);
+    for (int k = 0; k < 5; ++k)
+      std::swap(truth[std::size_t(any_disc(rng))], truth[std::size_t(any_disc(rng))]);
     if (hour == 0) start = top20(s);
     std::discrete_distribution<DiscId> request(truth.begin(), truth.end());
     const TimeUs hour_start = from_seconds(3600.0 * hour);

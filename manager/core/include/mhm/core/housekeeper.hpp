@@ -22,6 +22,23 @@
 //  Every promotion lowers the sum by more than the floor, and an eviction is
 //  followed by the promotions that repay it, so with static popularity repeated
 //  propose/apply stops.
+//
+// Every move must pay for itself against the requests that may arrive while
+// the gripper is busy with it (docs/RESULTS.md, "The housekeeper"):
+//  - the column's arrival rate is read from the decayed counts: a steady rate
+//    lambda leaves a total weight of lambda * half_life / ln 2;
+//  - a request arriving during a busy spell of T s waits on average T / 2, so
+//    the spell costs the column's requests lambda * T^2 / 2 s of waiting;
+//  - a relocation saves its disc's delivery difference once, at that disc's
+//    next request (which then returns it to the shelf its rank deserves), and
+//    that request comes within the estimate's lifetime (half_life / ln 2) with
+//    probability 1 - exp(-w), w the disc's decayed count;
+//  - a park saves the difference in expected service of the next request.
+//  A move is proposed only when its saving exceeds (1 + hysteresis) times its
+//  cost. A relocation starts with the gripper already at the disc's shelf: the
+//  approach is proposed first as a park, so a request arriving meanwhile waits
+//  at most for that move, and one arriving during the hand-off at most for the
+//  rest of that pick, carry and place.
 
 #include <cstdint>
 #include <optional>
@@ -37,17 +54,19 @@ namespace mhm::core {
 struct HousekeepingMove {
   enum class Kind { Park, Relocate } kind;
   int column;
-  int park_level{-1};                   // Park: where to wait
-  DiscId disc{kNoDisc};                 // Relocate: which disc
-  int from_level{-1}, to_level{-1};     // Relocate: shelf levels in the column
-  double gain_s{0};                     // expected saving (s per request of the column) it
-                                        // brings; for an eviction, that of the whole exchange
+  int park_level{-1};                // Park: where to wait
+  DiscId disc{kNoDisc};              // Relocate: which disc
+  int from_level{-1}, to_level{-1};  // Relocate: shelf levels in the column
+  double gain_s{0};                  // expected saving (s per request of the column) it
+                                     // brings; for an eviction, that of the whole exchange
 };
 
 class Housekeeper {
  public:
   // A relocation must save at least this much per request of its column.
   static constexpr double kMinGainS = 0.002;
+  // A park must save the next request at least this much.
+  static constexpr double kMinParkGainS = 0.05;
   // Up to this many shelves per column, shelf-to-shelf moves are tabulated.
   static constexpr int kMaxTableShelves = 1024;
 
@@ -74,6 +93,13 @@ class Housekeeper {
 
   // Time from shelf `level` to the nearest player level of a column, s.
   double delivery_s(int level) const;
+  // Requests per second to the discs on the column's shelves, from the decayed counts.
+  double column_rate_per_s(int column, const PlantState& s,
+                           const std::vector<double>& popularity) const;
+  // Expected waiting a busy spell of `busy_s` adds to a column receiving `rate_per_s` requests.
+  static double exposure_s(double rate_per_s, double busy_s) {
+    return 0.5 * rate_per_s * busy_s * busy_s;
+  }
 
  private:
   struct ColumnDiscs {
@@ -102,7 +128,14 @@ class Housekeeper {
     std::size_t disc;  // index in ColumnDiscs
     double gain_s;
     int to_level;
+    std::size_t beneficiary;  // the disc whose next request is faster (index in ColumnDiscs)
+    int hand_offs{1};         // an eviction needs the promotion after it
   };
+  double rate_per_s(const ColumnDiscs& cd) const;
+  // Saving over the estimate's lifetime, against the waiting the move's busy spells cost.
+  bool pays(double saving_s, double cost_s) const;
+  double relocation_saving_s(const ColumnDiscs& cd, const Offer& o) const;
+  double relocation_cost_s(const ColumnDiscs& cd, const Offer& o, int gripper_level) const;
   // The column's free shelf levels, nearest the players first.
   std::vector<int> free_shelves(int column, const PlantState& s) const;
   bool worth(double gain_s, double cost_s) const;
@@ -117,10 +150,11 @@ class Housekeeper {
 
   TimingModel timing_;
   int shelves_;
-  double handling_s_;               // pick + place
+  double handling_s_;  // pick + place
   double hysteresis_;
-  std::vector<double> delivery_;    // by shelf level
-  std::vector<int> by_delivery_;    // shelf levels, nearest the players first
+  double half_life_s_;
+  std::vector<double> delivery_;      // by shelf level
+  std::vector<int> by_delivery_;      // shelf levels, nearest the players first
   std::vector<double> shelf_move_s_;  // move_s between shelves, when there are not too many
 };
 
