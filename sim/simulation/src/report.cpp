@@ -33,6 +33,7 @@ nlohmann::ordered_json to_json(const SimResult& r) {
   j["served"] = r.served;
   j["abandoned"] = r.abandoned;
   j["abandonment_rate"] = rounded(abandonment_rate(r));
+  j["abandoned_wait_s"] = rounded(r.abandoned_wait_s);
   j["rejected"] = r.rejected;
   j["rejections"] = r.rejections;
   j["no_post"] = r.no_post;

@@ -348,7 +348,10 @@ void Simulation::started_playing(Listener& l) {
 
 void Simulation::ended(Listener& l, RequestState s) {
   if (l.playing_at < 0) --waiting_;
-  if (s == RequestState::Abandoned) ++counts_.abandoned;
+  if (s == RequestState::Abandoned) {
+    ++counts_.abandoned;
+    counts_.abandoned_wait_s += core::to_seconds(engine_.now() - l.arrival.at);
+  }
   if (s == RequestState::Failed) ++counts_.failed;
   engine_.cancel(l.give_up_event);
   free_posts_.push_back(l.post);

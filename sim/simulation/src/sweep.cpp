@@ -78,13 +78,15 @@ std::vector<SimResult> run_all(const std::vector<SimSetup>& jobs, unsigned threa
 
 void write_results(const std::vector<SimResult>& runs, const fs::path& file) {
   std::ofstream o(file);
-  o << "policy,rate_per_min,seed,requests,accepted,served,abandoned,abandonment_rate,rejected,no_post,failed,"
+  o << "policy,rate_per_min,seed,requests,accepted,served,abandoned,abandonment_rate,abandoned_wait_s,rejected,"
+       "no_post,failed,"
        "unfinished,wait_mean_s,wait_p50_s,wait_p95_s,wait_p99_s,wait_max_s,wait_lower_bound_s,bound_binding,"
        "carousel_transfers,gripper_utilization_mean,offered_load_max,device_refusals,discs_out_of_place,events,wall_s\n";
   for (const auto& r : runs) {
     const auto j = to_json(r);
     o << r.policy << ',' << j["rate_per_min"] << ',' << r.seed << ',' << r.requests << ',' << r.accepted << ','
-      << r.served << ',' << r.abandoned << ',' << j["abandonment_rate"] << ',' << r.rejected << ',' << r.no_post
+      << r.served << ',' << r.abandoned << ',' << j["abandonment_rate"] << ',' << j["abandoned_wait_s"] << ','
+      << r.rejected << ',' << r.no_post
       << ',' << r.failed << ',' << r.unfinished << ',' << j["wait_mean_s"] << ',' << j["wait_p50_s"] << ','
       << j["wait_p95_s"] << ',' << j["wait_p99_s"] << ',' << j["wait_max_s"] << ',' << j["wait_lower_bound_s"]
       << ',' << r.bound.binding << ',' << r.carousel_transfers << ',' << gripper_mean(r) << ',' << offered_max(r)

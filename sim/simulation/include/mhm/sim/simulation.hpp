@@ -49,6 +49,7 @@ struct SimResult {
   std::uint64_t accepted{0};
   std::uint64_t served{0};  // reached playing
   std::uint64_t abandoned{0};
+  double abandoned_wait_s{0.0};  // time lost by the users who gave up: acceptance to giving up, summed
   std::uint64_t rejected{0};  // refused by the manager
   std::uint64_t no_post{0};   // found every listening post taken
   std::uint64_t failed{0};
