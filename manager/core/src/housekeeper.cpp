@@ -189,8 +189,20 @@ double Housekeeper::column_rate_per_s(int column, const PlantState& s,
   return rate_per_s(column_discs(column, s, popularity));
 }
 
-bool Housekeeper::pays(double saving_s, double cost_s) const {
-  return saving_s > (1.0 + hysteresis_) * cost_s;
+bool Housekeeper::pays(double saving_s, double cost_s, double load) const {
+  // A request delayed at load rho delays the queue behind it: 1 / (1 - rho) in all.
+  if (load >= kMaxLoad) return false;
+  return saving_s > (1.0 + hysteresis_) * cost_s / (1.0 - load);
+}
+
+// The column's gripper load: its requests, each a delivery and a return of
+// about the expected service from where the gripper waits.
+double Housekeeper::load(const ColumnDiscs& cd, int gripper_level) const {
+  double service = 0.0;
+  for (std::size_t i = 0; i < cd.disc.size(); ++i)
+    service += cd.share[i] *
+               (move_s(gripper_level, cd.level[i]) + handling_s_ + delivery_[ix(cd.level[i])]);
+  return rate_per_s(cd) * 2.0 * service;
 }
 
 // The beneficiary's delivery difference, saved at its next request if that
@@ -220,7 +232,7 @@ std::optional<HousekeepingMove> Housekeeper::relocation(int column, const PlantS
   if (!offer) offer = eviction(cd, r, free);
   if (!offer) return std::nullopt;
   const int at = s.gripper_level(column);
-  if (!pays(relocation_saving_s(cd, *offer), relocation_cost_s(cd, *offer, at)))
+  if (!pays(relocation_saving_s(cd, *offer), relocation_cost_s(cd, *offer, at), load(cd, at)))
     return std::nullopt;
   if (at != cd.level[offer->disc]) {
     // The approach first, alone: a request arriving meanwhile waits for this move only.
@@ -249,7 +261,8 @@ std::optional<HousekeepingMove> Housekeeper::propose(int column, const PlantStat
   const double gain = expected_service_s(column, at, s, popularity) -
                       expected_service_s(column, park, s, popularity);
   // The next request of the column gains; those arriving during the move wait for its end.
-  if (gain < kMinParkGainS || !pays(gain, exposure_s(rate_per_s(cd), move_s(at, park))))
+  if (gain < kMinParkGainS ||
+      !pays(gain, exposure_s(rate_per_s(cd), move_s(at, park)), load(cd, park)))
     return std::nullopt;
   HousekeepingMove move{HousekeepingMove::Kind::Park, column};
   move.park_level = park;

@@ -35,7 +35,11 @@
 //    probability 1 - exp(-w), w the disc's decayed count;
 //  - a park saves the difference in expected service of the next request.
 //  A move is proposed only when its saving exceeds (1 + hysteresis) times its
-//  cost. A relocation starts with the gripper already at the disc's shelf: the
+//  cost over (1 - rho), rho the column's estimated gripper load (each request a
+//  delivery and a return): a delayed request delays the queue behind it. At a
+//  load of kMaxLoad and above the column is left alone: the regime of the
+//  kiosk at 20 requests a minute, where every move measured costs more than
+//  it brings. A relocation starts with the gripper already at the disc's shelf: the
 //  approach is proposed first as a park, so a request arriving meanwhile waits
 //  at most for that move, and one arriving during the hand-off at most for the
 //  rest of that pick, carry and place.
@@ -67,6 +71,8 @@ class Housekeeper {
   static constexpr double kMinGainS = 0.002;
   // A park must save the next request at least this much.
   static constexpr double kMinParkGainS = 0.05;
+  // At this estimated gripper load and above, the column is left alone.
+  static constexpr double kMaxLoad = 0.45;
   // Up to this many shelves per column, shelf-to-shelf moves are tabulated.
   static constexpr int kMaxTableShelves = 1024;
 
@@ -133,7 +139,8 @@ class Housekeeper {
   };
   double rate_per_s(const ColumnDiscs& cd) const;
   // Saving over the estimate's lifetime, against the waiting the move's busy spells cost.
-  bool pays(double saving_s, double cost_s) const;
+  bool pays(double saving_s, double cost_s, double load) const;
+  double load(const ColumnDiscs& cd, int gripper_level) const;
   double relocation_saving_s(const ColumnDiscs& cd, const Offer& o) const;
   double relocation_cost_s(const ColumnDiscs& cd, const Offer& o, int gripper_level) const;
   // The column's free shelf levels, nearest the players first.
