@@ -4,7 +4,7 @@
 # Usage: sim/scripts/housekeeper_sweep.sh [OUT] [HOURS]   (from the source root, mhm_sim built)
 set -eu
 out=${1:-out/housekeeper}
-hours=${2:-12}
+hours=${2:-6}
 sim=${MHM_SIM:-build/bin/mhm_sim}
 mkdir -p "$out"
 sed 's/^\(  enabled:\) true/\1 false/' launch/plant.yaml > "$out/plant_off.yaml"
@@ -18,6 +18,6 @@ run() {  # workload rates
   done
   python3 sim/scripts/tables.py housekeeper "$out/$1/on" "$out/$1/off" > "$out/$1.md"
 }
-run kiosk 2,5,10,15,20,30
-run library 0.1,0.2,0.3,0.5
+run kiosk 2,5,10,20
+run library 0.1,0.3
 cat "$out/kiosk.md" "$out/library.md"
