@@ -34,7 +34,7 @@ posts: 30                  # listening posts (a user sits at one)
 discs: 480                 # discs in the library, numbered 0..479; at most columns * shelves
 
 planner:
-  policy: spt              # high-level planner policy: fifo (baseline), spt (the paper's greedy), spt_aging
+  policy: spt_aging        # high-level planner policy: fifo (baseline), spt (the paper's greedy), spt_aging (spt that ages: the measured best)
   timeout_factor: 3.0      # an action is missing after timeout_factor * estimate + timeout_margin_s (>= 1)
   timeout_margin_s: 2.0    # added to every action timeout, s
 

@@ -41,7 +41,7 @@ struct MatrixSpec {
 };
 
 struct PlannerSpec {
-  std::string policy{"spt"};       // fifo | spt | ...
+  std::string policy{"spt_aging"};  // fifo | spt | spt_aging (docs/RESULTS.md, "The policy that wins")
   double timeout_factor{3.0};      // an action is missing after factor * estimate + margin
   double timeout_margin_s{2.0};
 };
