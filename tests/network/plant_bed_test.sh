@@ -20,8 +20,9 @@
 #           hearing nobody, for 15 s (past the 10 s participant lease) under
 #           load: every agent back in service after the link's return, without
 #           a restart (the time printed, bounded at $MHM_BED_BACK_MS)
-# After the phases: nothing lost (the load generator's requests all answered,
-# none failed) and the audit clean. Exit 77 (skipped) when not root.
+#   audit   the audit clean: the manager's disc database equals the agents'
+#           truth (listed last, after the phases it judges)
+# Exit 77 (skipped) when not root.
 set -euo pipefail
 build=$(cd "$1" && pwd)
 src=$(cd "$2" && pwd)
@@ -141,9 +142,12 @@ for phase in "${phases[@]}"; do
       ;;
     oneway-out) one_way out ;;
     oneway-in) one_way in ;;
+    audit)
+      audit=$(CTL_TIMEOUT=30 ctl audit) || fail "audit: $audit"
+      echo "$audit" | grep -q "no differences" || fail "audit not clean: $audit"
+      say "audit clean"
+      ;;
     *) fail "unknown phase $phase" ;;
   esac
 done
-audit=$(CTL_TIMEOUT=30 ctl audit) || fail "audit: $audit"
-echo "$audit" | grep -q "no differences" || fail "audit not clean: $audit"
-say "audit clean; passed"
+say "passed"
