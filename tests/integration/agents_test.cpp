@@ -10,6 +10,7 @@
 #include <chrono>
 #include <functional>
 #include <optional>
+#include <set>
 #include <string>
 #include <thread>
 #include <vector>
@@ -124,12 +125,21 @@ class Bench {
   }
 
   // Waits until `n` agent processes read our commands.
+  // Both ends: a volatile sample written before the agent's reader has
+  // matched our writer is lost, so our side's count alone is not enough; the
+  // agents' statuses say what their command readers matched.
   bool wait_matched(int n) {
+    std::set<std::pair<int, int>> hearing;  // agents whose command reader matched a writer
     return eventually(
         [&] {
-          dds::PublicationMatchedStatus st;
-          commands_.raw()->get_publication_matched_status(st);
-          return st.current_count >= n;
+          dds::PublicationMatchedStatus pub;
+          commands_.raw()->get_publication_matched_status(pub);
+          dds::SubscriptionMatchedStatus sub;
+          reports_.raw()->get_subscription_matched_status(sub);
+          for (auto& s : statuses_.take())
+            for (const auto& m : s.matched())
+              if (m.command_writers() > 0) hearing.insert({s.kind(), s.index()});
+          return pub.current_count >= n && sub.current_count >= n && static_cast<int>(hearing.size()) >= n;
         },
         5s);
   }
