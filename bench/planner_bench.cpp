@@ -1,5 +1,5 @@
 // The planner's decision latency with 10, 100 and 1000 pending macro actions
-// per column (issue 3's goals: under 20 us at 100, under 200 us at 1000).
+// per column (goals: under 20 us at 100, under 200 us at 1000).
 //  BM_HighLevelSelect: the high-level planner's choice alone (one column's
 //    list, each estimate from the timing model at the predicted gripper level).
 //  BM_ManagerPlay: a whole decision as the live system makes it: play() of one

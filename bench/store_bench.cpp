@@ -1,4 +1,4 @@
-// The store's share of a dispatch (issue 4 and 5): one Manager call as one
+// The store's share of a dispatch: one Manager call as one
 // SQLite transaction (WAL, synchronous=NORMAL) on a real file, as
 // mhm_manager --db runs it, against the same call without a store.
 

@@ -1,4 +1,4 @@
-# Fault tests (issue 5), label `faults`: real processes on a domain of each
+# Fault tests, label `faults`: real processes on a domain of each
 # test's own (tests/integration/support), every process stopped even on
 # failure; and an overload run of the simulator.
 if(TARGET mhm_it_support)
@@ -19,7 +19,7 @@ if(TARGET mhm_sim AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/overload_test.cpp)
                                                    MHM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_dependencies(overload_test mhm_sim)
 endif()
-# Device refusals counted in the loaded plant (issue 14): one run of each
+# Device refusals counted in the loaded plant: one run of each
 # under `faults`, ten of each under `soak`.
 if(TARGET mhm_it_support AND TARGET mhm_loadgen)
   foreach(variant faults soak)

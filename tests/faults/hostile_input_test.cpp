@@ -1,4 +1,4 @@
-// Hostile input (issue 5): malformed and out-of-range samples on every topic
+// Hostile input: malformed and out-of-range samples on every topic
 // the manager reads, requests from unknown users, a flood from one user, a
 // storm from many; each is rejected or shed with a clear status, and the
 // manager keeps serving everyone else.

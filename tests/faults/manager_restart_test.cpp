@@ -1,5 +1,5 @@
 // mhm_manager SIGKILLed five times at random instants of a loaded run and
-// restarted on its store each time (issue 5): every accepted request ends
+// restarted on its store each time: every accepted request ends
 // done, cancelled or failed with a reason, none is served twice, and the
 // store's disc locations equal the agents' truth at the end.
 

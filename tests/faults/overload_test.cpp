@@ -1,4 +1,4 @@
-// Overload (issue 5): ten simulated hours at twice the plant's capacity, in
+// Overload: ten simulated hours at twice the plant's capacity, in
 // mhm_sim (the same manager core, virtual time). The queue stays bounded
 // (what cannot be queued is shed with a reason), memory does not grow with
 // the length of the run, and every accepted request is accounted for.

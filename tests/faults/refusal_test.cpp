@@ -1,5 +1,5 @@
 // The plant's own interlocks never refuse the manager's commands: the
-// simulator's no-refusal invariant, on the DDS plant (issue 14). The loaded
+// simulator's no-refusal invariant, on the DDS plant. The loaded
 // plant: every agent a process, mhm_manager on its store (--db), mhm_loadgen
 // at 10 requests a plant minute for 40 wall seconds, time scale 50; with no
 // fault, and with the manager SIGKILLed three times and restarted. A command

@@ -34,7 +34,7 @@ if(TARGET mhm_manager AND TARGET mhm_linear_element)
   endif()
 endif()
 
-# H4: agent processes and the launcher over loopback DDS.
+# Agent processes and the launcher over loopback DDS.
 if(TARGET mhm_linear_element AND TARGET mhm_launch)
   set(MHM_AGENT_BINARIES mhm_linear_element mhm_carousel mhm_player mhm_switching_matrix)
   mhm_gtest(mhm_agents_test LABEL integration TIMEOUT 60 SOURCES agents_test.cpp LIBS mhm_wire)

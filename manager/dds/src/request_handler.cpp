@@ -78,7 +78,7 @@ void dispatch(core::Manager& m, const wire::UserRequest& r, core::TimeUs now, wi
       return;
     }
     case RequestKind::Audit:
-      // The audit belongs to the store and reconciliation work (issue 5).
+      // The audit belongs to the store and reconciliation work.
       reject(reply, core::RejectReason::Malformed, "audit is not available in this manager");
       return;
   }

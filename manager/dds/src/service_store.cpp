@@ -1,5 +1,5 @@
 // ManagerService with a store: the start on a new or a stored state, the
-// restart's wait for the agents, and the audit (issue 5).
+// restart's wait for the agents, and the audit.
 #include <spdlog/spdlog.h>
 
 #include <utility>

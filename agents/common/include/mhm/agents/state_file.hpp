@@ -1,5 +1,5 @@
 #pragma once
-// The simulated hardware's own record (issue 5): real hardware knows what
+// The simulated hardware's own record: real hardware knows what
 // its gripper holds and where it stands after a power cycle; a simulated
 // agent killed with SIGKILL would not. With --state-file the agent writes its
 // own part of the plant after every change and reads it back at start.

@@ -6,7 +6,7 @@
 // kInside buckets grow geometrically by kRatio (2 %) from kLowestS (1 ms)
 // to kHighestS (1e7 s, about 116 days), plus one below and one above; the
 // count, sum, smallest and largest wait are kept exactly. A percentile is
-// the nearest rank, as before; its value is the geometric middle of the
+// the nearest rank; its value is the geometric middle of the
 // rank's bucket, clamped to the smallest and largest wait seen. So it is
 // within kRelativeError (sqrt(1.02) - 1, under 1 %) of the exact nearest-rank
 // wait for waits from 1 ms to 1e7 s, within 1 ms below 1 ms, and the largest

@@ -1,5 +1,5 @@
 #pragma once
-// The manager's own dispatch latency (issue 4): from the arrival of a
+// The manager's own dispatch latency: from the arrival of a
 // sample in a DDS callback to the write of the first command it caused.
 // Kept over a window of the latest samples so that a status or a snapshot
 // shows how the manager does now, not averaged over a week of uptime.

@@ -11,7 +11,7 @@
 // With a store (--db), every Manager call is one store transaction and what
 // it sends is released after the commit (mhm/store/store_outputs.hpp); a
 // manager restarted on a store that holds state first waits for the agents'
-// statuses, then reconciles (issue 5).
+// statuses, then reconciles.
 
 #include <deque>
 #include <map>

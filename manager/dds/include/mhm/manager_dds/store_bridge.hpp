@@ -1,5 +1,5 @@
 #pragma once
-// What lets mhm_manager lose nothing across a SIGKILL (issue 5): the store
+// What lets mhm_manager lose nothing across a SIGKILL: the store
 // opened from --db, and the agents' truth built from their latest statuses
 // (transient-local, so a restarted manager receives them again), for the
 // restart reconciliation and for `mhmctl audit`.
