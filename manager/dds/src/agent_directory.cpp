@@ -58,25 +58,50 @@ std::vector<Readiness> AgentDirectory::report_writer(const Participant& p, bool 
   return changes();
 }
 
+// Fast DDS puts its host id (a hash of the host's IPv4 addresses) in bytes
+// 2-3 of every participant's GUID prefix, after the vendor id, and itself
+// takes equal first four bytes for "on the same host" (GUID_t::is_on_same_host_as).
+bool AgentDirectory::same_host(const Participant& a, const Participant& b) {
+  return std::equal(a.begin(), a.begin() + 4, b.begin());
+}
+
+// A board whose every agent fell silent, while the manager still hears
+// others, is cut off (its link or its power): nothing starves a whole host
+// but its own state. The manager's own host cannot be cut off from it.
+bool AgentDirectory::host_cut_off(core::AgentId agent) const {
+  const Participant& host = participant_of_.at(agent);
+  if (same_host(host, self_)) return false;
+  bool others_heard = false;
+  for (const auto& [other, h] : heard_) {
+    if (h.life == Life::Gone) continue;
+    const bool on_host = same_host(participant_of_.at(other), host);
+    if (on_host && h.life == Life::Alive) return false;
+    others_heard = others_heard || (!on_host && h.life == Life::Alive);
+  }
+  return others_heard;
+}
+
 std::size_t AgentDirectory::suspects() const {
-  return static_cast<std::size_t>(
-      std::count_if(heard_.begin(), heard_.end(), [](const auto& e) { return e.second.life == Life::Suspect; }));
+  return static_cast<std::size_t>(std::count_if(heard_.begin(), heard_.end(), [&](const auto& e) {
+    return e.second.life == Life::Suspect && !host_cut_off(e.first);
+  }));
 }
 
 // Three agents are not killed within the same half lease by chance: that
-// many silent together is the host or the network stalling.
+// many silent together, their hosts not cut off, is the host or the network
+// stalling.
 bool AgentDirectory::host_suspected() const { return suspects() >= 3; }
 
-AgentDirectory::Clock::duration AgentDirectory::verdict_after() const {
-  return host_suspected() ? kHostStallLeases * lease_ : lease_;
+AgentDirectory::Clock::duration AgentDirectory::verdict_after(core::AgentId agent, bool stalled) const {
+  return stalled && !host_cut_off(agent) ? kHostStallLeases * lease_ : lease_;
 }
 
 AgentDirectory::Clock::time_point AgentDirectory::next_deadline() const {
-  const Clock::duration verdict = verdict_after();
+  const bool stalled = host_suspected();
   auto due = Clock::time_point::max();
   for (const auto& [agent, h] : heard_) {
     if (h.life == Life::Alive) due = std::min(due, h.at + lease_ / 2);
-    else if (h.life == Life::Suspect) due = std::min(due, h.at + verdict);
+    else if (h.life == Life::Suspect) due = std::min(due, h.at + verdict_after(agent, stalled));
   }
   return due;
 }
@@ -93,9 +118,11 @@ std::vector<Readiness> AgentDirectory::judge(Clock::time_point now) {
   }
   for (auto& [agent, h] : heard_)
     if (h.life == Life::Alive && now - h.at >= lease_ / 2) h.life = Life::Suspect;
-  const Clock::duration verdict = verdict_after();
-  for (auto& [agent, h] : heard_)
-    if (h.life == Life::Suspect && now - h.at >= verdict) h.life = Life::Gone;
+  const bool stalled = host_suspected();
+  std::vector<core::AgentId> gone;  // judged against the same picture
+  for (const auto& [agent, h] : heard_)
+    if (h.life == Life::Suspect && now - h.at >= verdict_after(agent, stalled)) gone.push_back(agent);
+  for (const core::AgentId agent : gone) heard_[agent].life = Life::Gone;
   return changes();
 }
 

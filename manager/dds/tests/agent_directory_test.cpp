@@ -14,7 +14,10 @@ namespace mhm::manager_dds {
 namespace {
 using namespace std::chrono_literals;
 
-Participant participant(std::uint8_t n) { return Participant{n}; }
+// Participant `n` of host `host`: Fast DDS's vendor id, then the host id.
+Participant participant(std::uint8_t n, std::uint8_t host = 0) {
+  return Participant{0x01, 0x0f, host, 0x00, 0, 0, 0, 0, n};
+}
 
 bool became(const std::vector<Readiness>& changes, core::AgentId a, bool ready) {
   return std::any_of(changes.begin(), changes.end(),
@@ -168,6 +171,52 @@ TEST(AgentDirectory, ManySilentTogetherAreAStallNotDeathsOneByOne) {
       << "still silent after the stall bound: gone";
   EXPECT_FALSE(became(verdict, players[3], false));
   EXPECT_FALSE(d.host_suspected());
+}
+
+// A board (a host of its own) whose every agent falls silent while the
+// manager hears the others is cut off: its agents are gone at the lease,
+// however many they are. Silent on the manager's own host, they wait.
+TEST(AgentDirectory, ABoardFallenSilentWholeIsCutOffAndGoneAtTheLease) {
+  core::PlantConfig cfg;
+  AgentDirectory d{cfg, kManager, kLease};
+  const std::vector<core::AgentId> board{core::player(1), core::player(2), core::player(3), core::player(4)};
+  const core::AgentId local = core::player(5);
+  for (std::size_t i = 0; i < board.size(); ++i) {
+    const auto p = participant(static_cast<std::uint8_t>(i + 1), 7);
+    matched_by_manager(d, cfg, p, board[i]);
+    (void)d.saw_status(p, board[i], kHearsOne, kT0);
+  }
+  matched_by_manager(d, cfg, participant(9), local);
+  (void)d.saw_status(participant(9), local, kHearsOne, kT0);
+  for (auto t = kT0 + 200ms; t <= kT0 + 900ms; t += 200ms) {
+    (void)d.saw_status(participant(9), local, kHearsOne, t);
+    (void)d.judge(t);
+  }
+  EXPECT_TRUE(d.host_cut_off(board[0]));
+  EXPECT_FALSE(d.host_suspected()) << "a board cut off is no stall";
+  (void)d.saw_status(participant(9), local, kHearsOne, kT0 + 1000ms);
+  const auto verdict = d.judge(kT0 + 1000ms);
+  for (const auto a : board) EXPECT_TRUE(became(verdict, a, false)) << core::to_string(a) << " gone at the lease";
+  EXPECT_FALSE(became(verdict, local, false));
+}
+
+// One agent of a board still heard: the board is not cut off, its silent
+// agents are starving, and three of them together are a stall.
+TEST(AgentDirectory, ABoardWithOneAgentStillHeardIsNotCutOff) {
+  core::PlantConfig cfg;
+  AgentDirectory d{cfg, kManager, kLease};
+  const std::vector<core::AgentId> board{core::player(1), core::player(2), core::player(3), core::player(4)};
+  for (std::size_t i = 0; i < board.size(); ++i) {
+    const auto p = participant(static_cast<std::uint8_t>(i + 1), 7);
+    matched_by_manager(d, cfg, p, board[i]);
+    (void)d.saw_status(p, board[i], kHearsOne, kT0);
+  }
+  for (auto t = kT0 + 200ms; t <= kT0 + 1600ms; t += 200ms) {
+    (void)d.saw_status(participant(4, 7), board[3], kHearsOne, t);
+    EXPECT_TRUE(d.judge(t).empty());
+  }
+  EXPECT_FALSE(d.host_cut_off(board[0]));
+  EXPECT_TRUE(d.host_suspected());
 }
 
 // At start an agent never heard is "not yet seen": not gone, no change to

@@ -26,7 +26,9 @@
 // not the agents). Silent for half a lease, an agent is suspect; suspect
 // past the lease, it is gone, unless many agents fell silent together: that
 // is the host or the network starving, not deaths one by one, and their
-// verdict waits up to `kHostStallLeases` leases. An orderly stop (its status
+// verdict waits up to `kHostStallLeases` leases. A board of its own whose
+// every agent fell silent while others are heard is cut off, not starving:
+// its agents are gone at the lease. An orderly stop (its status
 // writer removed) is gone at once. Death is told here, not by the DDS
 // participant lease (docs/ARCHITECTURE.md, "When an agent is dead").
 
@@ -95,6 +97,10 @@ class AgentDirectory {
   bool ready(core::AgentId agent) const { return ready_as_.count(agent) > 0; }
   // Many agents silent together: their verdicts wait (the host or the network).
   bool host_suspected() const;
+  // Every agent of `agent`'s host silent while others are heard: that board
+  // is cut off, and its agents' verdict does not wait.
+  bool host_cut_off(core::AgentId agent) const;
+  static bool same_host(const Participant& a, const Participant& b);
 
  private:
   enum class Life { Alive, Suspect, Gone };
@@ -110,7 +116,7 @@ class AgentDirectory {
   std::optional<std::string> unready_because(core::AgentId agent) const;
   std::size_t suspects() const;
   // The verdict on a suspect comes this long after its latest status.
-  Clock::duration verdict_after() const;
+  Clock::duration verdict_after(core::AgentId agent, bool stalled) const;
 
   Participant self_;
   Clock::duration lease_;
