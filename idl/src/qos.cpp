@@ -118,16 +118,21 @@ DataReaderQos request_status_reader(const QosLimits& limits) {
   return q;
 }
 
+// Transient-local: a client may see the manager's reply writer before the
+// manager has matched the client's reader, and a volatile reply written in
+// that gap would be lost; from the writer's history it is delivered on
+// matching (the manager unregisters each reply once written, so the history
+// stays small).
 DataWriterQos user_reply_writer(const QosLimits& limits) {
   DataWriterQos q = dds::DATAWRITER_QOS_DEFAULT;
-  reliable(q, dds::VOLATILE_DURABILITY_QOS);
+  reliable(q, dds::TRANSIENT_LOCAL_DURABILITY_QOS);
   keyed_last(q, limits.replies, 2);
   return q;
 }
 
 DataReaderQos user_reply_reader(const QosLimits& limits) {
   DataReaderQos q = dds::DATAREADER_QOS_DEFAULT;
-  reliable(q, dds::VOLATILE_DURABILITY_QOS);
+  reliable(q, dds::TRANSIENT_LOCAL_DURABILITY_QOS);
   keyed_last(q, limits.replies, 2);
   return q;
 }

@@ -125,7 +125,7 @@ ManagerClient::ManagerClient(std::unique_ptr<wire::Node> node)
     : name_(unique_client_name()), node_(std::move(node)), listener_(std::make_unique<Listener>(*this)) {
   const wire::QosLimits limits;
   requests_ = node_->writer<wire::UserRequest>(wire::topics::kUserRequest, wire::qos::stream_writer());
-  replies_ = node_->reader<wire::UserReply>(wire::topics::kUserReply, manager_dds::reply_reader_qos(limits),
+  replies_ = node_->reader<wire::UserReply>(wire::topics::kUserReply, wire::qos::user_reply_reader(limits),
                                             listener_.get());
   node_->reader<wire::RequestStatus>(wire::topics::kRequestStatus, wire::qos::request_status_reader(limits),
                                      listener_.get());

@@ -119,7 +119,7 @@ ManagerNode::ManagerNode(std::unique_ptr<wire::Node> node, const core::PlantConf
     : node_(std::move(node)), config_(cfg), limits_(wire::limits_for(cfg)) {
   statuses_ = node_->writer<wire::RequestStatus>(wire::topics::kRequestStatus,
                                                  wire::qos::request_status_writer(limits_));
-  replies_ = node_->writer<wire::UserReply>(wire::topics::kUserReply, reply_writer_qos(limits_));
+  replies_ = node_->writer<wire::UserReply>(wire::topics::kUserReply, wire::qos::user_reply_writer(limits_));
   snapshots_ = node_->writer<wire::PlantSnapshot>(wire::topics::kPlantState, wire::qos::snapshot_writer());
 }
 

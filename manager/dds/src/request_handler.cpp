@@ -86,7 +86,23 @@ void dispatch(core::Manager& m, const wire::UserRequest& r, core::TimeUs now, wi
 
 }  // namespace
 
+// Names travel as string<64>, and Fast DDS cuts a longer string from a
+// writer whose type has it unbounded (another vendor's DDS matches by type
+// name alone) to the bound without a word: two users would become one, a
+// reply would go to a client name nobody has. A name at the bound may be
+// such a cut, so a name is at most one character short of it.
+constexpr std::size_t kWireName = 64;
+
+std::optional<std::string> name_past_bound(const char* what, std::size_t size) {
+  if (size < kWireName) return std::nullopt;
+  return std::string("the ") + what + " name has " + std::to_string(kWireName) +
+         " characters or more (the wire's bound is " + std::to_string(kWireName) +
+         ", and a longer name is cut to it): at most " + std::to_string(kWireName - 1);
+}
+
 std::optional<std::string> malformed(const wire::UserRequest& r, const core::PlantConfig& cfg) {
+  if (auto why = name_past_bound("client", r.client().size())) return why;
+  if (auto why = name_past_bound("user", r.user().size())) return why;
   if (r.kind() > kLastRequestKind) return "unknown request kind " + std::to_string(r.kind());
   const auto kind = static_cast<RequestKind>(r.kind());
   if (needs_user(kind) && r.user().size() == 0) return "the request names no user";

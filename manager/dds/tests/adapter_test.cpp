@@ -123,6 +123,25 @@ TEST_F(AdapterTest, MalformedSamplesAreAnsweredMalformedAndNeverReachTheCore) {
   EXPECT_TRUE(sink_.statuses.empty());
 }
 
+// A name at the wire's bound may be a longer one the deserializer cut: two
+// users must never become one, so it is refused, and one character less is
+// accepted.
+TEST_F(AdapterTest, ANameAtTheWiresBoundIsRefusedNeverMerged) {
+  const std::string at_bound(64, 'u');
+  const auto long_user = ask(request(RequestKind::Play, at_bound, 1, 2));
+  EXPECT_FALSE(long_user.ok());
+  EXPECT_EQ(long_user.code(), static_cast<std::uint8_t>(core::RejectReason::Malformed));
+  EXPECT_NE(long_user.reason().to_string().find("user name"), std::string::npos) << long_user.reason().to_string();
+  auto long_client = request(RequestKind::Play, "ann", 1, 2);
+  long_client.client(std::string(64, 'c'));
+  const auto reply = ask(long_client);
+  EXPECT_FALSE(reply.ok());
+  EXPECT_NE(reply.reason().to_string().find("client name"), std::string::npos) << reply.reason().to_string();
+  EXPECT_TRUE(service_.manager().requests().empty()) << "nothing reached the core";
+  every_agent_seen();
+  EXPECT_TRUE(ask(request(RequestKind::Play, std::string(63, 'u'), 1, 2)).ok()) << "63 characters fit";
+}
+
 TEST_F(AdapterTest, AnIdPastThePlantIsTheCoresQuestion) {
   const auto reply = ask(request(RequestKind::Play, "ann", 1, 9999));
   EXPECT_FALSE(reply.ok());

@@ -188,8 +188,9 @@ TEST(AgentDirectory, ABoardFallenSilentWholeIsCutOffAndGoneAtTheLease) {
   }
   matched_by_manager(d, cfg, participant(9), local);
   (void)d.saw_status(participant(9), local, kHearsOne, kT0);
-  for (auto t = kT0 + 200ms; t <= kT0 + 900ms; t += 200ms) {
+  for (auto t = kT0 + 200ms; t <= kT0 + 800ms; t += 200ms) {
     (void)d.saw_status(participant(9), local, kHearsOne, t);
+    while (d.next_deadline() <= t) (void)d.judge(d.next_deadline());  // the loop wakes at its deadlines
     (void)d.judge(t);
   }
   EXPECT_TRUE(d.host_cut_off(board[0]));
@@ -213,6 +214,7 @@ TEST(AgentDirectory, ABoardWithOneAgentStillHeardIsNotCutOff) {
   }
   for (auto t = kT0 + 200ms; t <= kT0 + 1600ms; t += 200ms) {
     (void)d.saw_status(participant(4, 7), board[3], kHearsOne, t);
+    while (d.next_deadline() <= t) EXPECT_TRUE(d.judge(d.next_deadline()).empty());
     EXPECT_TRUE(d.judge(t).empty());
   }
   EXPECT_FALSE(d.host_cut_off(board[0]));

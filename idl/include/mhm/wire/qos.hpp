@@ -1,6 +1,7 @@
 #pragma once
 // The QoS of DESIGN.md section 5, one writer/reader pair per kind of topic, so
-// both ends of a topic always agree.
+// both ends of a topic always agree. idl/WIRE.md states them for clients
+// built on another DDS.
 //
 // Keyed topics in Fast DDS 2.9 keep at most `max_instances` keys (default 10;
 // the 11th write fails silently) and refuse to create an entity whose
@@ -53,7 +54,7 @@ DataReaderQos agent_status_reader(const QosLimits& limits);
 // (depth 2, so an unregistration never hides the final status).
 DataWriterQos request_status_writer(const QosLimits& limits);
 DataReaderQos request_status_reader(const QosLimits& limits);
-// mhm/user_reply: keyed by (client, seq), reliable, volatile (depth 2).
+// mhm/user_reply: keyed by (client, seq), reliable, transient-local (depth 2).
 DataWriterQos user_reply_writer(const QosLimits& limits);
 DataReaderQos user_reply_reader(const QosLimits& limits);
 // mhm/plant_state: one instance, reliable, transient-local, keep-last 1.
