@@ -58,6 +58,8 @@ class HighLevelPlanner {
  public:
   HighLevelPlanner(int columns, std::unique_ptr<Policy> policy);
 
+  // An id no macro action has had, for the next one made.
+  MacroId new_id() { return next_id_++; }
   void add(MacroAction m);            // appends to its column's list
   bool remove(MacroId id);            // cancelled, abandoned, failed
   MacroAction* find(MacroId id);
@@ -77,6 +79,7 @@ class HighLevelPlanner {
  private:
   std::vector<std::vector<MacroAction>> lists_;
   std::unique_ptr<Policy> policy_;
+  MacroId next_id_{1};
 };
 
 }  // namespace mhm::core
