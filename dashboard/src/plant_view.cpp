@@ -33,17 +33,8 @@ const char* request_state(std::uint8_t s) {
 }
 
 const char* player_mode(int m) {
-  switch (static_cast<core::PlayerMode>(m)) {
-    case core::PlayerMode::Empty:
-      return "empty";
-    case core::PlayerMode::Tray:
-      return "tray";
-    case core::PlayerMode::Loaded:
-      return "loaded";
-    case core::PlayerMode::Playing:
-      return "playing";
-  }
-  return "unknown";
+  if (m < 0 || m > static_cast<int>(core::PlayerMode::Playing)) return "unknown";
+  return core::to_string(static_cast<core::PlayerMode>(m));
 }
 
 const char* agent_state(std::uint8_t s) {
@@ -113,8 +104,14 @@ void PlantView::on_snapshot(const wire::PlantSnapshot& s, WallClock::time_point 
   snapshot_ = s;
   snapshot_at_ = now;
   out_of_service_.clear();
-  for (const auto& ref : s.out_of_service()) {
-    if (auto a = agent_of(ref.kind(), ref.index(), cfg_)) out_of_service_.insert(*a);
+  manager_why_.clear();
+  for (std::size_t i = 0; i < s.out_of_service().size(); ++i) {
+    const auto& ref = s.out_of_service()[i];
+    const auto a = agent_of(ref.kind(), ref.index(), cfg_);
+    if (!a) continue;
+    out_of_service_.insert(*a);
+    if (i < s.out_of_service_why().size() && s.out_of_service_why()[i].size() > 0)
+      manager_why_[*a] = s.out_of_service_why()[i].to_string();
   }
   for (auto& [id, agent] : agents_) {
     if (!out_of_service_.count(id)) agent.operator_out = false;
@@ -211,8 +208,10 @@ bool PlantView::in_service(core::AgentId agent) const {
 
 std::string PlantView::out_of_service_reason(core::AgentId agent) const {
   if (!snapshot_) return "no manager heard yet";
+  // The manager's own word, when its snapshot carries it.
+  if (const auto why = manager_why_.find(agent); why != manager_why_.end()) return why->second;
   const auto it = agents_.find(agent);
-  if (it == agents_.end() || !it->second.status) return "not yet seen";
+  if (it == agents_.end() || !it->second.status) return wire::kNotYetSeen;
   const auto& a = it->second;
   if (a.gone) return "its process is gone (liveliness lost)";
   const auto state = static_cast<wire::AgentState>(a.status->state());

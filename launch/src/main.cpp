@@ -1,7 +1,7 @@
 // mhm_launch FILE [--domain N] [--time-scale X] [--load R [--load-duration S]]
 //                  [--workload FILE] [--transport T] [--bin-dir DIR] [--dashboard PORT]
 //                  [--peer ADDR... | --discovery-server ADDR:PORT [--start-discovery-server]]
-//                  [--only NAME-PREFIX...]
+//                  [--only NAME-PREFIX...] [--verbose]
 // mhm_launch --compose FILE > docker-compose.yml: the plant for docker-compose.
 // Starts the manager and every agent of the plant in FILE as separate
 // processes, prefixes their lines with their names, keeps a one-line summary
@@ -23,6 +23,7 @@
 
 #include "children.hpp"
 #include "compose.hpp"
+#include "mhm/core/human_units.hpp"
 #include "mhm/sim/workload.hpp"
 #include "mhm/wire/cli.hpp"
 #include "mhm/wire/qos.hpp"
@@ -110,8 +111,12 @@ class Console {
 std::string summary_of(const wire::PlantSnapshot& s) {
   std::ostringstream o;
   o << "queued " << s.queued() << " | playing " << s.playing() << " | served " << s.served() << " | mean wait "
-    << std::fixed << std::setprecision(1) << s.wait_mean_s() << " s";
-  if (!s.out_of_service().empty()) o << " | out of service " << s.out_of_service().size();
+    << core::figure(s.wait_mean_s()) << " s";
+  // An agent not yet seen is the plant starting, not an alarm.
+  std::size_t unseen = 0;
+  for (const auto& why : s.out_of_service_why()) unseen += why.to_string() == wire::kNotYetSeen ? 1 : 0;
+  if (s.out_of_service().size() > unseen) o << " | out of service " << s.out_of_service().size() - unseen;
+  if (unseen > 0) o << " | not yet seen " << unseen;
   return o.str();
 }
 
@@ -258,6 +263,8 @@ int main(int argc, char** argv) {
                             ->check(CLI::Range(1, 65535));
   bool compose = false;
   app.add_flag("--compose", compose, "print the plant as a docker-compose file and exit (docker-compose.yml)");
+  bool verbose = false;
+  app.add_flag("--verbose", verbose, "every action's end and each agent's start (by default: state changes, failures and faults)");
   bool no_manager = false;
   app.add_flag("--no-manager", no_manager, "agents only (tests, or a manager run elsewhere)");
   double startup_s = 3.0;
@@ -317,6 +324,7 @@ int main(int argc, char** argv) {
   if (duration_opt->count()) options.load_duration_s = load_duration;
   if (workload_opt->count()) options.workload = workload;
   options.with_manager = !no_manager;
+  options.verbose = verbose;
   if (dashboard_opt->count()) options.dashboard_port = dashboard_port;
   if (state_opt->count()) {
     std::error_code made;

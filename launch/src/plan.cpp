@@ -39,6 +39,7 @@ std::vector<ProcessSpec> plant_processes(const core::PlantConfig& cfg, const Lau
   auto device = [&](std::string name, const std::string& binary, std::vector<std::string> args) {
     ProcessSpec p = spec(std::move(name), binary, std::move(args));
     if (o.state_dir) p.args.insert(p.args.end(), {"--state-file", state_file(*o.state_dir, p.name)});
+    if (o.verbose) p.args.push_back("--verbose");
     return p;
   };
   std::vector<ProcessSpec> out;
@@ -51,6 +52,7 @@ std::vector<ProcessSpec> plant_processes(const core::PlantConfig& cfg, const Lau
   if (o.with_manager) {
     out.push_back(spec("manager", "mhm_manager", {}));
     if (o.state_dir) out.back().args.insert(out.back().args.end(), {"--db", *o.state_dir + "/mhm.db"});
+    if (o.verbose) out.back().args.push_back("--verbose");
   }
   for (int c = 0; c < cfg.columns; ++c)
     out.push_back(device(core::to_string(core::linear_element(c)), "mhm_linear_element", {"--id", std::to_string(c)}));

@@ -29,6 +29,8 @@ struct LaunchOptions {
   // so a new launch finds every disc where the last one left it.
   std::optional<std::string> state_dir;
   bool with_manager{true};
+  // --verbose for every agent: a line per action's end.
+  bool verbose{false};
   // mhm_dashboard --http PORT, served on loopback (dashboard/).
   std::optional<int> dashboard_port;
   // Discovery without multicast, passed to every process: --peer lists or a

@@ -18,6 +18,7 @@
 #include <optional>
 #include <regex>
 #include <set>
+#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -274,6 +275,77 @@ TEST(Launch, WithAStateDirTheNextLaunchResumesTheLibraryAsItWas) {
   }
   EXPECT_EQ(processes_on_domain(domain), 0);
   fs::remove_all(dir);
+}
+
+// The console of a plant as `.ci/plant` runs it (time scale 5, a load of 6
+// a minute): no alarm while the agents come up, no line per action, plant
+// time since the start on the manager's notes, and so few lines that a 90 s
+// run prints fewer than 100. The start's lines are counted as they are; the
+// rest of 90 s at the rate of the steady part; the stop's lines as they are.
+TEST(Launch, TheConsoleShowsStateChangesNotTraffic) {
+  const int domain = 211;
+  const std::string log = "/tmp/mhm_launch_test_211.log";
+  fs::remove(log);
+  const auto lines_of = [](const std::string& text) {
+    std::vector<std::string> out;
+    std::istringstream in(text);
+    for (std::string l; std::getline(in, l);) out.push_back(l);
+    return out;
+  };
+  Launch launch({MHM_PLANT_YAML, "--domain", std::to_string(domain), "--time-scale", "5", "--load", "6"}, log);
+  const std::regex in_service(R"(^manager +\| \[[^\]]+\] \[info\] \+\d{2,}:\d{2}:\d{2}\.\d every agent in service \(22\)$)");
+  const auto started = Clock::now();
+  ASSERT_TRUE(eventually(
+      [&] {
+        for (const auto& l : lines_of(read_text(log)))
+          if (std::regex_search(l, in_service)) return true;
+        return false;
+      },
+      60s))
+      << read_text(log);
+  const std::size_t start_lines = lines_of(read_text(log)).size();
+  const auto steady_from = Clock::now();
+
+  // The operator's view meanwhile: every part, and the JSON as scripts know it.
+  const auto status = mhmctl(domain, {"status"});
+  ASSERT_EQ(status.code, 0) << status.err;
+  for (const char* part : {"out of service: none", "\ncolumns ", "\ncarousel ", "\nplayers ", "\nqueue head"})
+    EXPECT_NE(status.out.find(part), std::string::npos) << "no \"" << part << "\" in:\n" << status.out;
+  const auto json = mhmctl(domain, {"status", "--json"});
+  ASSERT_EQ(json.code, 0) << json.err;
+  for (const char* key : {"\"time_s\":", "\"queued\":", "\"playing\":", "\"served\":", "\"ended\":", "\"wait_mean_s\":",
+                          "\"net_actions\":", "\"in_flight\":", "\"out_of_service\":[]", "\"request_to_command\":",
+                          "\"report_to_command\":", "\"discs\":480"})
+    EXPECT_NE(json.out.find(key), std::string::npos) << key << " not in " << json.out;
+
+  // Served under load: actions ran, and their ends were not printed.
+  const std::regex served(R"(summary +\| .*served [1-9])");
+  ASSERT_TRUE(eventually([&] { return std::regex_search(read_text(log), served); }, 60s)) << read_text(log);
+  std::this_thread::sleep_for(std::chrono::seconds(20));
+  const std::size_t steady_lines = lines_of(read_text(log)).size() - start_lines;
+  const double steady_s = std::chrono::duration<double>(Clock::now() - steady_from).count();
+  const double start_s = std::chrono::duration<double>(steady_from - started).count();
+  const std::string running = read_text(log);
+  launch.signal(SIGTERM);
+  ASSERT_EQ(launch.wait_exit(30s), 0) << read_text(log);
+  const auto all = lines_of(read_text(log));
+  const std::size_t stop_lines = all.size() - lines_of(running).size();
+
+  const std::regex action_end(R"(\| \S+ \d+ done$)");
+  const std::regex alarm(R"(is gone|out of service)");
+  const std::regex old_stamp(R"(\] \[\d+\.\d{3}\] )");
+  for (const auto& l : lines_of(running)) {
+    EXPECT_FALSE(std::regex_search(l, action_end)) << "a line per action: " << l;
+    EXPECT_FALSE(std::regex_search(l, alarm)) << "an alarm on a clean launch: " << l;
+    EXPECT_FALSE(std::regex_search(l, old_stamp)) << "an absolute plant-time stamp: " << l;
+  }
+  const double rate = static_cast<double>(steady_lines) / steady_s;
+  const double in_90_s = static_cast<double>(start_lines + stop_lines) + rate * std::max(0.0, 90.0 - start_s);
+  std::printf("console: %zu lines to every agent in service (%.1f s), %.2f lines/s after, %zu at the stop: "
+              "%.0f in 90 s\n",
+              start_lines, start_s, rate, stop_lines, in_90_s);
+  EXPECT_LT(in_90_s, 100.0) << read_text(log);
+  EXPECT_EQ(processes_on_domain(domain), 0);
 }
 
 }  // namespace

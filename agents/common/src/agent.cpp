@@ -194,10 +194,13 @@ std::deque<Agent::Event> Agent::wait_events(Clock::time_point until) {
 }
 
 int Agent::run(AgentSignals& signals) {
-  std::ostringstream o;
-  o << "ready (time scale " << options_.loop.time_scale << ", fault " << to_string(loop_.fault())
-    << ")";
-  log(o.str());
+  // The manager says when we are in service; our own start and stop are
+  // news only with a fault armed, or when asked for every line.
+  if (options_.loop.verbose || loop_.fault() != Fault::None) {
+    std::ostringstream o;
+    o << "ready (time scale " << options_.loop.time_scale << ", fault " << to_string(loop_.fault()) << ")";
+    log(o.str());
+  }
   publish_status(true);
   Clock::time_point last_turn = Clock::now();
   while (!signals.stop.load()) {
@@ -222,7 +225,7 @@ int Agent::run(AgentSignals& signals) {
     // us for alive while they come (AgentDirectory in agent_directory.hpp).
     if (Clock::now() >= status_written_ + status_refresh()) publish_status(true);
   }
-  log("stopping");
+  if (options_.loop.verbose) log("stopping");
   return 0;
 }
 

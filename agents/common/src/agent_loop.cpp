@@ -182,8 +182,9 @@ void AgentLoop::finish_current() {
     ++activity_.actions_failed;
   else
     ++activity_.actions_done;
-  log(std::string(core::to_string(a.kind)) + " " + std::to_string(a.id) +
-      (failure ? " failed: " + *failure : " done"));
+  if (failure || options_.verbose)
+    log(std::string(core::to_string(a.kind)) + " " + std::to_string(a.id) +
+        (failure ? " failed: " + *failure : " done"));
   report(a, !failure, failure.value_or(""));
 }
 

@@ -62,6 +62,8 @@ int agent_main(int argc, char** argv, core::AgentKind kind) {
                  "is reported; 0: three quarters of the plant's planner.timeout_margin_s (at least 300 ms), so "
                  "the manager hears the refusal before it calls the action missing")
       ->check(CLI::Range(0, 600000))->capture_default_str();
+  bool verbose = false;
+  app.add_flag("--verbose", verbose, "log every action's end, not only failures and faults");
   std::string state_file;
   app.add_option("--state-file", state_file, "the simulated hardware's own record: written after every change, read at start");
   CLI11_PARSE(app, argc, argv);
@@ -85,6 +87,7 @@ int agent_main(int argc, char** argv, core::AgentKind kind) {
   AgentOptions options;
   options.loop.time_scale = common.time_scale;
   options.loop.inject = parse_fault(inject);
+  options.loop.verbose = verbose;
   const double wait_s = cause_wait_ms > 0 ? cause_wait_ms / 1000.0 : std::max(0.3, 0.75 * plant.planner.timeout_margin_s);
   options.loop.cause_wait = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(wait_s));
   options.lease = std::chrono::milliseconds(lease_ms);

@@ -30,6 +30,7 @@
 #include "mhm/clients/load_setup.hpp"
 #include "mhm/clients/manager_client.hpp"
 #include "mhm/clients/wait_histogram.hpp"
+#include "mhm/core/human_units.hpp"
 #include "mhm/core/requests.hpp"
 #include "mhm/manager_dds/event_queue.hpp"
 #include "mhm/sim/clientele.hpp"
@@ -351,6 +352,9 @@ nlohmann::json summary(const Tally& t) {
           {"ended_by", t.stopped_by ? signal_name(t.stopped_by) : "duration"}};
 }
 
+// The JSON keeps full precision; a reader wants three digits.
+std::string seconds_of(const nlohmann::json& s, const char* key) { return core::figure(s[key].get<double>()); }
+
 void print_text(const nlohmann::json& s) {
   if (s["ended_by"] != "duration") std::cout << "mhm_loadgen: stopped by " << s["ended_by"].get<std::string>() << "\n";
   std::cout << "mhm_loadgen: requests " << s["requests"] << ", served " << s["served"] << ", abandoned "
@@ -358,9 +362,9 @@ void print_text(const nlohmann::json& s) {
   if (!s["rejected_by_reason"].empty()) std::cout << " " << s["rejected_by_reason"].dump();
   std::cout << ", failed " << s["failed"] << ", cut off at the end " << s["cut_off"] << ", no free post "
             << s["no_free_post"] << "\n"
-            << "mhm_loadgen: wait mean " << s["wait_mean_s"].get<double>() << " s, p50 "
-            << s["wait_p50_s"].get<double>() << " s, p99 " << s["wait_p99_s"].get<double>() << " s, max "
-            << s["wait_max_s"].get<double>() << " s (plant time)\n";
+            << "mhm_loadgen: wait mean " << seconds_of(s, "wait_mean_s") << " s, p50 " << seconds_of(s, "wait_p50_s")
+            << " s, p99 " << seconds_of(s, "wait_p99_s") << " s, max " << seconds_of(s, "wait_max_s")
+            << " s (plant time)\n";
 }
 
 // The plant's file, when given (--posts applied); no file is no error.

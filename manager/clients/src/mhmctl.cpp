@@ -3,11 +3,15 @@
 // Exit codes: 0 success, 1 refused or ended badly (reason on stderr),
 // 3 no manager answered (or DDS could not start).
 
+#include <algorithm>
+#include <iomanip>
 #include <iostream>
 
 #include <nlohmann/json.hpp>
 
 #include "mhm/clients/manager_client.hpp"
+#include "mhm/core/human_units.hpp"
+#include "mhm/core/plant_state.hpp"
 #include "mhm/core/requests.hpp"
 #include "mhm/core/types.hpp"
 #include "mhm/wire/cli.hpp"
@@ -79,7 +83,7 @@ int wait_for_play(ManagerClient& client, std::uint64_t id, const Options& o) {
   const auto state = static_cast<core::RequestState>(s->state());
   if (state == core::RequestState::Playing || state == core::RequestState::Done) {
     std::cout << "request " << id << " " << state_name(s->state()) << " on player " << s->player() << " after "
-              << core::to_seconds(s->playing_at_us() - s->accepted_at_us()) << " s\n";
+              << core::figure(core::to_seconds(s->playing_at_us() - s->accepted_at_us())) << " s\n";
     return kOk;
   }
   std::cerr << "mhmctl: request " << id << " " << state_name(s->state()) << ": " << s->reason().to_string() << "\n";
@@ -124,6 +128,95 @@ nlohmann::json snapshot_json(const wire::PlantSnapshot& s) {
           {"discs", s.disc_place().size()}};
 }
 
+core::PlaceKind place_kind(const wire::PlaceRef& p) {
+  return p.kind() > static_cast<std::uint8_t>(core::PlaceKind::Player) ? core::PlaceKind::None
+                                                                        : static_cast<core::PlaceKind>(p.kind());
+}
+
+std::string latency_text(const wire::DispatchLatency& l) {
+  if (l.samples() == 0 || l.p50_us() < 0) return "none yet";
+  return core::duration_text_us(l.p50_us()) + " / " + core::duration_text_us(l.p99_us());
+}
+
+// The operator's view of one snapshot: a line of counts (scripts look for
+// its "out of service: none"), then the plant part by part.
+void print_status(const wire::PlantSnapshot& s) {
+  std::cout << "queued " << s.queued() << "  playing " << s.playing() << "  served " << s.served() << "  mean wait "
+            << core::figure(s.wait_mean_s()) << " s  out of service:";
+  if (s.out_of_service().empty()) std::cout << " none";
+  for (const auto& a : s.out_of_service()) std::cout << " " << agent_name(a);
+  std::cout << "\ndispatch latency p50 / p99: request -> command " << latency_text(s.request_to_command())
+            << ", report -> command " << latency_text(s.report_to_command()) << "\n";
+
+  // Where the discs are, by column (shelves, gripper), carousel slot and player.
+  const auto columns = static_cast<int>(s.gripper_level().size());
+  std::vector<int> on_shelves(static_cast<std::size_t>(columns), 0);
+  std::vector<int> held(static_cast<std::size_t>(columns), -1);
+  std::vector<int> in_player(s.player_mode().size(), -1);
+  std::vector<std::pair<int, int>> in_slots;  // slot, disc
+  for (std::size_t d = 0; d < s.disc_place().size(); ++d) {
+    const auto& p = s.disc_place()[d];
+    const auto at = [](auto& v, int i) -> int* {
+      return i >= 0 && static_cast<std::size_t>(i) < v.size() ? &v[static_cast<std::size_t>(i)] : nullptr;
+    };
+    const int disc = static_cast<int>(d);
+    switch (place_kind(p)) {
+      case core::PlaceKind::Shelf:
+        if (int* n = at(on_shelves, p.column())) ++*n;
+        break;
+      case core::PlaceKind::Gripper:
+        if (int* h = at(held, p.column())) *h = disc;
+        break;
+      case core::PlaceKind::Player:
+        if (int* h = at(in_player, p.index())) *h = disc;
+        break;
+      case core::PlaceKind::CarouselSlot:
+        in_slots.emplace_back(p.index(), disc);
+        break;
+      case core::PlaceKind::None:
+        break;
+    }
+  }
+  const auto disc_text = [](int d) { return d < 0 ? std::string("-") : "disc " + std::to_string(d); };
+  std::cout << "\ncolumns    discs on shelves   gripper level   gripper holds\n";
+  for (int c = 0; c < columns; ++c) {
+    const auto i = static_cast<std::size_t>(c);
+    std::cout << "  " << std::left << std::setw(9) << c << std::setw(19) << on_shelves[i] << std::setw(16)
+              << s.gripper_level()[i] << disc_text(held[i]) << "\n";
+  }
+  std::sort(in_slots.begin(), in_slots.end());
+  std::cout << "carousel   ";
+  if (in_slots.empty()) std::cout << "empty";
+  for (std::size_t i = 0; i < in_slots.size(); ++i)
+    std::cout << (i ? ", " : "") << "slot " << in_slots[i].first << ": disc " << in_slots[i].second;
+  std::cout << "\n\nplayers    disc        mode       post\n";
+  for (std::size_t p = 0; p < s.player_mode().size(); ++p) {
+    const auto mode = s.player_mode()[p] > static_cast<std::uint8_t>(core::PlayerMode::Playing)
+                          ? "unknown"
+                          : core::to_string(static_cast<core::PlayerMode>(s.player_mode()[p]));
+    const int post = p < s.player_post().size() ? s.player_post()[p] : -1;
+    std::cout << "  " << std::left << std::setw(9) << p << std::setw(12) << disc_text(in_player[p]) << std::setw(11)
+              << mode << (post < 0 ? std::string("-") : std::to_string(post)) << "\n";
+  }
+
+  std::cout << "\nqueue head (longest waiting first)";
+  if (s.queue_head().empty()) std::cout << ": empty\n";
+  else std::cout << "\n  request  user          disc   state      waited     why\n";
+  for (const auto& r : s.queue_head()) {
+    std::cout << "  " << std::left << std::setw(9) << r.id() << std::setw(14) << r.user().to_string() << std::setw(7)
+              << r.disc() << std::setw(11) << state_name(r.state()) << std::setw(11)
+              << core::duration_text_us(std::max<core::TimeUs>(0, s.time_us() - r.accepted_at_us()))
+              << r.reason().to_string() << "\n";
+  }
+
+  if (!s.out_of_service().empty()) std::cout << "\nout of service\n";
+  for (std::size_t i = 0; i < s.out_of_service().size(); ++i) {
+    const std::string why = i < s.out_of_service_why().size() ? s.out_of_service_why()[i].to_string() : "";
+    std::cout << "  " << std::left << std::setw(20) << agent_name(s.out_of_service()[i])
+              << (why.empty() ? "(no reason given)" : why) << "\n";
+  }
+}
+
 int run_status(ManagerClient& client, const Options& o) {
   const auto s = client.snapshot(seconds(o.timeout_s));
   if (!s) return no_answer({"no plant snapshot from a manager within the timeout"});
@@ -131,13 +224,7 @@ int run_status(ManagerClient& client, const Options& o) {
     std::cout << snapshot_json(*s).dump() << "\n";
     return kOk;
   }
-  std::cout << "queued " << s->queued() << "  playing " << s->playing() << "  served " << s->served()
-            << "  mean wait " << s->wait_mean_s() << " s  out of service:";
-  if (s->out_of_service().empty()) std::cout << " none";
-  for (const auto& a : s->out_of_service()) std::cout << " " << agent_name(a);
-  std::cout << "\ndispatch latency p50/p99: request -> command " << s->request_to_command().p50_us() << "/"
-            << s->request_to_command().p99_us() << " us, report -> command " << s->report_to_command().p50_us()
-            << "/" << s->report_to_command().p99_us() << " us\n";
+  print_status(*s);
   return kOk;
 }
 
@@ -150,9 +237,7 @@ int run_where(ManagerClient& client, const Options& o) {
     return kRefused;
   }
   const auto& p = places[static_cast<std::size_t>(o.disc)];
-  const auto kind = p.kind() > static_cast<std::uint8_t>(core::PlaceKind::Player) ? core::PlaceKind::None
-                                                                                : static_cast<core::PlaceKind>(p.kind());
-  std::cout << "disc " << o.disc << ": " << core::to_string(core::Place{kind, p.column(), p.index()}) << "\n";
+  std::cout << "disc " << o.disc << ": " << core::to_string(core::Place{place_kind(p), p.column(), p.index()}) << "\n";
   return kOk;
 }
 
@@ -177,7 +262,7 @@ int main(int argc, char** argv) {
   auto* priority = app.add_subcommand("priority", "set a user's priority factor (lower is sooner)");
   priority->add_option("--user", o.user)->required();
   priority->add_option("--factor", o.factor)->required();
-  auto* status = app.add_subcommand("status", "queued, playing, served, mean wait, out of service");
+  auto* status = app.add_subcommand("status", "the plant: counts, columns, grippers, players, queue head, agents out of service (--json: the counts)");
   status->add_flag("--json", o.json);
   auto* where = app.add_subcommand("where", "where the manager believes a disc is");
   where->add_option("--disc", o.disc)->required();

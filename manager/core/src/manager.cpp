@@ -855,5 +855,6 @@ ManagerSnapshot Manager::snapshot() const {
 std::vector<double> Manager::popularity(TimeUs now) const { return impl_->stats.weights(now); }
 
 bool Manager::agent_in_service(AgentId a) const { return impl_->in_service(a); }
+std::string Manager::agent_out_of_service_why(AgentId a) const { return impl_->service.why(a); }
 
 }  // namespace mhm::core

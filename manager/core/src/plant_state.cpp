@@ -231,4 +231,18 @@ std::optional<std::string> PlantState::apply(const Action& a) {
   return "unknown action kind";
 }
 
+const char* to_string(PlayerMode m) {
+  switch (m) {
+    case PlayerMode::Empty:
+      return "empty";
+    case PlayerMode::Tray:
+      return "tray";
+    case PlayerMode::Loaded:
+      return "loaded";
+    case PlayerMode::Playing:
+      return "playing";
+  }
+  return "unknown";
+}
+
 }  // namespace mhm::core

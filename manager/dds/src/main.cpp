@@ -1,6 +1,6 @@
 // mhm_manager: the Motion and Housekeeping Manager as a DDS process.
 //   mhm_manager --config FILE [--domain N] [--transport udp|shm|default]
-//               [--posts N] [--time-scale X] [--db FILE] [--rt-priority P]
+//               [--posts N] [--time-scale X] [--db FILE] [--rt-priority P] [--verbose]
 
 #include <spdlog/spdlog.h>
 
@@ -15,8 +15,11 @@ int main(int argc, char** argv) {
   mhm::wire::add_common_options(app, common);
   std::string db;
   app.add_option("--db", db, "SQLite store (disc locations, requests, users)");
+  bool verbose = false;
+  app.add_flag("--verbose", verbose, "also log each agent's first status and entry into service");
   CLI11_PARSE(app, argc, argv);  // --rt-priority takes effect here, before any thread exists
 
+  if (verbose) spdlog::set_level(spdlog::level::debug);
   auto loaded = mhm::wire::load_config(common);
   if (const auto* err = std::get_if<std::string>(&loaded)) {
     spdlog::error("{}", *err);

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "mhm/core/human_units.hpp"
 #include "mhm/manager_dds/request_handler.hpp"
 #include "mhm/manager_dds/snapshot.hpp"
 #include "mhm/wire/convert.hpp"
@@ -21,6 +22,7 @@ ManagerService::ManagerService(const core::PlantConfig& cfg, WireSink& sink, Ser
       truth_(cfg),
       agents_(cfg, options.self, options.lease) {
   if (!(options_.time_scale > 0.0)) throw std::invalid_argument("time_scale must be positive");
+  started_core_ = core_time(wall_clock());
   if (!store_.store) {
     manager_ = std::make_unique<core::Manager>(cfg, static_cast<core::ManagerOutputs&>(*this), core_time(wall_clock()));
     mark_agents_unknown(core_time(wall_clock()));
@@ -114,7 +116,7 @@ void ManagerService::on_fact(const ManagerEvent& event, Clock::time_point steady
     if (auto why = truth_.saw(heard->status)) spdlog::warn("ignored an agent status: {}", *why);
     const bool first = agents_.never_seen(heard->agent);
     changes = agents_.saw_status(heard->participant, heard->agent, heard->matched, steady_now);
-    if (first) spdlog::info("{} seen for the first time", core::to_string(heard->agent));
+    if (first) spdlog::debug("{} seen for the first time", core::to_string(heard->agent));
   } else if (const auto* lost = std::get_if<StatusLost>(&event)) {
     changes = agents_.status_lost(lost->participant);
   } else if (const auto* command = std::get_if<CommandReaderMatch>(&event)) {
@@ -133,9 +135,19 @@ void ManagerService::on_readiness(const std::vector<Readiness>& changes, TimeUs 
     return;
   }
   const TimeUs now = core_time(wall_now);
+  const std::size_t agents = all_agents(config_).size();
   for (const Readiness& r : changes) {
-    spdlog::info("{} is {}", core::to_string(r.agent), r.ready ? "alive" : "gone");
+    // Not "back" in service the first time: the core's note of it is no news.
+    const bool first_entry = r.ready && entered_.insert(r.agent).second;
+    if (first_entry)
+      spdlog::debug("{} is alive: in service ({} of {})", core::to_string(r.agent), entered_.size(), agents);
+    else
+      spdlog::info("{} is {}", core::to_string(r.agent), r.ready ? "alive" : "gone");
+    quiet_ = first_entry;
     call(now, [&] { manager_->on_agent_alive(r.agent, r.ready, now); });
+    quiet_ = false;
+    if (first_entry && entered_.size() == agents)
+      spdlog::info("{} every agent in service ({})", since_started(now), agents);
   }
 }
 
@@ -204,11 +216,17 @@ void ManagerService::publish(const core::RequestStatus& status) {
 
 void ManagerService::note(TimeUs now, const std::string& text) {
   if (quiet_) return;
-  spdlog::info("[{:.3f}] {}", core::to_seconds(now), text);
+  spdlog::info("{} {}", since_started(now), text);
+}
+
+// A time passed in just before the clock read at construction is the start.
+std::string ManagerService::since_started(TimeUs core_now) const {
+  return core::since_start(std::max<TimeUs>(0, core_now - started_core_));
 }
 
 void ManagerService::publish_snapshot(TimeUs wall_now) {
-  wire::PlantSnapshot s = make_snapshot(*manager_, core_time(wall_now));
+  wire::PlantSnapshot s =
+      make_snapshot(*manager_, core_time(wall_now), [this](core::AgentId a) { return agents_.never_seen(a); });
   const auto latency = [](const LatencyWindow& w) {
     wire::DispatchLatency l;
     l.samples(w.samples());

@@ -4,6 +4,7 @@
 
 #include <utility>
 
+#include "mhm/core/human_units.hpp"
 #include "mhm/manager_dds/manager_service.hpp"
 #include "mhm/manager_dds/protocol.hpp"
 #include "mhm/manager_dds/request_handler.hpp"
@@ -55,7 +56,7 @@ void ManagerService::wait_for_agents() {
     handle(event->event, wall_clock());
   }
   restart(wall_clock());
-  spdlog::info("serving again after {:.3f} s", core::to_seconds(wall_clock() - (until - options_.restart_wait_us)));
+  spdlog::info("serving again after {}", core::duration_text_us(wall_clock() - (until - options_.restart_wait_us)));
 }
 
 void ManagerService::handle_request_event(const wire::UserRequest& request, TimeUs now) {

@@ -1,8 +1,17 @@
 #include "mhm/manager_dds/snapshot.hpp"
 
+#include <algorithm>
+
 #include "mhm/wire/convert.hpp"
 
+
 namespace mhm::manager_dds {
+
+namespace {
+// As many as the snapshot's queue_head holds (mhm.idl).
+constexpr std::size_t kQueueHead = 8;
+}  // namespace
+
 std::vector<core::AgentId> all_agents(const core::PlantConfig& cfg) {
   std::vector<core::AgentId> agents;
   for (int c = 0; c < cfg.columns; ++c) agents.push_back(core::linear_element(c));
@@ -12,7 +21,8 @@ std::vector<core::AgentId> all_agents(const core::PlantConfig& cfg) {
   return agents;
 }
 
-wire::PlantSnapshot make_snapshot(const core::Manager& manager, core::TimeUs now) {
+wire::PlantSnapshot make_snapshot(const core::Manager& manager, core::TimeUs now,
+                                  const std::function<bool(core::AgentId)>& never_seen) {
   const core::ManagerSnapshot counts = manager.snapshot();
   wire::PlantSnapshot s;
   s.time_us(now);
@@ -24,12 +34,32 @@ wire::PlantSnapshot make_snapshot(const core::Manager& manager, core::TimeUs now
   s.net_actions(static_cast<std::uint32_t>(counts.net_actions));
   s.in_flight(static_cast<std::uint32_t>(counts.in_flight));
   for (const core::AgentId a : all_agents(manager.config())) {
-    if (!manager.agent_in_service(a)) s.out_of_service().push_back(wire::to_wire(a));
+    if (manager.agent_in_service(a)) continue;
+    s.out_of_service().push_back(wire::to_wire(a));
+    s.out_of_service_why().push_back(never_seen && never_seen(a) ? std::string(wire::kNotYetSeen)
+                                                                  : manager.agent_out_of_service_why(a).substr(0, 160));
   }
   const core::PlantState& state = manager.current_state();
   s.disc_place().reserve(static_cast<std::size_t>(state.discs()));
   for (core::DiscId d = 0; d < state.discs(); ++d) s.disc_place().push_back(wire::to_wire(state.where(d)));
   s.posts(manager.config().posts);
+  for (int c = 0; c < manager.config().columns; ++c) s.gripper_level().push_back(state.gripper_level(c));
+  s.player_post().assign(static_cast<std::size_t>(state.players()), -1);
+  for (int p = 0; p < state.players(); ++p) s.player_mode().push_back(static_cast<std::uint8_t>(state.player_mode(p)));
+  for (core::PostId q = 0; q < state.posts(); ++q) {
+    const int p = state.post_player(q);
+    if (p >= 0 && p < state.players()) s.player_post()[static_cast<std::size_t>(p)] = q;
+  }
+  // Longest waiting first; a request playing waits no more.
+  std::vector<core::RequestStatus> waiting;
+  for (auto& r : manager.requests())
+    if (r.state != core::RequestState::Playing) waiting.push_back(std::move(r));
+  const std::size_t head = std::min<std::size_t>(waiting.size(), kQueueHead);
+  std::partial_sort(waiting.begin(), waiting.begin() + static_cast<std::ptrdiff_t>(head), waiting.end(),
+                    [](const core::RequestStatus& a, const core::RequestStatus& b) {
+                      return a.accepted_at != b.accepted_at ? a.accepted_at < b.accepted_at : a.id < b.id;
+                    });
+  for (std::size_t i = 0; i < head; ++i) s.queue_head().push_back(wire::to_wire(waiting[i]));
   return s;
 }
 

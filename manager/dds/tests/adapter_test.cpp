@@ -199,6 +199,38 @@ TEST_F(AdapterTest, SnapshotsCarryThePlantsSizeAndWhoIsOutOfService) {
   EXPECT_EQ(s.disc_place().size(), static_cast<std::size_t>(core::PlantConfig{}.discs));
   EXPECT_EQ(s.posts(), core::PlantConfig{}.posts) << "a client without the plant file learns the posts here";
   EXPECT_EQ(s.out_of_service().size(), all_agents(core::PlantConfig{}).size()) << "none seen yet";
+  ASSERT_EQ(s.out_of_service_why().size(), s.out_of_service().size());
+  for (const auto& why : s.out_of_service_why())
+    EXPECT_EQ(why.to_string(), wire::kNotYetSeen) << "an agent never heard is not gone";
+}
+
+TEST_F(AdapterTest, SnapshotsShowGrippersPlayersTheQueueHeadAndWhyAnAgentIsOut) {
+  every_agent_seen();
+  const core::PlantConfig& cfg = service_.manager().config();
+  auto out = request(RequestKind::Service, "", -1, -1);
+  out.agent("switching_matrix");
+  out.in_service(false);
+  out.seq(10);
+  ASSERT_TRUE(ask(out).ok());
+  // Without the matrix no request can play: both wait.
+  auto first = request(RequestKind::Play, "ann", 1, 1);
+  first.seq(11);
+  ASSERT_TRUE(ask(first).ok());
+  t_ += 1'000'000;
+  auto second = request(RequestKind::Play, "bob", 2, 6);
+  second.seq(12);
+  ASSERT_TRUE(ask(second).ok());
+  advance(1'000'000);
+  const auto& s = sink_.snapshots.back();
+  ASSERT_EQ(s.out_of_service().size(), 1u);
+  ASSERT_EQ(s.out_of_service_why().size(), 1u);
+  EXPECT_EQ(s.out_of_service_why()[0].to_string(), "taken out for maintenance");
+  EXPECT_EQ(s.gripper_level().size(), static_cast<std::size_t>(cfg.columns));
+  EXPECT_EQ(s.player_mode().size(), static_cast<std::size_t>(cfg.players()));
+  EXPECT_EQ(s.player_post().size(), static_cast<std::size_t>(cfg.players()));
+  ASSERT_EQ(s.queue_head().size(), 2u) << "both wait: the matrix is out";
+  EXPECT_EQ(s.queue_head()[0].user().to_string(), "ann") << "longest waiting first";
+  EXPECT_EQ(s.queue_head()[1].user().to_string(), "bob");
 }
 
 }  // namespace

@@ -52,30 +52,51 @@ TEST(PlantView, TheQueueHoldsOpenRequestsWithTheirWait) {
   EXPECT_EQ(v.state_json(t0)["figures"]["recent_waits_s"][0], 4.0);
 }
 
-TEST(PlantView, AnAgentOutOfServiceSaysWhy) {
-  PlantView v(core::PlantConfig{}, 1.0);
+// A snapshot with player 4 out of service, and why when the manager says.
+wire::PlantSnapshot player4_out(const std::string& why = "") {
   wire::PlantSnapshot snap;
   wire::AgentRef p4;
   p4.kind(static_cast<std::uint8_t>(core::AgentKind::Player));
   p4.index(4);
   snap.out_of_service().push_back(p4);
-  v.on_snapshot(snap, WallClock::now());
-  const auto reason_of = [&] {
-    const auto state = v.state_json(WallClock::now());
-    for (const auto& a : state["agents"])
-      if (a["agent"] == "player/4") return a.value("reason", std::string("in service"));
-    return std::string("absent");
-  };
-  EXPECT_EQ(reason_of(), "not yet seen");
+  if (!why.empty()) snap.out_of_service_why().push_back(why);
+  return snap;
+}
+
+wire::AgentStatus player_status(int p) {
   wire::AgentStatus s;
-  s.kind(p4.kind());
-  s.index(4);
+  s.kind(static_cast<std::uint8_t>(core::AgentKind::Player));
+  s.index(p);
+  return s;
+}
+
+std::string reason_of(const PlantView& v, const std::string& agent) {
+  const auto state = v.state_json(WallClock::now());
+  for (const auto& a : state["agents"])
+    if (a["agent"] == agent) return a.value("reason", std::string("in service"));
+  return "absent";
+}
+
+TEST(PlantView, AnAgentOutOfServiceSaysWhy) {
+  PlantView v(core::PlantConfig{}, 1.0);
+  v.on_snapshot(player4_out(), WallClock::now());
+  const auto reason = [&] { return reason_of(v, "player/4"); };
+  EXPECT_EQ(reason(), "not yet seen");
+  const wire::AgentStatus s = player_status(4);
   v.on_agent_status(s);
   v.on_agent_gone(core::player(4));
-  EXPECT_EQ(reason_of(), "its process is gone (liveliness lost)");
+  EXPECT_EQ(reason(), "its process is gone (liveliness lost)");
   v.on_agent_status(s);
   v.on_operator_service(core::player(4), false);
-  EXPECT_EQ(reason_of(), "taken out of service by an operator");
+  EXPECT_EQ(reason(), "taken out of service by an operator");
+}
+
+TEST(PlantView, TheManagersReasonWinsOverWhatTheViewInfers) {
+  PlantView v(core::PlantConfig{}, 1.0);
+  v.on_agent_status(player_status(4));
+  v.on_agent_gone(core::player(4));  // the view alone would say "gone"
+  v.on_snapshot(player4_out("2 failed actions in a row"), WallClock::now());
+  EXPECT_EQ(reason_of(v, "player/4"), "2 failed actions in a row");
 }
 
 TEST(PlantView, AGripperIsDrawnBetweenItsLevelsDuringAMove) {

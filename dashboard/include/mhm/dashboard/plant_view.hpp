@@ -6,8 +6,10 @@
 // it by hand.
 //
 // The snapshot lacks some of what a view needs; it is derived here:
-// - why an agent is out of service: from its status (never seen, liveliness
-//   lost, jammed), or an operator's action taken from this dashboard;
+// - why an agent is out of service, when the snapshot does not say (a
+//   manager that does not fill out_of_service_why): from its status (never
+//   seen, liveliness lost, jammed), or an operator's action taken from this
+//   dashboard;
 // - where a gripper is during a move: from the Move command (its target
 //   level and estimate) and the wall time since, until its report;
 // - the waits' distribution, abandonment and each disc's plays: from the
@@ -88,6 +90,7 @@ class PlantView {
   std::optional<wire::PlantSnapshot> snapshot_;
   WallClock::time_point snapshot_at_{};
   std::set<core::AgentId> out_of_service_;
+  std::map<core::AgentId, std::string> manager_why_;  // the snapshot's reasons
   std::map<core::AgentId, Agent> agents_;
   std::map<int, Motion> motions_;  // by column
   std::map<std::uint64_t, Request> requests_;

@@ -17,4 +17,8 @@ template <> struct PubSubOf<UserReply> { using type = UserReplyPubSubType; };
 template <> struct PubSubOf<RequestStatus> { using type = RequestStatusPubSubType; };
 template <> struct PubSubOf<PlantSnapshot> { using type = PlantSnapshotPubSubType; };
 
+// PlantSnapshot.out_of_service_why of an agent the manager has not heard
+// since it began: the plant is starting, nothing was lost.
+inline constexpr const char* kNotYetSeen = "not yet seen";
+
 }  // namespace mhm::wire

@@ -46,6 +46,10 @@ struct LoopOptions {
   // manager hears the refusal before it calls the action missing.
   Clock::duration cause_wait{std::chrono::milliseconds(1500)};
   Fault inject{Fault::None};  // armed at start
+  // A line for every action's end; by default only what an operator acts
+  // on (a failure, a refusal, a fault) is logged, so a plant's console
+  // shows state changes, not its traffic.
+  bool verbose{false};
 };
 
 // What to publish, gathered since the last take().

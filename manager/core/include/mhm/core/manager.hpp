@@ -133,6 +133,8 @@ class Manager {
   // Popularity of each disc (decayed request count) at `now`.
   std::vector<double> popularity(TimeUs now) const;
   bool agent_in_service(AgentId a) const;
+  // Why `a` is out of service, in words (the last reason given).
+  std::string agent_out_of_service_why(AgentId a) const;
 
  private:
   struct Impl;

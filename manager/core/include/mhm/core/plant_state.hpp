@@ -16,6 +16,7 @@
 namespace mhm::core {
 
 enum class PlayerMode : std::uint8_t { Empty, Tray, Loaded, Playing };
+const char* to_string(PlayerMode m);  // "empty", "tray", "loaded", "playing"
 
 class PlantState {
  public:

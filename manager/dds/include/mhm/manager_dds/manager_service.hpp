@@ -17,6 +17,7 @@
 #include <map>
 #include <memory>
 #include <optional>
+#include <set>
 #include <variant>
 
 #include "mhm/wire/types.hpp"
@@ -145,6 +146,7 @@ class ManagerService : private core::ManagerOutputs {
   void publish_snapshot(TimeUs wall_now);
   void forget_old(TimeUs wall_now);
   TimeUs core_time(TimeUs wall_now) const;
+  std::string since_started(TimeUs core_now) const;  // "+00:12:31.4"
   TimeUs wall_time(TimeUs core_now) const;
   TimeUs wall_clock() const;
 
@@ -169,6 +171,10 @@ class ManagerService : private core::ManagerOutputs {
   LatencyWindow request_latency_;
   LatencyWindow report_latency_;
   TimeUs now_wall_{0};
+  // The core's notes are stamped with plant time since this manager began
+  // (+00:12:31.4): an absolute core time is wall time times the scale,
+  // which reads as nothing.
+  TimeUs started_core_{0};
   core::PlantConfig config_;
   StoreStart store_;
   std::unique_ptr<store::StoreOutputs> store_outputs_;
@@ -177,6 +183,9 @@ class ManagerService : private core::ManagerOutputs {
   bool host_stalled_{false};             // many agents silent together, as last told
   Clock::time_point stall_told_{};       // when that was last told
   bool quiet_{false};                    // the core's notes of agents never seen are not news
+  // Agents that were in service once: an agent's first entry is the plant
+  // starting, logged as one line once every agent is in (each at debug).
+  std::set<core::AgentId> entered_;
   std::deque<ManagerEvent> deferred_;    // arrived while restarting
   std::vector<Readiness> deferred_readiness_;  // changed while restarting
   std::unique_ptr<core::Manager> manager_;
