@@ -112,11 +112,11 @@ std::string summary_of(const wire::PlantSnapshot& s) {
   std::ostringstream o;
   o << "queued " << s.queued() << " | playing " << s.playing() << " | served " << s.served() << " | mean wait "
     << core::figure(s.wait_mean_s()) << " s";
-  // An agent not yet seen is the plant starting, not an alarm.
-  std::size_t unseen = 0;
-  for (const auto& why : s.out_of_service_why()) unseen += why.to_string() == wire::kNotYetSeen ? 1 : 0;
-  if (s.out_of_service().size() > unseen) o << " | out of service " << s.out_of_service().size() - unseen;
-  if (unseen > 0) o << " | not yet seen " << unseen;
+  // An agent not yet in service since the start is the plant starting, not an alarm.
+  std::size_t starting = 0;
+  for (const auto& why : s.out_of_service_why()) starting += wire::starting(why.to_string()) ? 1 : 0;
+  if (s.out_of_service().size() > starting) o << " | out of service " << s.out_of_service().size() - starting;
+  if (starting > 0) o << " | starting " << starting;
   return o.str();
 }
 

@@ -225,8 +225,12 @@ std::string ManagerService::since_started(TimeUs core_now) const {
 }
 
 void ManagerService::publish_snapshot(TimeUs wall_now) {
-  wire::PlantSnapshot s =
-      make_snapshot(*manager_, core_time(wall_now), [this](core::AgentId a) { return agents_.never_seen(a); });
+  const auto starting = [this](core::AgentId a) -> std::optional<std::string> {
+    if (agents_.never_seen(a)) return wire::kNotYetSeen;
+    if (!entered_.count(a)) return wire::kNotYetInService;
+    return std::nullopt;
+  };
+  wire::PlantSnapshot s = make_snapshot(*manager_, core_time(wall_now), starting);
   const auto latency = [](const LatencyWindow& w) {
     wire::DispatchLatency l;
     l.samples(w.samples());

@@ -22,7 +22,7 @@ std::vector<core::AgentId> all_agents(const core::PlantConfig& cfg) {
 }
 
 wire::PlantSnapshot make_snapshot(const core::Manager& manager, core::TimeUs now,
-                                  const std::function<bool(core::AgentId)>& never_seen) {
+                                  const std::function<std::optional<std::string>(core::AgentId)>& starting) {
   const core::ManagerSnapshot counts = manager.snapshot();
   wire::PlantSnapshot s;
   s.time_us(now);
@@ -36,8 +36,8 @@ wire::PlantSnapshot make_snapshot(const core::Manager& manager, core::TimeUs now
   for (const core::AgentId a : all_agents(manager.config())) {
     if (manager.agent_in_service(a)) continue;
     s.out_of_service().push_back(wire::to_wire(a));
-    s.out_of_service_why().push_back(never_seen && never_seen(a) ? std::string(wire::kNotYetSeen)
-                                                                  : manager.agent_out_of_service_why(a).substr(0, 160));
+    const auto why = starting ? starting(a) : std::nullopt;
+    s.out_of_service_why().push_back(why.value_or(manager.agent_out_of_service_why(a)).substr(0, 160));
   }
   const core::PlantState& state = manager.current_state();
   s.disc_place().reserve(static_cast<std::size_t>(state.discs()));

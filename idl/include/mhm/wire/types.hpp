@@ -2,6 +2,8 @@
 // The generated wire types (idl/mhm.idl, fastddsgen at build time) and the
 // type support of each, for Node's typed helpers.
 
+#include <string>
+
 #include "mhm.h"
 #include "mhmPubSubTypes.h"
 
@@ -18,7 +20,12 @@ template <> struct PubSubOf<RequestStatus> { using type = RequestStatusPubSubTyp
 template <> struct PubSubOf<PlantSnapshot> { using type = PlantSnapshotPubSubType; };
 
 // PlantSnapshot.out_of_service_why of an agent the manager has not heard
-// since it began: the plant is starting, nothing was lost.
+// since it began, and of one heard but never yet in service (its links
+// still matching): the plant is starting, nothing was lost.
 inline constexpr const char* kNotYetSeen = "not yet seen";
+inline constexpr const char* kNotYetInService = "seen, not yet in service: its links are matching";
+inline bool starting(const std::string& out_of_service_why) {
+  return out_of_service_why == kNotYetSeen || out_of_service_why == kNotYetInService;
+}
 
 }  // namespace mhm::wire
