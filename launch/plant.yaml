@@ -50,3 +50,9 @@ housekeeper:
   half_life_h: 6.0         # half-life of the decayed per-disc request statistics, h
   idle_delay_s: 5.0        # a column must be idle this long before housekeeping starts, s
   hysteresis: 0.25         # relative gain a housekeeping move must bring (0.25 = 25 %)
+
+hints:                     # browsing hints (mhm/hint): fetch a disc ahead while its column is idle
+  enabled: true            # false: hints are accepted and counted, never acted on
+  horizon_s: 60.0          # a hint not followed by a request for its disc within this is wrong, s
+  max_per_user_per_min: 12 # more hints than this from one user in a minute are a flood: refused
+  reserve_players: 1       # free players a column keeps for real requests (fewer: no prefetch)

@@ -1,5 +1,5 @@
 // mhm_sim: the manager core against the simulated plant in virtual time.
-//   mhm_sim run   --config FILE --workload FILE --policy NAME --rate R --hours H --seed S [--json]
+//   mhm_sim run   --config FILE --workload FILE --policy NAME --rate R --hours H --seed S [--json] [--no-hints]
 //   mhm_sim sweep --config FILE --workload FILE --policies a,b --rates r1,r2 --seeds N --out DIR
 // Bad arguments or files: a message naming what is wrong, exit code 2.
 
@@ -53,12 +53,13 @@ void common_options(CLI::App& cmd, Inputs& in) {
   cmd.add_option("--hours", in.hours, "simulated hours of arrivals per run")->check(CLI::PositiveNumber);
 }
 
-int run(const Inputs& in, const std::string& policy, std::uint64_t seed, bool json) {
+int run(const Inputs& in, const std::string& policy, std::uint64_t seed, bool json, bool no_hints) {
   auto loaded = load(in);
   if (auto* e = std::get_if<std::string>(&loaded)) return fail(*e);
   auto& l = std::get<Loaded>(loaded);
   auto setup = sim::make_setup(l.plant, l.workload, policy, in.rate.value_or(l.workload.rate_per_min), in.hours, seed);
   if (auto* e = std::get_if<std::string>(&setup)) return fail(*e);
+  std::get<sim::SimSetup>(setup).use_hints = !no_hints;
   const sim::SimResult r = sim::Simulation(std::get<sim::SimSetup>(std::move(setup))).run();
   if (json) std::cout << sim::to_json(r).dump(2) << "\n";
   else std::cout << sim::summary_text(r);
@@ -94,12 +95,14 @@ int main(int argc, char** argv) {
   std::string policy = "spt";
   std::uint64_t seed = 1;
   bool json = false;
+  bool no_hints = false;
   CLI::App* run_cmd = app.add_subcommand("run", "one run; prints JSON with --json, else a summary");
   common_options(*run_cmd, run_in);
   run_cmd->add_option("--policy", policy, "planner policy (fifo, spt, ...)");
   run_cmd->add_option("--rate", run_in.rate, "arrivals per minute (default: the workload's)")->check(CLI::PositiveNumber);
   run_cmd->add_option("--seed", seed, "seed of the arrival trace and popularity");
   run_cmd->add_flag("--json", json, "print the result as JSON");
+  run_cmd->add_flag("--no-hints", no_hints, "the workload's hints are drawn (same trace) and never sent");
 
   Inputs sweep_in;
   sim::SweepSpec spec;
@@ -114,6 +117,8 @@ int main(int argc, char** argv) {
   sweep_cmd->add_option("--out", spec.out_dir, "output directory")->required();
   sweep_cmd->add_option("--threads", spec.threads, "worker threads (default: one per core)");
   sweep_cmd->add_flag("--no-plot", no_plot, "skip the gnuplot figure");
+  bool sweep_no_hints = false;
+  sweep_cmd->add_flag("--no-hints", sweep_no_hints, "the workload's hints are drawn (same trace) and never sent");
 
   try {
     app.parse(argc, argv);
@@ -121,7 +126,8 @@ int main(int argc, char** argv) {
     const int code = app.exit(e);
     return code == 0 ? 0 : kBadInput;
   }
-  if (*run_cmd) return run(run_in, policy, seed, json);
+  if (*run_cmd) return run(run_in, policy, seed, json, no_hints);
   spec.plot = !no_plot;
+  spec.use_hints = !sweep_no_hints;
   return sweep(sweep_in, spec);
 }

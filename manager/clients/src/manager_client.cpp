@@ -71,6 +71,17 @@ wire::UserRequest service_request(const std::string& agent, bool in_service) {
 
 wire::UserRequest audit_request() { return request_of(RequestKind::Audit); }
 
+wire::Hint hint_of(const std::string& user, int post, int disc) {
+  wire::Hint h;
+  h.user(user);
+  h.post(post);
+  h.disc(disc);
+  h.time_us(std::chrono::duration_cast<std::chrono::microseconds>(
+                std::chrono::system_clock::now().time_since_epoch())
+                .count());
+  return h;
+}
+
 // Stores what arrives and wakes the waiters; nothing else on DDS threads.
 class ManagerClient::Listener final : public dds::DataReaderListener {
  public:
@@ -125,6 +136,7 @@ ManagerClient::ManagerClient(std::unique_ptr<wire::Node> node)
     : name_(unique_client_name()), node_(std::move(node)), listener_(std::make_unique<Listener>(*this)) {
   const wire::QosLimits limits;
   requests_ = node_->writer<wire::UserRequest>(wire::topics::kUserRequest, wire::qos::stream_writer());
+  hints_ = node_->writer<wire::Hint>(wire::topics::kHint, wire::qos::stream_writer());
   replies_ = node_->reader<wire::UserReply>(wire::topics::kUserReply, manager_dds::reply_reader_qos(limits),
                                             listener_.get());
   node_->reader<wire::RequestStatus>(wire::topics::kRequestStatus, wire::qos::request_status_reader(limits),
@@ -135,11 +147,12 @@ ManagerClient::ManagerClient(std::unique_ptr<wire::Node> node)
 // The Node deletes the readers before the listener goes.
 ManagerClient::~ManagerClient() { node_.reset(); }
 
-bool ManagerClient::wait_matched(Clock::time_point deadline) {
+template <class T>
+bool ManagerClient::wait_matched(const wire::Writer<T>& writer, Clock::time_point deadline) {
   for (;;) {
     dds::PublicationMatchedStatus pub;
     dds::SubscriptionMatchedStatus sub;
-    requests_.raw()->get_publication_matched_status(pub);
+    writer.raw()->get_publication_matched_status(pub);
     replies_.raw()->get_subscription_matched_status(sub);
     if (pub.current_count > 0 && sub.current_count > 0) return true;
     if (Clock::now() >= deadline) return false;
@@ -147,13 +160,17 @@ bool ManagerClient::wait_matched(Clock::time_point deadline) {
   }
 }
 
-std::variant<wire::UserReply, NoAnswer> ManagerClient::call(wire::UserRequest request, Clock::duration timeout) {
+// Requests and hints share the client's sequence and the reply topic.
+template <class T>
+std::variant<wire::UserReply, NoAnswer> ManagerClient::send_and_wait(wire::Writer<T>& writer, T sample,
+                                                                     Clock::duration timeout) {
   const auto deadline = Clock::now() + timeout;
-  if (!wait_matched(deadline)) return NoAnswer{"no manager found on domain " + std::to_string(node_->options().domain)};
+  if (!wait_matched(writer, deadline))
+    return NoAnswer{"no manager found on domain " + std::to_string(node_->options().domain)};
   const std::uint64_t seq = next_seq_++;
-  request.client(name_);
-  request.seq(seq);
-  if (!requests_.write(request)) return NoAnswer{"the request could not be sent"};
+  sample.client(name_);
+  sample.seq(seq);
+  if (!writer.write(sample)) return NoAnswer{"the request could not be sent"};
   std::unique_lock lock(mutex_);
   if (!changed_.wait_until(lock, deadline, [&] { return reply_by_seq_.count(seq) > 0; })) {
     return NoAnswer{"the manager did not answer in time"};
@@ -161,6 +178,14 @@ std::variant<wire::UserReply, NoAnswer> ManagerClient::call(wire::UserRequest re
   auto reply = reply_by_seq_.at(seq);
   reply_by_seq_.erase(seq);
   return reply;
+}
+
+std::variant<wire::UserReply, NoAnswer> ManagerClient::call(wire::UserRequest request, Clock::duration timeout) {
+  return send_and_wait(requests_, std::move(request), timeout);
+}
+
+std::variant<wire::UserReply, NoAnswer> ManagerClient::call(wire::Hint hint, Clock::duration timeout) {
+  return send_and_wait(hints_, std::move(hint), timeout);
 }
 
 std::optional<wire::PlantSnapshot> ManagerClient::snapshot(Clock::duration timeout) {

@@ -51,8 +51,9 @@ const char* state_name(std::uint8_t state) {
   return core::to_string(static_cast<core::RequestState>(state));
 }
 
-// Sends one request; prints the reason of a refusal. Returns the reply when accepted.
-std::variant<wire::UserReply, int> call(ManagerClient& client, const wire::UserRequest& r, const Options& o) {
+// Sends one request (or hint); prints the reason of a refusal. Returns the reply when accepted.
+template <class Sample>
+std::variant<wire::UserReply, int> call(ManagerClient& client, const Sample& r, const Options& o) {
   auto answer = client.call(r, seconds(o.timeout_s));
   if (const auto* n = std::get_if<NoAnswer>(&answer)) return no_answer(*n);
   const auto& reply = std::get<wire::UserReply>(answer);
@@ -94,8 +95,9 @@ int run_play(ManagerClient& client, const Options& o) {
   return o.wait_s >= 0 ? wait_for_play(client, id, o) : kOk;
 }
 
-// Runs a request whose reply needs no more than "ok".
-int run_simple(ManagerClient& client, const wire::UserRequest& request, const Options& o) {
+// Runs a request (or hint) whose reply needs no more than "ok".
+template <class Sample>
+int run_simple(ManagerClient& client, const Sample& request, const Options& o) {
   auto r = call(client, request, o);
   if (const int* code = std::get_if<int>(&r)) return *code;
   const auto& reply = std::get<wire::UserReply>(r);
@@ -185,6 +187,10 @@ int main(int argc, char** argv) {
   service->add_option("--agent", o.agent, "e.g. player/4, linear_element/2, carousel")->required();
   service->add_option("state", o.service_state)->required()->check(CLI::IsMember({"out", "in"}));
   auto* audit = app.add_subcommand("audit", "compare the disc database with the agents, repair it from them");
+  auto* hint = app.add_subcommand("hint", "a user at a post looks at a disc's page: the manager may fetch it ahead");
+  hint->add_option("--user", o.user)->required();
+  hint->add_option("--post", o.post)->required();
+  hint->add_option("--disc", o.disc)->required();
   CLI11_PARSE(app, argc, argv);
 
   auto made = ManagerClient::create(wire::node_options(o.common, "mhmctl"));
@@ -198,5 +204,6 @@ int main(int argc, char** argv) {
   if (*service) return run_simple(client, mhm::clients::service_request(o.agent, o.service_state == "in"), o);
   if (*status) return run_status(client, o);
   if (*audit) return run_simple(client, mhm::clients::audit_request(), o);
+  if (*hint) return run_simple(client, mhm::clients::hint_of(o.user, o.post, o.disc), o);
   return run_where(client, o);
 }

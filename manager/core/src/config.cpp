@@ -222,6 +222,11 @@ std::vector<Section> sections_of(PlantConfig& c) {
         {"half_life_h", &c.housekeeper.half_life_h},
         {"idle_delay_s", &c.housekeeper.idle_delay_s},
         {"hysteresis", &c.housekeeper.hysteresis}}},
+      {"hints", false,
+       {{"enabled", &c.hints.enabled},
+        {"horizon_s", &c.hints.horizon_s},
+        {"max_per_user_per_min", &c.hints.max_per_user_per_min},
+        {"reserve_players", &c.hints.reserve_players}}},
   };
 }
 
@@ -275,6 +280,7 @@ class Validator {
   Failure check_planner() const;
   Failure check_users() const;
   Failure check_housekeeper() const;
+  Failure check_hints() const;
   std::string shelf_range() const {
     return "shelves occupy levels 0.." + std::to_string(cfg_.column.shelves - 1);
   }
@@ -398,12 +404,23 @@ Failure Validator::check_housekeeper() const {
   return at_least("housekeeper.hysteresis", h.hysteresis, 0.0);
 }
 
+Failure Validator::check_hints() const {
+  const auto& h = cfg_.hints;
+  if (auto f = greater_than("hints.horizon_s", h.horizon_s, 0)) return f;
+  if (auto f = at_least("hints.max_per_user_per_min", h.max_per_user_per_min, 1)) return f;
+  if (auto f = at_least("hints.reserve_players", h.reserve_players, 0)) return f;
+  if (h.reserve_players >= cfg_.players_per_column())
+    return fail("hints.reserve_players", "must be below the players per column (" +
+                                             std::to_string(cfg_.players_per_column()) + ")");
+  return std::nullopt;
+}
+
 Failure Validator::run() const {
   // Sizes first: the level and disc checks rely on them.
   for (auto check : {&Validator::check_size, &Validator::check_levels, &Validator::check_motion,
                      &Validator::check_durations, &Validator::check_discs,
                      &Validator::check_planner, &Validator::check_users,
-                     &Validator::check_housekeeper}) {
+                     &Validator::check_housekeeper, &Validator::check_hints}) {
     if (auto f = (this->*check)()) return f;
   }
   return std::nullopt;

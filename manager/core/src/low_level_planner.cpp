@@ -132,14 +132,31 @@ void LowLevelPlanner::expand(TaskId t, const Route& r, DiscId d, TimeUs now) {
   if (r.player >= 0) {
     move(t, b, cfg_.player_level(r.player), now);
     const NodeId placed = hand(t, ActionKind::Place, b, player_place(b, r.player), d, {}, now);
-    const NodeId load = player_action(t, ActionKind::Load, r.player, d, {placed}, now);
-    player_action(t, ActionKind::Play, r.player, d, {load}, now);
-    const NodeId connect = switching(t, ActionKind::Connect, plan_.task(t)->post, r.player, {placed}, now);
-    plan_.task(t)->connect = connect;
-    plan_.task(t)->to_play = 2;
+    if (plan_.task(t)->kind == TaskKind::Prefetch) {
+      player_action(t, ActionKind::Load, r.player, d, {placed}, now);
+      return;
+    }
+    finish_delivery(t, r.player, d, PlayerMode::Tray, placed, now);
   } else {
     move(t, b, r.shelf, now);
     hand(t, ActionKind::Place, b, shelf_place(b, r.shelf), d, {}, now);
+  }
+}
+
+void LowLevelPlanner::finish_delivery(TaskId t, int p, DiscId d, PlayerMode mode, NodeId after_place, TimeUs now) {
+  Task& task = *plan_.task(t);
+  std::vector<NodeId> placed;
+  if (after_place != 0 && plan_.net().find(after_place) != nullptr) placed.push_back(after_place);
+  std::vector<NodeId> loaded;
+  if (mode == PlayerMode::Tray) loaded.push_back(player_action(t, ActionKind::Load, p, d, placed, now));
+  if (mode != PlayerMode::Playing) {
+    player_action(t, ActionKind::Play, p, d, loaded, now);
+    ++task.to_play;
+  }
+  if (plan_.predicted().post_player(task.post) != p) {
+    const NodeId connect = switching(t, ActionKind::Connect, task.post, p, placed, now);
+    plan_.task(t)->connect = connect;
+    ++plan_.task(t)->to_play;
   }
 }
 

@@ -44,13 +44,16 @@ class ManagerNode::CommandMatchListener final : public dds::DataWriterListener {
   core::AgentId partition_;
 };
 
-// Commands' reports and user requests: take every sample and post it.
+// Commands' reports, user requests and hints: take every sample and post it.
 class ManagerNode::StreamListener final : public dds::DataReaderListener {
  public:
   explicit StreamListener(PostEvent post) : post_(std::move(post)) {}
   void on_data_available(dds::DataReader* reader) override {
-    if (reader->get_topicdescription()->get_name() == wire::topics::kReport) {
+    const std::string topic = reader->get_topicdescription()->get_name();
+    if (topic == wire::topics::kReport) {
       take<wire::Report>(reader);
+    } else if (topic == wire::topics::kHint) {
+      take<wire::Hint>(reader);
     } else {
       take<wire::UserRequest>(reader);
     }
@@ -139,6 +142,7 @@ void ManagerNode::listen(PostEvent post) {
   auto streams = std::make_unique<StreamListener>(post);
   node_->reader<wire::Report>(wire::topics::kReport, wire::qos::stream_reader(), streams.get(), wire::kEveryAgent);
   node_->reader<wire::UserRequest>(wire::topics::kUserRequest, wire::qos::stream_reader(), streams.get());
+  node_->reader<wire::Hint>(wire::topics::kHint, wire::qos::stream_reader(), streams.get());
   auto status = std::make_unique<StatusListener>(post, config_);
   node_->reader<wire::AgentStatus>(wire::topics::kAgentStatus, wire::qos::agent_status_reader(limits_),
                                    status.get(), wire::kEveryAgent);

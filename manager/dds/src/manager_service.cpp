@@ -68,7 +68,8 @@ void ManagerService::run() {
 }
 
 bool ManagerService::handle(const ManagerEvent& event, TimeUs wall_now, Clock::time_point arrived) {
-  if (std::holds_alternative<wire::UserRequest>(event)) cause_ = Cause{&request_latency_, arrived};
+  if (std::holds_alternative<wire::UserRequest>(event) || std::holds_alternative<wire::Hint>(event))
+    cause_ = Cause{&request_latency_, arrived};
   else if (std::holds_alternative<wire::Report>(event)) cause_ = Cause{&report_latency_, arrived};
   const bool go_on = handle(event, wall_now);
   cause_.reset();  // what it did not lead to at once is not its latency
@@ -90,6 +91,10 @@ bool ManagerService::handle(const ManagerEvent& event, TimeUs wall_now) {
     deferred_.push_back(event);
   } else if (const auto* request = std::get_if<wire::UserRequest>(&event)) {
     handle_request_event(*request, now);
+  } else if (const auto* hint = std::get_if<wire::Hint>(&event)) {
+    wire::UserReply reply;
+    call(now, [&] { reply = handle_hint(*manager_, *hint, now); });
+    sink_.reply(reply);
   } else if (const auto* report = std::get_if<wire::Report>(&event)) {
     call(now, [&] { on_report(*report); });
   }

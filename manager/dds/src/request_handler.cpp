@@ -32,7 +32,8 @@ std::optional<std::string> malformed_service(const wire::UserRequest& r, const c
   return std::nullopt;
 }
 
-wire::UserReply reply_to(const wire::UserRequest& r) {
+template <class Sample>
+wire::UserReply reply_to(const Sample& r) {
   wire::UserReply reply;
   reply.client(r.client());
   reply.seq(r.seq());
@@ -56,6 +57,8 @@ void fill(wire::UserReply& reply, const core::Result<T>& result) {
   const T& value = std::get<T>(result);
   if constexpr (std::is_same_v<T, core::RequestId>) {
     reply.request_id(value);
+  } else if constexpr (std::is_same_v<T, std::string>) {
+    reply.text(value);
   } else {
     reply.text(std::to_string(value));
   }
@@ -107,6 +110,18 @@ wire::UserReply handle_request(core::Manager& manager, const wire::UserRequest& 
     return reply;
   }
   dispatch(manager, request, now, reply);
+  return reply;
+}
+
+wire::UserReply handle_hint(core::Manager& manager, const wire::Hint& hint, core::TimeUs now) {
+  wire::UserReply reply = reply_to(hint);
+  if (hint.disc() < 0 || hint.post() < 0) {
+    reject(reply, core::RejectReason::Malformed,
+           "hint refused: disc " + std::to_string(hint.disc()) + ", post " + std::to_string(hint.post()) +
+               ": not a disc and post number");
+    return reply;
+  }
+  fill(reply, manager.hint(core::Hint{hint.user().to_string(), hint.post(), hint.disc(), hint.time_us()}, now));
   return reply;
 }
 

@@ -59,6 +59,16 @@ nlohmann::ordered_json to_json(const SimResult& r) {
   j["discs_out_of_place"] = r.discs_out_of_place;
   j["events"] = r.events;
   j["sim_hours"] = r.sim_hours;
+  if (r.hinted_workload) {
+    j["hints_used"] = r.hints_used;
+    j["hints"] = r.hints.hints;
+    j["hints_refused"] = r.hints.refused;
+    j["hint_hits"] = r.hints.hint_hits;
+    j["prefetches"] = r.hints.prefetches;
+    j["prefetch_hits"] = r.hints.prefetch_hits;
+    j["prefetches_wasted"] = r.hints.prefetches_wasted;
+    j["prefetches_yielded"] = r.hints.prefetches_yielded;
+  }
   j["wall_s"] = rounded(r.wall_s);
   return j;
 }
@@ -84,6 +94,11 @@ std::string summary_text(const SimResult& r) {
   o << "  engine     " << r.events << " events, " << r.actions << " actions ("
     << r.device_refusals << " refused by the devices) in " << std::setprecision(3) << r.wall_s
     << " s wall\n";
+  if (r.hinted_workload)
+    o << "  hints      " << (r.hints_used ? "" : "ignored (--no-hints); ") << r.hints.hints << " accepted, "
+      << r.hints.refused << " refused, " << r.hints.hint_hits << " hits; " << r.hints.prefetches
+      << " prefetches, " << r.hints.prefetch_hits << " taken over, " << r.hints.prefetches_wasted << " wasted, "
+      << r.hints.prefetches_yielded << " called off\n";
   for (const auto& e : r.refusal_examples) o << "  refused    " << e << "\n";
   for (const auto& e : r.fault_examples) o << "  fault      " << e << "\n";
   if (r.discs_out_of_place > 0)

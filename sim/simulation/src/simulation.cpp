@@ -295,6 +295,15 @@ void Simulation::arrive(const Arrival& a) {
   listeners_.emplace(l->id, std::move(l));
 }
 
+// The user of a coming request looks at a disc's page at the post they will
+// most likely take (the lowest free one). The hint's user is the arrival's
+// own name: who of the clientele comes is settled only at the arrival.
+void Simulation::browse(const Arrival& a, DiscId disc) {
+  if (!setup_.use_hints) return;
+  const int post = free_posts_.empty() ? 0 : free_posts_.back();
+  (void)manager_->hint(core::Hint{a.user, post, disc, engine_.now()}, engine_.now());
+}
+
 // The person of an arrival (the workload's clientele); a regular's factor is
 // set before their first request, as an operator would have.
 UserId Simulation::user_for(const Arrival& a) {
@@ -377,6 +386,16 @@ SimResult Simulation::run() {
     });
   };
   next(0);
+  std::vector<HintArrival> hints;
+  if (setup_.workload.hints) hints = generate_hints(*setup_.workload.hints, arrivals, popularity_, setup_.seed);
+  std::function<void(std::size_t)> next_hint = [&](std::size_t i) {
+    if (i >= hints.size()) return;
+    schedule(hints[i].at, EventPriority::User, [&, i] {
+      browse(arrivals[hints[i].arrival], hints[i].disc);
+      next_hint(i + 1);
+    });
+  };
+  next_hint(0);
   engine_.run_until(horizon, pacing_);
   const TimeUs cap = horizon + core::from_seconds(setup_.drain_hours * 3600.0);
   while (waiting_ > 0 && engine_.now() < cap)
@@ -440,6 +459,9 @@ SimResult Simulation::collect(double wall_s) const {
   r.sim_hours = setup_.hours;
   r.wall_s = wall_s;
   r.bound = wait_lower_bound(served_bounds_, setup_.plant.columns, setup_.plant.players());
+  r.hinted_workload = setup_.workload.hints.has_value();
+  r.hints_used = r.hinted_workload && setup_.use_hints;
+  r.hints = manager_->hint_counts();
   return r;
 }
 

@@ -50,6 +50,7 @@ std::variant<std::vector<SimSetup>, std::string> setups(const SweepSpec& spec) {
         auto s = make_setup(spec.plant, spec.workload, p, rate, spec.hours,
                             spec.first_seed + static_cast<std::uint64_t>(k));
         if (auto* e = std::get_if<std::string>(&s)) return *e;
+        std::get<SimSetup>(s).use_hints = spec.use_hints;
         out.push_back(std::get<SimSetup>(std::move(s)));
       }
   return out;

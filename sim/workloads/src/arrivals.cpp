@@ -133,6 +133,27 @@ Arrival ArrivalStream::next() {
   return a;
 }
 
+std::vector<HintArrival> generate_hints(const HintModel& model, const std::vector<Arrival>& arrivals,
+                                        const Popularity& popularity, std::uint64_t seed) {
+  Rng rng(seed * 4 + 5);  // of its own: the arrivals do not move
+  std::vector<HintArrival> out;
+  for (std::size_t i = 0; i < arrivals.size(); ++i) {
+    const Arrival& a = arrivals[i];
+    // Every draw is made for every arrival, so one model's setting does not
+    // shift another's numbers.
+    const bool hinted = uniform01(rng) < model.share;
+    const TimeUs lead = model.lead.sample(rng);
+    const bool right = uniform01(rng) < model.accuracy;
+    DiscId other = popularity.draw(rng, a.at);
+    if (!hinted) continue;
+    if (!right && popularity.discs() > 1)
+      while (other == a.disc) other = popularity.draw(rng, a.at);
+    out.push_back(HintArrival{std::max<TimeUs>(0, a.at - lead), i, right ? a.disc : other});
+  }
+  std::stable_sort(out.begin(), out.end(), [](const HintArrival& x, const HintArrival& y) { return x.at < y.at; });
+  return out;
+}
+
 std::vector<Arrival> generate_arrivals(const Workload& w, const Popularity& popularity,
                                        double rate_per_min, TimeUs horizon, std::uint64_t seed) {
   ArrivalStream stream(w, popularity, rate_per_min, seed);

@@ -145,9 +145,21 @@ void read_over_requesting(const Reader& r, const YAML::Node& n, Workload& w) {
   if (w.over_requesting_users < 1) r.fail("over_requesting.users", "must be at least 1");
 }
 
+void read_hints(const Reader& r, const YAML::Node& n, Workload& w) {
+  if (!n) return;
+  r.only_keys(n, "hints", {"share", "lead", "accuracy"});
+  HintModel h;
+  h.share = r.non_negative(n, "hints", "share");
+  if (h.share > 1.0) r.fail("hints.share", "must be at most 1");
+  h.lead = read_distribution(r, n["lead"], "hints.lead", false);
+  h.accuracy = r.non_negative(n, "hints", "accuracy");
+  if (h.accuracy > 1.0) r.fail("hints.accuracy", "must be at most 1");
+  w.hints = h;
+}
+
 Workload read(const Reader& r, const YAML::Node& root, const std::string& source) {
   r.only_keys(root, "", {"name", "description", "rate_per_min", "popularity", "listening", "patience", "priorities",
-                         "over_requesting", "posts", "resample_busy_discs", "population"});
+                         "over_requesting", "posts", "resample_busy_discs", "population", "hints"});
   Workload w;
   w.source = source;
   w.name = r.get<std::string>(root, "", "name");
@@ -167,6 +179,7 @@ Workload read(const Reader& r, const YAML::Node& root, const std::string& source
     w.population = r.get<int>(root, "", "population");
     if (*w.population < 1) r.fail("population", "must be at least 1");
   }
+  read_hints(r, root["hints"], w);
   return w;
 }
 
@@ -204,6 +217,11 @@ std::optional<WorkloadError> validate(const Workload& w) {
   if (w.over_requesting_share > 0.0 && w.over_requesting_users < 1) return bad("over_requesting.users", "must be at least 1");
   if (w.posts && *w.posts < 1) return bad("posts", "must be at least 1");
   if (w.population && *w.population < 1) return bad("population", "must be at least 1");
+  if (w.hints) {
+    if (!(w.hints->share >= 0.0 && w.hints->share <= 1.0)) return bad("hints.share", "must be in [0, 1]");
+    if (!(w.hints->accuracy >= 0.0 && w.hints->accuracy <= 1.0)) return bad("hints.accuracy", "must be in [0, 1]");
+    if (w.hints->lead.kind == Distribution::Kind::Never) return bad("hints.lead", "a hint must come some time before its request");
+  }
   return std::nullopt;
 }
 

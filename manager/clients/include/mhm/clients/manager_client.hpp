@@ -31,6 +31,8 @@ wire::UserRequest service_request(const std::string& agent, bool in_service);
 // The manager compares its disc database with the agents' statuses and
 // repairs it from them; the reply's text lists the differences.
 wire::UserRequest audit_request();
+// A browsing hint (mhm/hint): `user` at `post` looks at disc `disc`'s page now.
+wire::Hint hint_of(const std::string& user, int post, int disc);
 
 // No answer in time: the manager is not running, not on this domain, or busy.
 struct NoAnswer {
@@ -46,6 +48,8 @@ class ManagerClient {
   // deadline) for the manager's request reader and reply writer to match,
   // so the reply of a volatile topic cannot be missed.
   std::variant<wire::UserReply, NoAnswer> call(wire::UserRequest request, Clock::duration timeout);
+  // Sends one hint and waits for the manager's answer (accepted, or refused with the reason).
+  std::variant<wire::UserReply, NoAnswer> call(wire::Hint hint, Clock::duration timeout);
 
   // The newest snapshot, waiting for one if none came yet.
   std::optional<wire::PlantSnapshot> snapshot(Clock::duration timeout);
@@ -68,13 +72,17 @@ class ManagerClient {
  private:
   class Listener;
   explicit ManagerClient(std::unique_ptr<wire::Node> node);
-  bool wait_matched(Clock::time_point deadline);
+  template <class T>
+  bool wait_matched(const wire::Writer<T>& writer, Clock::time_point deadline);
+  template <class T>
+  std::variant<wire::UserReply, NoAnswer> send_and_wait(wire::Writer<T>& writer, T sample, Clock::duration timeout);
 
   std::string name_;
   std::uint64_t next_seq_{1};
   std::unique_ptr<wire::Node> node_;
   std::unique_ptr<Listener> listener_;
   wire::Writer<wire::UserRequest> requests_;
+  wire::Writer<wire::Hint> hints_;
   wire::Reader<wire::UserReply> replies_;
 
   std::mutex mutex_;

@@ -61,6 +61,15 @@ struct HousekeeperSpec {
   double hysteresis{0.25};         // relative gain a move must bring
 };
 
+// Browsing hints (mhm/hint): a user looking at a disc's page. The manager
+// may fetch the disc ahead while the column is idle (manager/core hint_book.hpp).
+struct HintsSpec {
+  bool enabled{true};
+  double horizon_s{60.0};          // a hint not followed by a request within this is wrong
+  int max_per_user_per_min{12};    // more is a flood: refused
+  int reserve_players{1};          // free players a column keeps for real requests
+};
+
 struct PlantConfig {
   std::string source{"<defaults>"};  // file it came from, for messages
   int columns{5};
@@ -74,6 +83,7 @@ struct PlantConfig {
   PlannerSpec planner{};
   UsersSpec users{};
   HousekeeperSpec housekeeper{};
+  HintsSpec hints{};
 
   int players_per_column() const { return static_cast<int>(column.player_levels.size()); }
   int players() const { return columns * players_per_column(); }

@@ -24,7 +24,16 @@ class LowLevelPlanner {
   // The whole route of task `t` for disc `d`: acquire, hand over through the
   // carousel if the route says so, then place on a shelf or deliver to a
   // player (place, load, play, and the post connected; the task's post).
+  // A Prefetch task's route ends with the disc loaded and paused (no play,
+  // no post connected).
   void expand(TaskId t, const Route& r, DiscId d, TimeUs now);
+
+  // The end of a delivery from a disc already in player `p` (on the tray,
+  // loaded): load if needed, play, and connect the task's post unless it is
+  // already connected to `p`. For a request that finds its disc there (a
+  // prefetch, a restart); `after_place` is the node that puts it there, if
+  // still in the net.
+  void finish_delivery(TaskId t, int p, DiscId d, PlayerMode mode, NodeId after_place, TimeUs now);
 
   // Single actions, for stops, recoveries and housekeeping parks.
   NodeId move(TaskId t, int column, int level, TimeUs now);

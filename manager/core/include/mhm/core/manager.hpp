@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "mhm/core/config.hpp"
+#include "mhm/core/hint_book.hpp"
 #include "mhm/core/plant_state.hpp"
 #include "mhm/core/requests.hpp"
 #include "mhm/core/types.hpp"
@@ -104,6 +105,11 @@ class Manager {
   Result<RequestId> cancel(RequestId id, TimeUs now);
   Result<RequestId> abandon(RequestId id, TimeUs now);          // the user gave up waiting
   Result<double> set_priority(const UserId& user, double factor, TimeUs now);
+  // A browsing hint (DESIGN.md section 9): refused with the reason like a
+  // request, or accepted; the text says what the manager does with it (the
+  // disc fetched ahead, or why not).
+  Result<std::string> hint(const Hint& h, TimeUs now);
+  const HintCounts& hint_counts() const;
 
   // --- agents
   void on_report(const ActionReport& report, TimeUs now);

@@ -21,7 +21,9 @@
 
 namespace mhm::core {
 
-enum class TaskKind : std::uint8_t { Deliver, Return, Stow, Relocate, Park, Stop };
+// Prefetch: a hinted disc fetched ahead to a player's tray and loaded, with
+// no request yet; a request for it turns the task into its Deliver.
+enum class TaskKind : std::uint8_t { Deliver, Return, Stow, Relocate, Park, Stop, Prefetch };
 
 struct Task {
   TaskKind kind{TaskKind::Deliver};

@@ -56,7 +56,7 @@ struct ReportWriterMatch {
 };
 struct Shutdown {};
 
-using ManagerEvent = std::variant<wire::UserRequest, wire::Report, StatusHeard, StatusLost, CommandReaderMatch,
+using ManagerEvent = std::variant<wire::UserRequest, wire::Hint, wire::Report, StatusHeard, StatusLost, CommandReaderMatch,
                                   ReportWriterMatch, Shutdown>;
 
 // Everything the manager writes. Calls come from the manager thread only.

@@ -18,5 +18,8 @@ std::optional<std::string> malformed(const wire::UserRequest& request, const cor
 
 wire::UserReply handle_request(core::Manager& manager, const wire::UserRequest& request,
                                core::TimeUs now);
+// A hint: the core admits it (or refuses it with the reason); the reply's
+// text says what the manager does with it.
+wire::UserReply handle_hint(core::Manager& manager, const wire::Hint& hint, core::TimeUs now);
 
 }  // namespace mhm::manager_dds

@@ -34,6 +34,9 @@ struct SimSetup {
   // After the last arrival, how long requests still waiting may take to be
   // served or to give up before the run ends (counted as unfinished).
   double drain_hours{2.0};
+  // The workload's hints reach the manager (mhm_sim --no-hints: they are
+  // drawn, so the trace is the same, and never sent).
+  bool use_hints{true};
 };
 
 struct WaitStats {
@@ -71,6 +74,10 @@ struct SimResult {
   double sim_hours{0};
   double wall_s{0};
   WaitBound bound;
+  // Hints (only reported for a workload with a hints section).
+  bool hinted_workload{false};
+  bool hints_used{false};
+  core::HintCounts hints;
 };
 
 class Simulation final : private core::ManagerOutputs {
@@ -97,6 +104,7 @@ class Simulation final : private core::ManagerOutputs {
   void schedule(TimeUs at, EventPriority p, std::function<void()> fn);
   void sync_wakeup();
   void arrive(const Arrival& a);
+  void browse(const Arrival& a, DiscId disc);
   DiscId choose_disc(const Arrival& a);
   UserId user_for(const Arrival& a);
   std::pair<core::Result<core::RequestId>, int> play_at_a_free_post(const UserId& user, DiscId disc,

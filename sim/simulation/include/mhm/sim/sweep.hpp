@@ -25,6 +25,7 @@ struct SweepSpec {
   std::string out_dir;
   unsigned threads{0};  // 0: one per core
   bool plot{true};
+  bool use_hints{true};  // false: --no-hints
 };
 
 struct SweepPoint {

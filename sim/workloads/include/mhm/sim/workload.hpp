@@ -44,6 +44,16 @@ struct PriorityClass {
   double share{1.0};   // fraction of users in this class
 };
 
+// Browsing hints: some requests are preceded by their user looking at a
+// disc's page (mhm/hint). `accuracy` is the share of hints followed by a
+// request for the hinted disc; a wrong hint names another disc, drawn from
+// the same popularity.
+struct HintModel {
+  double share{0.0};     // of the requests, preceded by a hint
+  Distribution lead{Distribution::Kind::Constant, 20.0};  // hint to request
+  double accuracy{1.0};
+};
+
 struct Workload {
   std::string source{"<code>"};
   std::string name;
@@ -65,6 +75,7 @@ struct Workload {
   // visit by someone not already waiting or listening). Unset: every arrival
   // is a new person.
   std::optional<int> population;
+  std::optional<HintModel> hints;  // unset: nobody browses before pressing play
 };
 
 struct WorkloadError {
@@ -135,6 +146,20 @@ class ArrivalStream {
   double t_s_{0.0};          // the last arrival, seconds: gaps summed in double, as always
   std::uint64_t fresh_{0};   // new users so far (u0, u1, ...)
 };
+
+// A hint an arrival's user sends before the request (the user and post are
+// the request's, known at the arrival).
+struct HintArrival {
+  TimeUs at{0};
+  std::size_t arrival{0};  // index of the request it precedes
+  DiscId disc{core::kNoDisc};
+};
+
+// The hints of a trace of arrivals, in time order. Drawn from a generator of
+// their own, so a workload with hints has the very arrivals of the same
+// workload without them (and mhm_sim --no-hints runs the same trace).
+std::vector<HintArrival> generate_hints(const HintModel& model, const std::vector<Arrival>& arrivals,
+                                        const Popularity& popularity, std::uint64_t seed);
 
 // The arrivals of [0, horizon): the prefix of the ArrivalStream of the same
 // arguments.

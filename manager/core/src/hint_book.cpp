@@ -1,0 +1,129 @@
+#include "mhm/core/hint_book.hpp"
+
+#include <algorithm>
+
+namespace mhm::core {
+
+namespace {
+constexpr TimeUs kFloodWindow = 60 * kUsPerSecond;
+}  // namespace
+
+HintBook::HintBook(const HintsSpec& spec, int discs, int posts) : spec_(spec), discs_(discs), posts_(posts) {}
+
+bool HintBook::expired(const Live& l, TimeUs now) const { return now - l.at > from_seconds(spec_.horizon_s); }
+
+void HintBook::drop_live(PostId post) {
+  auto it = by_post_.find(post);
+  if (it == by_post_.end()) return;
+  auto u = post_of_user_.find(it->second.hint.user);
+  if (u != post_of_user_.end() && u->second == post) post_of_user_.erase(u);
+  by_post_.erase(it);
+}
+
+// The flood window of users who sent nothing for a minute is empty: they are
+// forgotten, so the book stays the size of the users browsing now.
+void HintBook::forget_quiet_users(TimeUs now) {
+  if (recent_.size() < recent_pruned_at_) return;
+  for (auto it = recent_.begin(); it != recent_.end();) {
+    if (it->second.empty() || now - it->second.back() >= kFloodWindow) it = recent_.erase(it);
+    else ++it;
+  }
+  recent_pruned_at_ = std::max<std::size_t>(64, 2 * recent_.size());
+}
+
+std::optional<Rejection> HintBook::admit(const Hint& h, bool user_disqualified, TimeUs now) {
+  const auto refuse = [&](RejectReason code, std::string why) {
+    ++counts_.refused;
+    return std::optional<Rejection>(Rejection{code, "hint refused: " + std::move(why)});
+  };
+  if (h.user.empty() || h.user.size() > 64) return refuse(RejectReason::Malformed, "the user name must be 1 to 64 characters");
+  if (user_disqualified)
+    return refuse(RejectReason::UserDisqualified, "user " + h.user + " is disqualified for over-requesting");
+  if (h.disc < 0 || h.disc >= discs_)
+    return refuse(RejectReason::UnknownDisc, "disc " + std::to_string(h.disc) + " is unknown (the library has discs 0.." +
+                                                 std::to_string(discs_ - 1) + ")");
+  if (h.post < 0 || h.post >= posts_)
+    return refuse(RejectReason::UnknownPost,
+                  "post " + std::to_string(h.post) + " is unknown (posts 0.." + std::to_string(posts_ - 1) + ")");
+  forget_quiet_users(now);
+  auto& times = recent_[h.user];
+  while (!times.empty() && now - times.front() >= kFloodWindow) times.pop_front();
+  if (static_cast<int>(times.size()) >= spec_.max_per_user_per_min)
+    return refuse(RejectReason::TooManyRequests, "user " + h.user + " sent " + std::to_string(times.size()) +
+                                                     " hints in the last minute (at most " +
+                                                     std::to_string(spec_.max_per_user_per_min) + ")");
+  times.push_back(now);
+  // One page at a time: the user's hint at another post, and the post's
+  // hint from another user, are superseded.
+  if (auto u = post_of_user_.find(h.user); u != post_of_user_.end()) drop_live(u->second);
+  drop_live(h.post);
+  by_post_[h.post] = Live{h, now};
+  post_of_user_[h.user] = h.post;
+  ++counts_.hints;
+  return std::nullopt;
+}
+
+std::vector<Hint> HintBook::wanted(TimeUs now) const {
+  std::vector<const Live*> live;
+  for (const auto& [post, l] : by_post_)
+    if (!expired(l, now) && !holds(l.hint.disc)) live.push_back(&l);
+  std::stable_sort(live.begin(), live.end(), [](const Live* a, const Live* b) { return a->at > b->at; });
+  std::vector<Hint> out;
+  for (const Live* l : live) out.push_back(l->hint);
+  return out;
+}
+
+bool HintBook::hinted(DiscId d, TimeUs now) const {
+  return std::any_of(by_post_.begin(), by_post_.end(),
+                     [&](const auto& kv) { return kv.second.hint.disc == d && !expired(kv.second, now); });
+}
+
+void HintBook::fetching(const Prefetch& p) {
+  prefetches_[p.disc] = p;
+  ++counts_.prefetches;
+}
+
+const Prefetch* HintBook::prefetch(DiscId d) const {
+  auto it = prefetches_.find(d);
+  return it == prefetches_.end() ? nullptr : &it->second;
+}
+
+std::vector<Prefetch> HintBook::prefetches() const {
+  std::vector<Prefetch> out;
+  for (const auto& [d, p] : prefetches_) out.push_back(p);
+  return out;
+}
+
+std::vector<Prefetch> HintBook::unwanted(TimeUs now) const {
+  std::vector<Prefetch> out;
+  for (const auto& [d, p] : prefetches_)
+    if (!hinted(d, now)) out.push_back(p);
+  return out;
+}
+
+std::optional<Prefetch> HintBook::on_request(DiscId d, TimeUs now) {
+  for (auto it = by_post_.begin(); it != by_post_.end(); ++it) {
+    if (it->second.hint.disc != d || expired(it->second, now)) continue;
+    ++counts_.hint_hits;
+    drop_live(it->first);
+    break;
+  }
+  auto it = prefetches_.find(d);
+  if (it == prefetches_.end()) return std::nullopt;
+  Prefetch p = it->second;
+  prefetches_.erase(it);
+  ++counts_.prefetch_hits;
+  return p;
+}
+
+void HintBook::sent_home(DiscId d) {
+  if (prefetches_.erase(d) != 0) ++counts_.prefetches_wasted;
+}
+
+void HintBook::called_off(DiscId d, bool disc_moved) {
+  if (prefetches_.erase(d) == 0) return;
+  if (disc_moved) ++counts_.prefetches_wasted;
+  else ++counts_.prefetches_yielded;
+}
+
+}  // namespace mhm::core
