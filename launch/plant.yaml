@@ -56,3 +56,4 @@ hints:                     # browsing hints (mhm/hint): fetch a disc ahead while
   horizon_s: 60.0          # a hint not followed by a request for its disc within this is wrong, s
   max_per_user_per_min: 12 # more hints than this from one user in a minute are a flood: refused
   reserve_players: 1       # free players a column keeps for real requests (fewer: no prefetch)
+  max_load: 0.5            # from this estimated gripper load of a column on, its hints are ignored

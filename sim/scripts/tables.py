@@ -3,6 +3,7 @@
 
   tables.py housekeeper ON_DIR OFF_DIR   housekeeper on against off (one policy)
   tables.py policies DIR HOURS           every policy of one sweep (HOURS simulated per run), with the time lost by those who gave up
+  tables.py hints ON_DIR OFF_DIR         hints sent against --no-hints on the same traces (one policy)
 """
 import csv
 import math
@@ -76,9 +77,30 @@ def policies(directory):
               f"{100 * ab:.1f} % | {sum(lost) / len(lost) / HOURS:.1f} | {bound:.2f} |")
 
 
+def hints(on_dir, off_dir):
+    on, off = by_point(on_dir), by_point(off_dir)
+    print("| rate/min | hints: mean s | --no-hints: mean s | change | hints: p99 | --no-hints: p99 | change | "
+          "abandoned (hints / none) | prefetches | taken over | wasted |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|")
+    for key in sorted(on):
+        if key not in off:
+            continue
+        a, b = on[key], off[key]
+        ma, ca = mean_ci(col(a, "wait_mean_s"))
+        mb, cb = mean_ci(col(b, "wait_mean_s"))
+        pa, pb = mean_ci(col(a, "wait_p99_s"))[0], mean_ci(col(b, "wait_p99_s"))[0]
+        aa, ab = mean_ci(col(a, "abandonment_rate"))[0], mean_ci(col(b, "abandonment_rate"))[0]
+        pf, hit, waste = (sum(col(a, k)) / len(a) for k in ("prefetches", "prefetch_hits", "prefetches_wasted"))
+        print(f"| {fmt_rate(key[1])} | {ma:.2f} +- {ca:.2f} | {mb:.2f} +- {cb:.2f} | {100 * (ma / mb - 1):+.1f} % "
+              f"| {pa:.1f} | {pb:.1f} | {100 * (pa / pb - 1):+.1f} % | {100 * aa:.2f} % / {100 * ab:.2f} % "
+              f"| {pf:.0f} | {hit:.0f} | {waste:.0f} |")
+
+
 if __name__ == "__main__":
     if len(sys.argv) == 4 and sys.argv[1] == "housekeeper":
         housekeeper(sys.argv[2], sys.argv[3])
+    elif len(sys.argv) == 4 and sys.argv[1] == "hints":
+        hints(sys.argv[2], sys.argv[3])
     elif len(sys.argv) == 4 and sys.argv[1] == "policies":
         HOURS = float(sys.argv[3])
         policies(sys.argv[2])

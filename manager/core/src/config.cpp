@@ -226,7 +226,8 @@ std::vector<Section> sections_of(PlantConfig& c) {
        {{"enabled", &c.hints.enabled},
         {"horizon_s", &c.hints.horizon_s},
         {"max_per_user_per_min", &c.hints.max_per_user_per_min},
-        {"reserve_players", &c.hints.reserve_players}}},
+        {"reserve_players", &c.hints.reserve_players},
+        {"max_load", &c.hints.max_load}}},
   };
 }
 
@@ -409,6 +410,8 @@ Failure Validator::check_hints() const {
   if (auto f = greater_than("hints.horizon_s", h.horizon_s, 0)) return f;
   if (auto f = at_least("hints.max_per_user_per_min", h.max_per_user_per_min, 1)) return f;
   if (auto f = at_least("hints.reserve_players", h.reserve_players, 0)) return f;
+  if (auto f = greater_than("hints.max_load", h.max_load, 0)) return f;
+  if (h.max_load > 1.0) return fail("hints.max_load", "must be at most 1 (a load of 1 is a gripper never idle)");
   if (h.reserve_players >= cfg_.players_per_column())
     return fail("hints.reserve_players", "must be below the players per column (" +
                                              std::to_string(cfg_.players_per_column()) + ")");

@@ -12,12 +12,11 @@ HintBook::HintBook(const HintsSpec& spec, int discs, int posts) : spec_(spec), d
 
 bool HintBook::expired(const Live& l, TimeUs now) const { return now - l.at > from_seconds(spec_.horizon_s); }
 
-void HintBook::drop_live(PostId post) {
-  auto it = by_post_.find(post);
-  if (it == by_post_.end()) return;
-  auto u = post_of_user_.find(it->second.hint.user);
-  if (u != post_of_user_.end() && u->second == post) post_of_user_.erase(u);
-  by_post_.erase(it);
+void HintBook::drop_oldest() {
+  auto oldest = live_.begin();
+  for (auto it = live_.begin(); it != live_.end(); ++it)
+    if (it->second.at < oldest->second.at) oldest = it;
+  if (oldest != live_.end()) live_.erase(oldest);
 }
 
 // The flood window of users who sent nothing for a minute is empty: they are
@@ -53,28 +52,29 @@ std::optional<Rejection> HintBook::admit(const Hint& h, bool user_disqualified, 
                                                      " hints in the last minute (at most " +
                                                      std::to_string(spec_.max_per_user_per_min) + ")");
   times.push_back(now);
-  // One page at a time: the user's hint at another post, and the post's
-  // hint from another user, are superseded.
-  if (auto u = post_of_user_.find(h.user); u != post_of_user_.end()) drop_live(u->second);
-  drop_live(h.post);
-  by_post_[h.post] = Live{h, now};
-  post_of_user_[h.user] = h.post;
+  // One page at a time: the user's earlier hint is superseded. More people
+  // browsing than there are posts is a flood of names: the oldest goes.
+  live_[h.user] = Live{h, now};
+  if (static_cast<int>(live_.size()) > posts_) drop_oldest();
   ++counts_.hints;
   return std::nullopt;
 }
 
 std::vector<Hint> HintBook::wanted(TimeUs now) const {
   std::vector<const Live*> live;
-  for (const auto& [post, l] : by_post_)
+  for (const auto& [user, l] : live_)
     if (!expired(l, now) && !holds(l.hint.disc)) live.push_back(&l);
-  std::stable_sort(live.begin(), live.end(), [](const Live* a, const Live* b) { return a->at > b->at; });
+  // Newest first; ties by user name, so the order never depends on hashing.
+  std::sort(live.begin(), live.end(), [](const Live* a, const Live* b) {
+    return a->at != b->at ? a->at > b->at : a->hint.user < b->hint.user;
+  });
   std::vector<Hint> out;
   for (const Live* l : live) out.push_back(l->hint);
   return out;
 }
 
 bool HintBook::hinted(DiscId d, TimeUs now) const {
-  return std::any_of(by_post_.begin(), by_post_.end(),
+  return std::any_of(live_.begin(), live_.end(),
                      [&](const auto& kv) { return kv.second.hint.disc == d && !expired(kv.second, now); });
 }
 
@@ -101,12 +101,26 @@ std::vector<Prefetch> HintBook::unwanted(TimeUs now) const {
   return out;
 }
 
+TimeUs HintBook::next_expiry() const {
+  TimeUs due = kNever;
+  for (const auto& [user, l] : live_)
+    if (holds(l.hint.disc)) due = std::min(due, l.at + from_seconds(spec_.horizon_s) + 1);
+  return due;
+}
+
 std::optional<Prefetch> HintBook::on_request(DiscId d, TimeUs now) {
-  for (auto it = by_post_.begin(); it != by_post_.end(); ++it) {
+  // The hint used up is the oldest live one for the disc (the name order
+  // breaks ties): a run is the same on every library.
+  auto used = live_.end();
+  for (auto it = live_.begin(); it != live_.end(); ++it) {
     if (it->second.hint.disc != d || expired(it->second, now)) continue;
+    if (used == live_.end() || it->second.at < used->second.at ||
+        (it->second.at == used->second.at && it->first < used->first))
+      used = it;
+  }
+  if (used != live_.end()) {
     ++counts_.hint_hits;
-    drop_live(it->first);
-    break;
+    live_.erase(used);
   }
   auto it = prefetches_.find(d);
   if (it == prefetches_.end()) return std::nullopt;

@@ -1,6 +1,15 @@
 #include "mhm/core/prefetcher.hpp"
 
+#include <cmath>
+
 namespace mhm::core {
+
+namespace {
+// The load estimate follows the last ten minutes or so: long enough to
+// average a few requests per column, short enough to see a rush coming.
+constexpr double kLoadWindowS = 600.0;
+std::size_t ix(int i) { return static_cast<std::size_t>(i); }
+}  // namespace
 
 Prefetcher::Prefetcher(const PlantConfig& cfg, Plan& plan, LowLevelPlanner& low_level, const AgentService& service,
                        Planning planning)
@@ -9,7 +18,22 @@ Prefetcher::Prefetcher(const PlantConfig& cfg, Plan& plan, LowLevelPlanner& low_
       low_level_(low_level),
       service_(service),
       planning_(std::move(planning)),
-      book_(cfg.hints, cfg.discs, cfg.posts) {}
+      book_(cfg.hints, cfg.discs, cfg.posts),
+      recent_(ix(cfg.columns), 0.0),
+      recent_at_(ix(cfg.columns), 0) {
+  // A request costs its column a delivery and a return, each a pick and a
+  // place and about two carries between mid-column and the players.
+  const TimingModel timing(cfg);
+  const int mid = cfg.column.shelves / 2;
+  const int top = cfg.column.player_levels.front();
+  work_per_request_s_ = 2.0 * to_seconds(timing.pick() + timing.place() + 2 * timing.move(mid, top));
+}
+
+double Prefetcher::load(int column, TimeUs now) const {
+  const double age_s = to_seconds(now - recent_at_[ix(column)]);
+  const double count = recent_[ix(column)] * std::exp(-age_s / kLoadWindowS);
+  return count / kLoadWindowS * work_per_request_s_;
+}
 
 bool Prefetcher::player_free(int p) const {
   return service_.in_service(player(p)) && plan_.predicted().player_mode(p) == PlayerMode::Empty &&
@@ -75,6 +99,7 @@ void Prefetcher::fetch(TimeUs now) {
     if (!planning_.disc_free(h.disc)) continue;
     const Place w = plan_.predicted().where(h.disc);
     if (w.kind != PlaceKind::Shelf || !planning_.column_idle(w.column)) continue;
+    if (load(w.column, now) >= cfg_.hints.max_load) continue;
     const int p = free_player(w.column);
     if (p < 0) continue;
     const TaskId t = plan_.open(Task{.kind = TaskKind::Prefetch, .disc = h.disc, .player = p});
@@ -85,6 +110,13 @@ void Prefetcher::fetch(TimeUs now) {
 }
 
 std::optional<TaskId> Prefetcher::take_over(DiscId d, RequestId r, PostId post, int& player_out, TimeUs now) {
+  const Place w = plan_.predicted().where(d);
+  const int column = w.kind == PlaceKind::Player ? cfg_.column_of_player(w.index) : w.column;
+  if (column >= 0) {
+    const double age_s = to_seconds(now - recent_at_[ix(column)]);
+    recent_[ix(column)] = recent_[ix(column)] * std::exp(-age_s / kLoadWindowS) + 1.0;
+    recent_at_[ix(column)] = now;
+  }
   const std::optional<Prefetch> taken = book_.on_request(d, now);
   if (!taken) return std::nullopt;
   const Prefetch p = *taken;

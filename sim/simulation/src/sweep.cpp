@@ -82,7 +82,8 @@ void write_results(const std::vector<SimResult>& runs, const fs::path& file) {
   o << "policy,rate_per_min,seed,requests,accepted,served,abandoned,abandonment_rate,abandoned_wait_s,rejected,"
        "no_post,failed,"
        "unfinished,wait_mean_s,wait_p50_s,wait_p95_s,wait_p99_s,wait_max_s,wait_lower_bound_s,bound_binding,"
-       "carousel_transfers,gripper_utilization_mean,offered_load_max,device_refusals,discs_out_of_place,events,wall_s\n";
+       "carousel_transfers,gripper_utilization_mean,offered_load_max,device_refusals,discs_out_of_place,events,wall_s,"
+       "hints,hint_hits,prefetches,prefetch_hits,prefetches_wasted\n";
   for (const auto& r : runs) {
     const auto j = to_json(r);
     o << r.policy << ',' << j["rate_per_min"] << ',' << r.seed << ',' << r.requests << ',' << r.accepted << ','
@@ -91,7 +92,9 @@ void write_results(const std::vector<SimResult>& runs, const fs::path& file) {
       << ',' << r.failed << ',' << r.unfinished << ',' << j["wait_mean_s"] << ',' << j["wait_p50_s"] << ','
       << j["wait_p95_s"] << ',' << j["wait_p99_s"] << ',' << j["wait_max_s"] << ',' << j["wait_lower_bound_s"]
       << ',' << r.bound.binding << ',' << r.carousel_transfers << ',' << gripper_mean(r) << ',' << offered_max(r)
-      << ',' << r.device_refusals << ',' << r.discs_out_of_place << ',' << r.events << ',' << r.wall_s << '\n';
+      << ',' << r.device_refusals << ',' << r.discs_out_of_place << ',' << r.events << ',' << r.wall_s << ','
+      << r.hints.hints << ',' << r.hints.hint_hits << ',' << r.hints.prefetches << ',' << r.hints.prefetch_hits << ','
+      << r.hints.prefetches_wasted << '\n';
   }
 }
 

@@ -15,3 +15,4 @@ mhm_gtest(fault_policy_test LABEL unit SOURCES fault_policy_test.cpp LIBS mhm_co
 mhm_gtest(route_estimator_test LABEL unit SOURCES route_estimator_test.cpp LIBS mhm_core)
 mhm_gtest(reconciler_test LABEL unit SOURCES reconciler_test.cpp LIBS mhm_core)
 mhm_gtest(hint_book_test LABEL unit SOURCES hint_book_test.cpp LIBS mhm_core)
+mhm_gtest(hint_test LABEL unit SOURCES hint_test.cpp LIBS mhm_core)

@@ -64,6 +64,16 @@ TEST(HintBook, APersonLooksAtOnePageAtATime) {
   EXPECT_FALSE(book.hinted(10, at(3)));
 }
 
+TEST(HintBook, NeverHoldsMoreLiveHintsThanPosts) {
+  HintBook book(spec(), 480, 2);
+  ASSERT_FALSE(book.admit(hint("ana", 0, 10), false, at(0)));
+  ASSERT_FALSE(book.admit(hint("bob", 1, 11), false, at(1)));
+  ASSERT_FALSE(book.admit(hint("cy", 1, 12), false, at(2)));
+  EXPECT_EQ(book.live(), 2u);
+  EXPECT_FALSE(book.hinted(10, at(2))) << "the oldest hint is dropped";
+  EXPECT_TRUE(book.hinted(12, at(2)));
+}
+
 TEST(HintBook, AHintPastTheHorizonIsWrongAndItsDiscUnwanted) {
   HintBook book(spec(), 480, 30);
   ASSERT_FALSE(book.admit(hint("ana", 0, 10), false, at(0)));

@@ -68,6 +68,7 @@ struct HintsSpec {
   double horizon_s{60.0};          // a hint not followed by a request within this is wrong
   int max_per_user_per_min{12};    // more is a flood: refused
   int reserve_players{1};          // free players a column keeps for real requests
+  double max_load{0.5};            // a column's estimated gripper load from which hints are ignored
 };
 
 struct PlantConfig {

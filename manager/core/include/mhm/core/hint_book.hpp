@@ -3,11 +3,11 @@
 // a disc's page before pressing play) and the speculative fetches they
 // cause. It admits hints like requests (a disqualified user, an unknown disc
 // or post, a flood: refused with the reason), keeps the live ones (one per
-// post and one per user: a person looks at one page at a time, so the book
-// never holds more hints than there are posts), and keeps the account of the
-// discs fetched ahead: which task carries each, which request took it over,
-// which went home unused. It decides nothing about the plant: the manager
-// asks it which discs are wanted and tells it what it did.
+// user: a person looks at one page at a time; at most one per post in all,
+// the oldest dropped beyond that), and keeps the account of the discs
+// fetched ahead: which task carries each, which request took it over, which
+// went home unused. It decides nothing about the plant: the manager asks it
+// which discs are wanted and tells it what it did.
 
 #include <cstdint>
 #include <deque>
@@ -71,6 +71,9 @@ class HintBook {
   // The discs fetched ahead that no live hint names any more: a wrong
   // hint's disc, to go home in idle time.
   std::vector<Prefetch> unwanted(TimeUs now) const;
+  // When the next hint of a disc fetched ahead runs out (its disc is then
+  // unwanted); kNever when none.
+  TimeUs next_expiry() const;
 
   // A request for `d` arrives: a live hint for it is a hit and is used up;
   // its prefetch, if any, is handed to the request.
@@ -81,7 +84,7 @@ class HintBook {
   void called_off(DiscId d, bool disc_moved);
 
   const HintCounts& counts() const { return counts_; }
-  std::size_t live() const { return by_post_.size(); }
+  std::size_t live() const { return live_.size(); }
 
  private:
   struct Live {
@@ -89,14 +92,13 @@ class HintBook {
     TimeUs at{0};  // received
   };
   bool expired(const Live& l, TimeUs now) const;
-  void drop_live(PostId post);
+  void drop_oldest();
   void forget_quiet_users(TimeUs now);
 
   HintsSpec spec_;
   int discs_;
   int posts_;
-  std::map<PostId, Live> by_post_;
-  std::unordered_map<UserId, PostId> post_of_user_;
+  std::unordered_map<UserId, Live> live_;
   std::unordered_map<UserId, std::deque<TimeUs>> recent_;  // receipt times in the last minute
   std::size_t recent_pruned_at_{64};
   std::map<DiscId, Prefetch> prefetches_;

@@ -5,7 +5,10 @@
 // free player of its column and loaded, paused: a request for it then only
 // needs play and connect. The column always keeps `hints.reserve_players`
 // players free for real requests, so a busy library (every player taken,
-// requests queued) ignores hints: there they cannot pay.
+// requests queued) ignores hints, and so does a column whose gripper load,
+// estimated from its recent requests (each a delivery and a return), is
+// `hints.max_load` or more: there a fetch ahead that turns out wrong costs
+// the queue more than the right ones save (docs/RESULTS.md, "Hints").
 //
 // Speculative work yields to real work. A real request for another disc of
 // the column calls off a fetch whose disc has not left its shelf (the
@@ -18,12 +21,14 @@
 #include <functional>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "mhm/core/agent_service.hpp"
 #include "mhm/core/config.hpp"
 #include "mhm/core/hint_book.hpp"
 #include "mhm/core/low_level_planner.hpp"
 #include "mhm/core/plan.hpp"
+#include "mhm/core/timing.hpp"
 
 namespace mhm::core {
 
@@ -59,6 +64,8 @@ class Prefetcher {
 
   // A text for the hint's sender: what happens with it now.
   std::string outcome(DiscId d) const;
+  // The column's gripper load estimated from its recent requests.
+  double load(int column, TimeUs now) const;
 
  private:
   bool player_free(int p) const;
@@ -75,6 +82,9 @@ class Prefetcher {
   const AgentService& service_;
   Planning planning_;
   HintBook book_;
+  double work_per_request_s_;         // a delivery and a return from mid-column, s
+  std::vector<double> recent_;        // per column: requests, decayed with kLoadWindow
+  std::vector<TimeUs> recent_at_;
 };
 
 }  // namespace mhm::core
