@@ -1,7 +1,8 @@
 // The full plant as 23 processes over loopback DDS (UDP), time scaled 50x,
 // each test on its own domain: plays served end to end with the discs where
 // the manager says, a carousel transfer, columns working in parallel, and
-// every mhmctl rejection path.
+// every mhmctl rejection path, and a hint sent with mhmctl fetching its disc
+// ahead.
 
 #include <algorithm>
 #include <iostream>
@@ -201,6 +202,44 @@ TEST_F(PlantTest, MhmctlGivesTheRightReasonForEveryRejection) {
                                   plant_->processes().log_dir());
   EXPECT_EQ(lonely.code, 3);
   EXPECT_NE(lonely.err.find("no plant snapshot"), std::string::npos) << lonely.err;
+}
+
+// A user looks at a disc's page (mhmctl hint): the manager fetches the disc
+// ahead, loaded and paused in a player of its column by the player's own
+// account; the request that follows only has its post to connect.
+TEST_F(PlantTest, AHintFromMhmctlFetchesTheDiscAhead) {
+  start();
+  const auto column1 = discs_in_column(snapshot(), 1);
+  ASSERT_GE(column1.size(), 30u);
+  const int disc = column1[25];
+  const auto hinted = plant_->mhmctl({"hint", "--user", "kim", "--post", "3", "--disc", std::to_string(disc)});
+  ASSERT_EQ(hinted.code, 0) << hinted.err;
+  EXPECT_NE(hinted.out.find("fetched ahead to player"), std::string::npos) << hinted.out;
+
+  core::Place where;
+  int player = -1;
+  const auto deadline = Clock::now() + 30s;
+  while (Clock::now() < deadline) {
+    const auto truth = plant_->agents_truth();
+    where = truth.where(disc);
+    if (where.kind == core::PlaceKind::Player && truth.player_mode(where.index) == core::PlayerMode::Loaded) {
+      player = where.index;
+      break;
+    }
+    std::this_thread::sleep_for(50ms);
+  }
+  ASSERT_GE(player, 0) << "disc " << disc << " is at " << core::to_string(where) << ", not loaded in a player";
+  EXPECT_EQ(plant_->config().column_of_player(player), 1);
+
+  const auto s = play_until_playing("kim", 3, disc);
+  EXPECT_EQ(s.player(), player) << "the request took the fetched disc over";
+  EXPECT_LT(wait_s(s), 1.0) << "only the post was left to connect (plant time)";
+  stop_until_done("kim", s.id());
+
+  const auto refused = plant_->mhmctl({"hint", "--user", "kim", "--post", "3", "--disc", "9999"});
+  EXPECT_EQ(refused.code, 1) << refused.out;
+  EXPECT_NE(refused.err.find("unknown_disc"), std::string::npos) << refused.err;
+  EXPECT_NE(refused.err.find("hint refused"), std::string::npos) << refused.err;
 }
 
 }  // namespace

@@ -90,6 +90,8 @@ struct Visit {
 struct Tally {
   std::uint64_t requests{0}, accepted{0}, served{0}, done{0}, abandoned{0}, failed{0}, cut_off{0}, no_post{0};
   std::map<std::string, std::uint64_t> rejected;  // by reason code
+  std::uint64_t hints{0};                          // sent (the workload's hints: section)
+  std::map<std::string, std::uint64_t> hints_refused;  // by reason code
   mhm::clients::WaitHistogram waits;             // of the served, plant seconds
   int stopped_by{0};  // the signal that ended the run; 0 when its duration did
 };
@@ -125,8 +127,7 @@ class LoadGenerator {
         workload_(std::move(w)),
         popularity_(workload_, plant.discs, o.seed),
         clientele_(workload_, plant.default_priority),
-        arrivals_(workload_, popularity_, o.rate_per_min > 0 ? o.rate_per_min : workload_.rate_per_min, o.seed),
-        next_arrival_(arrivals_.next()) {
+        arrivals_(workload_, popularity_, o.rate_per_min > 0 ? o.rate_per_min : workload_.rate_per_min, o.seed) {
     for (int p = 0; p < plant.posts; ++p) free_posts_.push_back(p);
   }
 
@@ -149,7 +150,7 @@ class LoadGenerator {
 
   // Handles the statuses that came in, then whatever is due, until `limit`.
   void step(TimeUs limit) {
-    const TimeUs next = std::min({limit, next_arrival_.at, due_.empty() ? limit : due_.begin()->first});
+    const TimeUs next = std::min({limit, arrivals_.next_at(), due_.empty() ? limit : due_.begin()->first});
     if (auto e = events_.pop_until(wall_at(next))) {
       handle(*e);
       return;
@@ -162,9 +163,12 @@ class LoadGenerator {
     const auto back_to_events = Clock::now() + std::chrono::milliseconds(100);
     for (TimeUs t = now(); Clock::now() < back_to_events; t = now()) {
       const bool request_due = !due_.empty() && due_.begin()->first <= t;
-      const bool arrival_due = next_arrival_.at <= t && next_arrival_.at < limit;
-      if (arrival_due && (!request_due || next_arrival_.at <= due_.begin()->first)) {
-        arrive(std::exchange(next_arrival_, arrivals_.next()));
+      const TimeUs arrival_at = arrivals_.next_at();
+      const bool arrival_due = arrival_at <= t && arrival_at < limit;
+      if (arrival_due && (!request_due || arrival_at <= due_.begin()->first)) {
+        const sim::HintedArrivalStream::Item item = arrivals_.next();
+        if (item.hint) browse(item);
+        else arrive(item.arrival);
       } else if (request_due) {
         const Timed d = due_.begin()->second;
         due_.erase(due_.begin());
@@ -195,6 +199,19 @@ class LoadGenerator {
     if (auto* reply = std::get_if<wire::UserReply>(&answer)) return *reply;
     std::cerr << "mhm_loadgen: " << std::get<mhm::clients::NoAnswer>(answer).what << "\n";
     return std::nullopt;
+  }
+
+  // The user of a coming request looks at a disc's page (mhm/hint), at the
+  // post they will most likely take. The hint's user is the arrival's own
+  // name: who of the clientele comes is settled at the arrival.
+  void browse(const sim::HintedArrivalStream::Item& h) {
+    ++tally_.hints;
+    const int post = free_posts_.empty() ? 0 : free_posts_.front();
+    auto answer = client_.call(mhm::clients::hint_of(h.arrival.user, post, h.disc), options_.timeout());
+    if (auto* reply = std::get_if<wire::UserReply>(&answer); reply && !reply->ok())
+      ++tally_.hints_refused[core::to_string(static_cast<core::RejectReason>(reply->code()))];
+    else if (!reply)
+      std::cerr << "mhm_loadgen: " << std::get<mhm::clients::NoAnswer>(answer).what << "\n";
   }
 
   void arrive(sim::Arrival a) {
@@ -329,8 +346,7 @@ class LoadGenerator {
   sim::Popularity popularity_;
   sim::Clientele clientele_;  // who the arrivals are, and who is here
   sim::Rng rng_{12345};
-  sim::ArrivalStream arrivals_;
-  sim::Arrival next_arrival_;  // the one look-ahead
+  sim::HintedArrivalStream arrivals_;  // with the workload's hints, if any
   DueList due_;                // stops and give-ups of the users in flight
   std::deque<int> free_posts_;  // least recently freed first
   std::map<std::uint64_t, Visit> visits_;
@@ -348,6 +364,7 @@ nlohmann::json summary(const Tally& t) {
           {"no_free_post", t.no_post},        {"wait_mean_s", t.waits.mean_s()},
           {"wait_p50_s", t.waits.percentile(0.50)}, {"wait_p99_s", t.waits.percentile(0.99)},
           {"wait_max_s", t.waits.max_s()},
+          {"hints", t.hints}, {"hints_refused", t.hints_refused},
           {"ended_by", t.stopped_by ? signal_name(t.stopped_by) : "duration"}};
 }
 

@@ -133,25 +133,78 @@ Arrival ArrivalStream::next() {
   return a;
 }
 
+namespace {
+
+// The hint (if any) before arrival `a`, the `i`th of its trace.
+std::optional<HintArrival> draw_hint(const HintModel& model, const Arrival& a, std::size_t i,
+                                     const Popularity& popularity, Rng& rng) {
+  // Every draw is made for every arrival, so one model's setting does not
+  // shift another's numbers.
+  const bool hinted = uniform01(rng) < model.share;
+  const TimeUs lead = std::min(model.lead.sample(rng), core::from_seconds(kMaxHintLeadS));
+  const bool right = uniform01(rng) < model.accuracy;
+  DiscId other = popularity.draw(rng, a.at);
+  if (!hinted) return std::nullopt;
+  if (!right && popularity.discs() > 1)
+    while (other == a.disc) other = popularity.draw(rng, a.at);
+  return HintArrival{std::max<TimeUs>(0, a.at - lead), i, right ? a.disc : other};
+}
+
+constexpr std::uint64_t hint_seed(std::uint64_t seed) { return seed * 4 + 5; }  // of its own: the arrivals do not move
+
+}  // namespace
+
 std::vector<HintArrival> generate_hints(const HintModel& model, const std::vector<Arrival>& arrivals,
                                         const Popularity& popularity, std::uint64_t seed) {
-  Rng rng(seed * 4 + 5);  // of its own: the arrivals do not move
+  Rng rng(hint_seed(seed));
   std::vector<HintArrival> out;
-  for (std::size_t i = 0; i < arrivals.size(); ++i) {
-    const Arrival& a = arrivals[i];
-    // Every draw is made for every arrival, so one model's setting does not
-    // shift another's numbers.
-    const bool hinted = uniform01(rng) < model.share;
-    const TimeUs lead = model.lead.sample(rng);
-    const bool right = uniform01(rng) < model.accuracy;
-    DiscId other = popularity.draw(rng, a.at);
-    if (!hinted) continue;
-    if (!right && popularity.discs() > 1)
-      while (other == a.disc) other = popularity.draw(rng, a.at);
-    out.push_back(HintArrival{std::max<TimeUs>(0, a.at - lead), i, right ? a.disc : other});
-  }
+  for (std::size_t i = 0; i < arrivals.size(); ++i)
+    if (auto h = draw_hint(model, arrivals[i], i, popularity, rng)) out.push_back(*h);
   std::stable_sort(out.begin(), out.end(), [](const HintArrival& x, const HintArrival& y) { return x.at < y.at; });
   return out;
+}
+
+HintedArrivalStream::HintedArrivalStream(Workload w, Popularity popularity, double rate_per_min, std::uint64_t seed)
+    : model_(w.hints),
+      popularity_(popularity),
+      arrivals_(std::move(w), std::move(popularity), rate_per_min, seed),
+      rng_(hint_seed(seed)) {}
+
+// Pulls arrivals until one comes after `until` (with its hint drawn): no
+// arrival not yet pulled can have a hint before until - kMaxHintLeadS.
+void HintedArrivalStream::look_ahead(TimeUs until) {
+  while (ahead_.empty() || horizon_ <= until) {
+    Arrival a = arrivals_.next();
+    horizon_ = a.at;
+    if (model_)
+      if (auto h = draw_hint(*model_, a, pulled_, popularity_, rng_))
+        hints_.emplace(h->at, Item{true, a, h->at, h->disc});
+    ++pulled_;
+    ahead_.push_back(std::move(a));
+  }
+}
+
+TimeUs HintedArrivalStream::next_at() {
+  const TimeUs lead = core::from_seconds(kMaxHintLeadS);
+  look_ahead(-1);
+  TimeUs at = ahead_.front().at;
+  if (!hints_.empty()) at = std::min(at, hints_.begin()->first);
+  if (model_) look_ahead(at + lead);
+  if (!hints_.empty()) at = std::min(at, hints_.begin()->first);
+  return at;
+}
+
+HintedArrivalStream::Item HintedArrivalStream::next() {
+  const TimeUs at = next_at();
+  // A hint before the request at the same instant: the page comes first.
+  if (!hints_.empty() && hints_.begin()->first == at) {
+    Item h = hints_.begin()->second;
+    hints_.erase(hints_.begin());
+    return h;
+  }
+  Item r{false, ahead_.front(), ahead_.front().at, ahead_.front().disc};
+  ahead_.pop_front();
+  return r;
 }
 
 std::vector<Arrival> generate_arrivals(const Workload& w, const Popularity& popularity,

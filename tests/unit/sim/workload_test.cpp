@@ -29,7 +29,7 @@ WorkloadError refused(const std::string& text) {
 }
 
 TEST(Workload, ShippedWorkloadsLoad) {
-  for (const char* name : {"kiosk", "library"}) {
+  for (const char* name : {"kiosk", "library", "kiosk_hints"}) {
     auto r = load_workload(std::string(MHM_WORKLOADS_DIR) + "/" + name + ".yaml");
     ASSERT_TRUE(std::holds_alternative<Workload>(r)) << std::get<WorkloadError>(r).message();
     const auto& w = std::get<Workload>(r);
@@ -256,6 +256,85 @@ TEST(Arrivals, StreamGoesOnInTimeOrder) {
     last = a.at;
   }
   EXPECT_NEAR(static_cast<double>(n), 525600.0, 4 * std::sqrt(525600.0));
+}
+
+TEST(Hints, SectionIsReadAndCheckedLikeTheRest) {
+  const std::string base = std::string(kMinimal);
+  const Workload w = parsed(base + "hints: {share: 0.5, lead: {distribution: uniform, min_s: 15, max_s: 25}, accuracy: 0.8}\n");
+  ASSERT_TRUE(w.hints.has_value());
+  EXPECT_DOUBLE_EQ(w.hints->share, 0.5);
+  EXPECT_DOUBLE_EQ(w.hints->accuracy, 0.8);
+  EXPECT_DOUBLE_EQ(w.hints->lead.mean(), 20.0);
+  EXPECT_FALSE(parsed(kMinimal).hints.has_value());
+  const auto share = refused(base + "hints: {share: 1.5, lead: {distribution: constant, value_s: 20}, accuracy: 1}\n");
+  EXPECT_EQ(share.key, "hints.share");
+  const auto accuracy = refused(base + "hints: {share: 0.5, lead: {distribution: constant, value_s: 20}, accuracy: 2}\n");
+  EXPECT_EQ(accuracy.key, "hints.accuracy");
+  const auto lead = refused(base + "hints: {share: 0.5, accuracy: 1}\n");
+  EXPECT_EQ(lead.key, "hints.lead");
+  const auto unknown = refused(base + "hints: {share: 0.5, lead: {distribution: constant, value_s: 20}, accuracy: 1, when: 3}\n");
+  EXPECT_EQ(unknown.key, "hints.when");
+}
+
+// The hints of a trace: the share and accuracy asked for, each before its
+// request by the lead; and drawn apart, so the arrivals are those of the
+// same workload without hints (mhm_sim --no-hints runs the same trace).
+TEST(Hints, AreDrawnAsAskedAndLeaveTheArrivalsAlone) {
+  Workload w = parsed(std::string(kMinimal) +
+                      "hints: {share: 0.5, lead: {distribution: uniform, min_s: 15, max_s: 25}, accuracy: 0.8}\n");
+  Workload plain = w;
+  plain.hints.reset();
+  const Popularity pop(w, 480, 4);
+  const TimeUs horizon = 48LL * 3600 * core::kUsPerSecond;
+  const auto arrivals = generate_arrivals(w, pop, 6.0, horizon, 4);
+  EXPECT_EQ(fingerprint(arrivals), fingerprint(generate_arrivals(plain, pop, 6.0, horizon, 4)));
+  const auto hints = generate_hints(*w.hints, arrivals, pop, 4);
+  const double n = static_cast<double>(arrivals.size());
+  EXPECT_NEAR(static_cast<double>(hints.size()) / n, 0.5, 4 * std::sqrt(0.25 / n));
+  std::size_t right = 0;
+  for (const HintArrival& h : hints) {
+    const Arrival& a = arrivals[h.arrival];
+    const double lead_s = core::to_seconds(a.at - h.at);
+    EXPECT_GE(lead_s, 15.0 - 1e-6);
+    EXPECT_LE(lead_s, 25.0 + 1e-6);
+    right += h.disc == a.disc;
+  }
+  const double k = static_cast<double>(hints.size());
+  EXPECT_NEAR(static_cast<double>(right) / k, 0.8, 4 * std::sqrt(0.16 / k));
+  EXPECT_TRUE(std::is_sorted(hints.begin(), hints.end(),
+                             [](const HintArrival& x, const HintArrival& y) { return x.at < y.at; }));
+}
+
+// mhm_loadgen's stream of arrivals and hints: the requests and the hints
+// mhm_sim draws, merged in time order.
+TEST(Hints, StreamMergesTheHintsMhmSimDraws) {
+  Workload w = parsed(std::string(kMinimal) +
+                      "hints: {share: 0.5, lead: {distribution: uniform, min_s: 15, max_s: 25}, accuracy: 0.8}\n");
+  const Popularity pop(w, 480, 7);
+  const TimeUs horizon = 6LL * 3600 * core::kUsPerSecond;
+  const auto arrivals = generate_arrivals(w, pop, 6.0, horizon, 7);
+  const auto hints = generate_hints(*w.hints, arrivals, pop, 7);
+  HintedArrivalStream stream(w, pop, 6.0, 7);
+  std::size_t ai = 0, hi = 0;
+  TimeUs last = 0;
+  while (ai < arrivals.size()) {
+    const auto item = stream.next();
+    ASSERT_GE(item.at, last);
+    last = item.at;
+    if (item.hint && item.arrival.at >= horizon) continue;  // for a request past the eager trace
+    if (item.hint) {
+      ASSERT_LT(hi, hints.size());
+      EXPECT_EQ(item.at, hints[hi].at);
+      EXPECT_EQ(item.disc, hints[hi].disc);
+      EXPECT_EQ(item.arrival.at, arrivals[hints[hi].arrival].at);
+      ++hi;
+    } else {
+      EXPECT_EQ(item.arrival.at, arrivals[ai].at);
+      EXPECT_EQ(item.disc, arrivals[ai].disc);
+      ++ai;
+    }
+  }
+  EXPECT_EQ(hi, hints.size());
 }
 
 }  // namespace

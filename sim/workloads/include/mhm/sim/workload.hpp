@@ -6,6 +6,8 @@
 // default.
 
 #include <cstdint>
+#include <deque>
+#include <map>
 #include <optional>
 #include <random>
 #include <string>
@@ -160,6 +162,38 @@ struct HintArrival {
 // workload without them (and mhm_sim --no-hints runs the same trace).
 std::vector<HintArrival> generate_hints(const HintModel& model, const std::vector<Arrival>& arrivals,
                                         const Popularity& popularity, std::uint64_t seed);
+
+// A hint comes at most this long before its request (longer leads drawn
+// from an unbounded distribution are cut to it): a stream of arrivals needs
+// to look only this far ahead for the hints that precede them.
+inline constexpr double kMaxHintLeadS = 600.0;
+
+// The arrivals and the hints that precede them, one at a time in time order,
+// without end (mhm_loadgen): the same draws as generate_arrivals and
+// generate_hints for the same arguments.
+class HintedArrivalStream {
+ public:
+  HintedArrivalStream(Workload w, Popularity popularity, double rate_per_min, std::uint64_t seed);
+  struct Item {
+    bool hint{false};
+    Arrival arrival;  // the request, or the one the hint precedes
+    TimeUs at{0};     // the request's time, or the hint's
+    DiscId disc{core::kNoDisc};  // the request's disc, or the hinted one
+  };
+  TimeUs next_at();
+  Item next();
+
+ private:
+  void look_ahead(TimeUs until);
+  std::optional<HintModel> model_;
+  Popularity popularity_;
+  ArrivalStream arrivals_;
+  Rng rng_;
+  std::size_t pulled_{0};
+  std::deque<Arrival> ahead_;
+  std::multimap<TimeUs, Item> hints_;
+  TimeUs horizon_{-1};  // arrivals pulled up to here
+};
 
 // The arrivals of [0, horizon): the prefix of the ArrivalStream of the same
 // arguments.
