@@ -214,7 +214,8 @@ TEST_F(PlantTest, AHintFromMhmctlFetchesTheDiscAhead) {
   const int disc = column1[25];
   const auto hinted = plant_->mhmctl({"hint", "--user", "kim", "--post", "3", "--disc", std::to_string(disc)});
   ASSERT_EQ(hinted.code, 0) << hinted.err;
-  EXPECT_NE(hinted.out.find("fetched ahead to player"), std::string::npos) << hinted.out;
+  // Fetched at once, or once a housekeeping move under way in the column ends.
+  EXPECT_NE(hinted.out.find("hint accepted"), std::string::npos) << hinted.out;
 
   core::Place where;
   int player = -1;
