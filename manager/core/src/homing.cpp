@@ -1,13 +1,22 @@
 #include "mhm/core/homing.hpp"
 
+#include "mhm/core/hint_book.hpp"
 #include "mhm/core/manager.hpp"
 #include "mhm/core/request_book.hpp"
 
 namespace mhm::core {
 
 Homing::Homing(const PlantConfig& cfg, ManagerOutputs& out, HighLevelPlanner& planner, Plan& plan,
-               LowLevelPlanner& low_level, const RouteEstimator& routes, const FaultPolicy& faults)
-    : cfg_(cfg), out_(out), planner_(planner), plan_(plan), low_level_(low_level), routes_(routes), faults_(faults) {}
+               LowLevelPlanner& low_level, const RouteEstimator& routes, const FaultPolicy& faults,
+               const HintBook* hints)
+    : cfg_(cfg),
+      out_(out),
+      planner_(planner),
+      plan_(plan),
+      low_level_(low_level),
+      routes_(routes),
+      faults_(faults),
+      hints_(hints) {}
 
 void Homing::stop_playing(DiscId d, int p, PostId post, TimeUs now) {
   const TaskId t = plan_.open(Task{.kind = TaskKind::Stop});
@@ -29,6 +38,7 @@ void Homing::add_return(DiscId d, int p, TimeUs now) {
 
 bool Homing::has_work(DiscId d, const RequestBook& requests) const {
   if (requests.brings_to_listener(d)) return true;
+  if (hints_ != nullptr && hints_->holds(d)) return true;  // fetched ahead: parked for a request
   for (const auto& [id, n] : plan_.net().nodes())
     if (n.action.disc == d) return true;
   for (int c = 0; c < cfg_.columns; ++c)

@@ -23,6 +23,7 @@
 #include "mhm/core/housekeeping_schedule.hpp"
 #include "mhm/core/low_level_planner.hpp"
 #include "mhm/core/plan.hpp"
+#include "mhm/core/prefetcher.hpp"
 #include "mhm/core/reconciler.hpp"
 #include "mhm/core/request_book.hpp"
 #include "mhm/core/route.hpp"
@@ -49,7 +50,12 @@ struct Manager::Impl {
         executor(cfg, timing, plan, service, out),
         routes(cfg, timing, plan, service, faults, housekeeper, popularity_of()),
         reconciler(current, plan, faults, out),
-        homing(cfg, out, planner, plan, low_level, routes, faults),
+        prefetcher(cfg, plan, low_level, service,
+                   {.column_idle = [this](int col) { return schedule.column_idle(col); },
+                    .deliveries_waiting = [this](int col) { return deliveries_waiting(col); },
+                    .disc_free = [this](DiscId d) { return !faults.uncertain(d) && !homing.has_work(d, book); },
+                    .send_home = [this](TimeUs at) { homing.recover(book, at); }}),
+        homing(cfg, out, planner, plan, low_level, routes, faults, &prefetcher.book()),
         book(cfg, out, users, stats, planner, plan, low_level, routes, faults, service, homing),
         response(out, faults, service, plan, executor, book, homing),
         schedule(cfg, housekeeper, planner, plan, executor, service, low_level, popularity_of()) {}
@@ -69,6 +75,7 @@ struct Manager::Impl {
   Executor executor;
   RouteEstimator routes;
   Reconciler reconciler;
+  Prefetcher prefetcher;
   Homing homing;
   RequestBook book;
   FaultResponse response;
@@ -95,9 +102,12 @@ struct Manager::Impl {
     return r;
   }
 
-  // After every change: commit what grippers can take, housekeep idle
-  // columns, send what can start.
+  // After every change: speculative work first (it yields to the requests
+  // plan_all then commits, and fetches ahead only for a column nothing real
+  // waits for), commit what grippers can take, housekeep idle columns, send
+  // what can start.
   void after_change(TimeUs now) {
+    prefetcher.step(now);
     plan_all(now);
     schedule.run(now, [this](DiscId d) { return homing.has_work(d, book); });
     executor.dispatch(now, [&](const Task& task) { book.executing(task, now); });
@@ -126,6 +136,11 @@ struct Manager::Impl {
         progress = true;
       }
     }
+  }
+
+  bool deliveries_waiting(int c) const {
+    const auto& pending = planner.pending(c);
+    return std::any_of(pending.begin(), pending.end(), [](const MacroAction& m) { return m.kind == MacroKind::Deliver; });
   }
 
   void commit(const MacroAction& m, const Route& r, TimeUs now) {
@@ -212,12 +227,25 @@ PersistedState Manager::persisted(TimeUs /*now*/) const {
 Result<RequestId> Manager::play(const PlayRequest& r, TimeUs now) {
   auto id = impl_->book.play(r, now);
   if (std::holds_alternative<RequestId>(id)) {
+    // Its disc fetched ahead from a hint: the request goes on from where it is.
+    int fetched_to = -1;
+    if (const auto t = impl_->prefetcher.take_over(r.disc, std::get<RequestId>(id), r.post, fetched_to, now))
+      impl_->book.ride(std::get<RequestId>(id), *t, fetched_to, now);
     impl_->popularity_at = -1;
     impl_->schedule.requested(r.disc);
     impl_->after_change(now);
   }
   return id;
 }
+
+Result<std::string> Manager::hint(const Hint& h, TimeUs now) {
+  const bool disqualified = !h.user.empty() && impl_->users.disqualified(h.user, now);
+  if (auto no = impl_->prefetcher.book().admit(h, disqualified, now)) return *no;
+  impl_->after_change(now);
+  return impl_->prefetcher.outcome(h.disc);
+}
+
+const HintCounts& Manager::hint_counts() const { return impl_->prefetcher.book().counts(); }
 
 Result<RequestId> Manager::stop(const UserId& u, TimeUs now) { return impl_->then_plan(impl_->book.stop(u, now), now); }
 Result<RequestId> Manager::cancel(RequestId id, TimeUs now) {
@@ -249,7 +277,9 @@ void Manager::tick(TimeUs now) {
   impl_->after_change(now);
 }
 
-TimeUs Manager::next_wakeup() const { return std::min(impl_->schedule.due(), impl_->executor.next_deadline()); }
+TimeUs Manager::next_wakeup() const {
+  return std::min({impl_->schedule.due(), impl_->executor.next_deadline(), impl_->prefetcher.book().next_expiry()});
+}
 
 const PlantConfig& Manager::config() const { return impl_->cfg; }
 const PlantState& Manager::current_state() const { return impl_->current; }

@@ -65,8 +65,20 @@ bool Prefetcher::picked(const Prefetch& p) const {
 
 void Prefetcher::step(TimeUs now) {
   yield(now);
+  const bool broken = forget_broken();
   send_unwanted_home(now);
+  if (broken) planning_.send_home(now);
   if (cfg_.hints.enabled) fetch(now);
+}
+
+bool Prefetcher::forget_broken() {
+  bool any = false;
+  for (const Prefetch& p : book_.prefetches()) {
+    if (in_flight(p) || plan_.predicted().player_disc(p.player) == p.disc) continue;
+    book_.called_off(p.disc, plan_.predicted().where(p.disc).kind != PlaceKind::Shelf);
+    any = true;
+  }
+  return any;
 }
 
 // A real request waits for the gripper: a fetch whose disc is still on its
@@ -81,17 +93,14 @@ void Prefetcher::yield(TimeUs now) {
 }
 
 void Prefetcher::send_unwanted_home(TimeUs now) {
+  bool any = false;
   for (const Prefetch& p : book_.unwanted(now)) {
     if (in_flight(p) || !planning_.column_idle(cfg_.column_of_player(p.player))) continue;
     if (!service_.in_service(player(p.player))) continue;
-    const PlayerMode mode = plan_.predicted().player_mode(p.player);
-    if (mode == PlayerMode::Loaded) {
-      const TaskId t = plan_.open(Task{.kind = TaskKind::Stop});
-      low_level_.player_action(t, ActionKind::Eject, p.player, p.disc, {}, now);
-    }
     book_.sent_home(p.disc);
-    planning_.send_home(p.disc, p.player, now);
+    any = true;
   }
+  if (any) planning_.send_home(now);
 }
 
 void Prefetcher::fetch(TimeUs now) {
@@ -146,11 +155,6 @@ std::optional<TaskId> Prefetcher::take_over(DiscId d, RequestId r, PostId post, 
       Task{.kind = TaskKind::Deliver, .request = r, .disc = d, .player = p.player, .post = post, .started = true});
   low_level_.finish_delivery(t, p.player, d, mode, 0, now);
   return t;
-}
-
-void Prefetcher::task_failed(const Task& t) {
-  if (t.kind != TaskKind::Prefetch) return;
-  book_.called_off(t.disc, plan_.predicted().where(t.disc).kind != PlaceKind::Shelf);
 }
 
 std::string Prefetcher::outcome(DiscId d) const {

@@ -148,6 +148,17 @@ void RequestBook::executing(const Task& task, TimeUs now) {
     publish(it->second, RequestState::Executing, it->second.status.reason, now);
 }
 
+void RequestBook::ride(RequestId id, TaskId t, int p, TimeUs now) {
+  auto it = records_.find(id);
+  if (it == records_.end()) return;
+  RequestRecord& rec = it->second;
+  if (rec.macro != 0) planner_.remove(rec.macro);
+  rec.macro = 0;
+  rec.task = t;
+  rec.status.player = p;
+  publish(rec, RequestState::Executing, "player " + std::to_string(p) + ", fetched ahead from a hint", now);
+}
+
 void RequestBook::reached_playing(const Task& task, TimeUs now) {
   auto it = records_.find(task.request);
   if (it == records_.end()) return;
@@ -253,24 +264,10 @@ bool RequestBook::carry_on_in_player(RequestRecord& rec, TimeUs now) {
   // recovery disconnects it before a fresh delivery connects it).
   if (was_playing || mode == PlayerMode::Empty) return false;
   if (const int q = current.post_player(post); q >= 0 && q != p) return false;
-  const TaskId t = plan_.open(Task{});
-  Task& task = *plan_.task(t);
-  task.kind = TaskKind::Deliver;
-  task.request = rec.status.id;
-  task.disc = rec.status.disc;
-  task.player = p;
-  task.post = post;
-  task.started = true;  // the disc is out of its shelf: taking it back needs a stop
-  std::vector<NodeId> loaded;
-  if (mode == PlayerMode::Tray) loaded.push_back(low_level_.player_action(t, ActionKind::Load, p, task.disc, {}, now));
-  if (mode != PlayerMode::Playing) {
-    low_level_.player_action(t, ActionKind::Play, p, task.disc, loaded, now);
-    ++task.to_play;
-  }
-  if (current.post_player(post) != p) {
-    task.connect = low_level_.switching(t, ActionKind::Connect, post, p, {}, now);
-    ++task.to_play;
-  }
+  // started: the disc is out of its shelf, taking it back needs a stop.
+  const TaskId t = plan_.open(Task{.kind = TaskKind::Deliver, .request = rec.status.id, .disc = rec.status.disc,
+                                   .player = p, .post = post, .started = true});
+  low_level_.finish_delivery(t, p, rec.status.disc, mode, 0, now);
   rec.task = t;
   rec.status.player = p;
   publish(rec, RequestState::Executing, "player " + std::to_string(p) + ", carried on after a manager restart", now);

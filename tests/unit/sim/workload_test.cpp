@@ -295,7 +295,9 @@ TEST(Hints, AreDrawnAsAskedAndLeaveTheArrivalsAlone) {
   for (const HintArrival& h : hints) {
     const Arrival& a = arrivals[h.arrival];
     const double lead_s = core::to_seconds(a.at - h.at);
-    EXPECT_GE(lead_s, 15.0 - 1e-6);
+    if (h.at > 0) {  // a hint is not before the run's start
+      EXPECT_GE(lead_s, 15.0 - 1e-6);
+    }
     EXPECT_LE(lead_s, 25.0 + 1e-6);
     right += h.disc == a.disc;
   }

@@ -14,13 +14,17 @@
 
 namespace mhm::core {
 
+class HintBook;
 class ManagerOutputs;
 class RequestBook;
 
 class Homing {
  public:
+  // `hints`: the discs fetched ahead from browsing hints are spoken for
+  // (parked for a request) while it holds them.
   Homing(const PlantConfig& cfg, ManagerOutputs& out, HighLevelPlanner& planner, Plan& plan,
-         LowLevelPlanner& low_level, const RouteEstimator& routes, const FaultPolicy& faults);
+         LowLevelPlanner& low_level, const RouteEstimator& routes, const FaultPolicy& faults,
+         const HintBook* hints = nullptr);
 
   // Disc `d` plays in player `p` to `post`: disconnect, eject, and a Return.
   void stop_playing(DiscId d, int p, PostId post, TimeUs now);
@@ -39,6 +43,7 @@ class Homing {
   LowLevelPlanner& low_level_;
   const RouteEstimator& routes_;
   const FaultPolicy& faults_;
+  const HintBook* hints_;
 };
 
 }  // namespace mhm::core

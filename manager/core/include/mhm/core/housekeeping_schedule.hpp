@@ -34,9 +34,11 @@ class HousekeepingSchedule {
   void run(TimeUs now, const std::function<bool(DiscId)>& has_work);
   // When the next column's idle delay ends, kNever when none waits.
   TimeUs due() const;
+  // Nothing of the column's own is waiting or under way, its gripper empty:
+  // the idle time housekeeping and fetching ahead may use.
+  bool column_idle(int c) const;
 
  private:
-  bool column_idle(int c) const;
 
   const PlantConfig& cfg_;
   const Housekeeper& housekeeper_;

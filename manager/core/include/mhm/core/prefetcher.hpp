@@ -16,7 +16,8 @@
 // disc goes on to its player (the gripper's shortest way out: a place near
 // the top instead of a carry back). A request for the fetched disc takes the
 // fetch over from wherever it is. A disc no live hint names any more (a
-// wrong hint) goes home when its column is idle.
+// wrong hint) goes home when its column is idle; a fetch a fault broke is
+// called off, and its disc goes home like any disc left behind.
 
 #include <functional>
 #include <optional>
@@ -39,7 +40,9 @@ class Prefetcher {
     std::function<bool(int column)> column_idle;        // nothing real waits for its gripper
     std::function<bool(int column)> deliveries_waiting; // a real request waits for its gripper
     std::function<bool(DiscId d)> disc_free;            // no request or other work has the disc
-    std::function<void(DiscId d, int player, TimeUs now)> send_home;  // a Return macro action
+    // Discs the book no longer holds go home: the manager's recovery gives
+    // each the work that brings it home (eject, return; a stow from a gripper).
+    std::function<void(TimeUs now)> send_home;
   };
 
   Prefetcher(const PlantConfig& cfg, Plan& plan, LowLevelPlanner& low_level, const AgentService& service,
@@ -58,10 +61,6 @@ class Prefetcher {
   // begun is taken back (the usual plan is as good).
   std::optional<TaskId> take_over(DiscId d, RequestId r, PostId post, int& player, TimeUs now);
 
-  // A fault withdrew task `t`: its fetch (if it was one) is called off and
-  // the manager's recovery brings the disc home.
-  void task_failed(const Task& t);
-
   // A text for the hint's sender: what happens with it now.
   std::string outcome(DiscId d) const;
   // The column's gripper load estimated from its recent requests.
@@ -72,6 +71,9 @@ class Prefetcher {
   int free_player(int column) const;  // -1: none beyond the reserve
   void yield(TimeUs now);
   void send_unwanted_home(TimeUs now);
+  // A fetch whose task left the plan without putting its disc in its player
+  // (a fault, an agent taken out) is called off.
+  bool forget_broken();
   void fetch(TimeUs now);
   bool in_flight(const Prefetch& p) const { return plan_.task(p.task) != nullptr; }
   bool picked(const Prefetch& p) const;

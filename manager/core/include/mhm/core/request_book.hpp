@@ -65,6 +65,10 @@ class RequestBook {
   void assigned(const MacroAction& m, const Route& r, TaskId t, TimeUs now);
   // Its first action is being sent.
   void executing(const Task& task, TimeUs now);
+  // Request `id`'s disc was fetched ahead from a hint: its delivery is task
+  // `t` to player `p` (under way, or only play and connect left), and the
+  // macro action it was queued with leaves its list.
+  void ride(RequestId id, TaskId t, int p, TimeUs now);
   // Its disc plays to its post: the request is playing, or, withdrawn
   // meanwhile, stopped at once.
   void reached_playing(const Task& task, TimeUs now);
