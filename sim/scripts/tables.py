@@ -43,11 +43,10 @@ def fmt_rate(rate):
     return f"{rate:g}"
 
 
-def housekeeper(on_dir, off_dir):
+def paired(on_dir, off_dir):
+    """Per point of both sweeps: the key, both runs, and the columns every
+    on/off table starts with (means with intervals, p99s, both changes)."""
     on, off = by_point(on_dir), by_point(off_dir)
-    print("| rate/min | on: mean s | off: mean s | change | on: p99 | off: p99 | change | "
-          "on: gripper use | off: gripper use |")
-    print("|---|---|---|---|---|---|---|---|---|")
     for key in sorted(on):
         if key not in off:
             continue
@@ -55,9 +54,17 @@ def housekeeper(on_dir, off_dir):
         ma, ca = mean_ci(col(a, "wait_mean_s"))
         mb, cb = mean_ci(col(b, "wait_mean_s"))
         pa, pb = mean_ci(col(a, "wait_p99_s"))[0], mean_ci(col(b, "wait_p99_s"))[0]
+        yield key, a, b, (f"| {fmt_rate(key[1])} | {ma:.2f} +- {ca:.2f} | {mb:.2f} +- {cb:.2f} | "
+                          f"{100 * (ma / mb - 1):+.1f} % | {pa:.1f} | {pb:.1f} | {100 * (pa / pb - 1):+.1f} % ")
+
+
+def housekeeper(on_dir, off_dir):
+    print("| rate/min | on: mean s | off: mean s | change | on: p99 | off: p99 | change | "
+          "on: gripper use | off: gripper use |")
+    print("|---|---|---|---|---|---|---|---|---|")
+    for key, a, b, common in paired(on_dir, off_dir):
         ua, ub = mean_ci(col(a, "gripper_utilization_mean"))[0], mean_ci(col(b, "gripper_utilization_mean"))[0]
-        print(f"| {fmt_rate(key[1])} | {ma:.2f} +- {ca:.2f} | {mb:.2f} +- {cb:.2f} | {100 * (ma / mb - 1):+.1f} % "
-              f"| {pa:.1f} | {pb:.1f} | {100 * (pa / pb - 1):+.1f} % | {ua:.2f} | {ub:.2f} |")
+        print(f"{common}| {ua:.2f} | {ub:.2f} |")
 
 
 def policies(directory):
@@ -78,22 +85,13 @@ def policies(directory):
 
 
 def hints(on_dir, off_dir):
-    on, off = by_point(on_dir), by_point(off_dir)
     print("| rate/min | hints: mean s | --no-hints: mean s | change | hints: p99 | --no-hints: p99 | change | "
           "abandoned (hints / none) | prefetches | taken over | wasted |")
     print("|---|---|---|---|---|---|---|---|---|---|---|")
-    for key in sorted(on):
-        if key not in off:
-            continue
-        a, b = on[key], off[key]
-        ma, ca = mean_ci(col(a, "wait_mean_s"))
-        mb, cb = mean_ci(col(b, "wait_mean_s"))
-        pa, pb = mean_ci(col(a, "wait_p99_s"))[0], mean_ci(col(b, "wait_p99_s"))[0]
+    for key, a, b, common in paired(on_dir, off_dir):
         aa, ab = mean_ci(col(a, "abandonment_rate"))[0], mean_ci(col(b, "abandonment_rate"))[0]
         pf, hit, waste = (sum(col(a, k)) / len(a) for k in ("prefetches", "prefetch_hits", "prefetches_wasted"))
-        print(f"| {fmt_rate(key[1])} | {ma:.2f} +- {ca:.2f} | {mb:.2f} +- {cb:.2f} | {100 * (ma / mb - 1):+.1f} % "
-              f"| {pa:.1f} | {pb:.1f} | {100 * (pa / pb - 1):+.1f} % | {100 * aa:.2f} % / {100 * ab:.2f} % "
-              f"| {pf:.0f} | {hit:.0f} | {waste:.0f} |")
+        print(f"{common}| {100 * aa:.2f} % / {100 * ab:.2f} % | {pf:.0f} | {hit:.0f} | {waste:.0f} |")
 
 
 if __name__ == "__main__":
