@@ -107,6 +107,10 @@ const std::vector<Refusal> kRefusals{
     set("UnknownGripperKey", "gripper", "speed", N{1.0}, {"unknown key"}),
     set("UnknownKeyInOptionalSection", "planner", "polcy", N{"spt"}, {"unknown key"}),
     set("UnknownKeyInHousekeeper", "housekeeper", "enable", N{true}, {"unknown key"}),
+    set("UnknownKeyInHints", "hints", "horizon", N{60}, {"unknown key"}),
+    set("HintHorizonZero", "hints", "horizon_s", N{0.0}, {"greater than 0"}),
+    set("HintReserveAllPlayers", "hints", "reserve_players", N{3}, {"below the players per column"}),
+    set("HintLoadAboveOne", "hints", "max_load", N{1.5}, {"at most 1"}),
     // wrong types
     set("SpeedIsAWord", "gripper", "v_max_m_s", N{"fast"}, {"expected a number", "'fast'"}),
     set("ColumnsIsAFraction", "", "columns", N{2.5}, {"expected an integer", "'2.5'"}),

@@ -56,6 +56,11 @@ TEST(PlantConfigLoad, ShippedPlantIsTheDesignDefaults) {
   EXPECT_DOUBLE_EQ(cfg.housekeeper.half_life_h, defaults.housekeeper.half_life_h);
   EXPECT_DOUBLE_EQ(cfg.housekeeper.idle_delay_s, defaults.housekeeper.idle_delay_s);
   EXPECT_DOUBLE_EQ(cfg.housekeeper.hysteresis, defaults.housekeeper.hysteresis);
+  EXPECT_EQ(cfg.hints.enabled, defaults.hints.enabled);
+  EXPECT_DOUBLE_EQ(cfg.hints.horizon_s, defaults.hints.horizon_s);
+  EXPECT_EQ(cfg.hints.max_per_user_per_min, defaults.hints.max_per_user_per_min);
+  EXPECT_EQ(cfg.hints.reserve_players, defaults.hints.reserve_players);
+  EXPECT_DOUBLE_EQ(cfg.hints.max_load, defaults.hints.max_load);
   EXPECT_EQ(cfg.players(), 15);
   EXPECT_EQ(cfg.shelves(), 500);
   EXPECT_DOUBLE_EQ(cfg.column_angle_deg(1), 72.0);
