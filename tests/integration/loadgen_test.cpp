@@ -217,6 +217,26 @@ TEST(Loadgen, AFewPlantMinutesEndInASummaryOfWhatItSaw) {
   EXPECT_GE(snapshot->served(), s->served);
 }
 
+// A workload with hints: the loadgen sends them over DDS (mhm/hint) before
+// their requests, and the manager admits them.
+TEST(Loadgen, SendsTheWorkloadsHintsOverDds) {
+  Plant plant("Loadgen.Hints", kiosk_plant());
+  ASSERT_EQ(plant.start(), "");
+  auto args = loadgen_args(plant, std::to_string(static_cast<int>(kRunS)));
+  *std::next(std::find(args.begin(), args.end(), "--workload")) = MHM_SOURCE_DIR "/sim/workloads/kiosk_hints.yaml";
+  args.insert(args.end(), {"--config", plant.dir() + "/plant.yaml", "--json"});
+  const auto r = run_command(MHM_LOADGEN_BIN, args, plant.dir(), 120s);
+  ASSERT_EQ(r.code, 0) << "stderr: " << r.err;
+  const auto summary = nlohmann::json::parse(r.out.substr(r.out.find('{')));
+  // 12 a minute for 4 plant minutes, half of them hinted: about 24 hints.
+  const auto hints = summary.at("hints").get<std::uint64_t>();
+  EXPECT_GT(hints, 5u) << r.out;
+  std::uint64_t refused = 0;
+  for (const auto& [reason, n] : summary.at("hints_refused").items()) refused += n.get<std::uint64_t>();
+  EXPECT_LT(refused, hints) << r.out;
+  EXPECT_GT(summary.at("served").get<std::uint64_t>(), 0u) << r.out;
+}
+
 TEST(Loadgen, AYearLongRunMakesItsFirstRequestAtOnce) {
   Plant plant("Loadgen.Year", kiosk_plant());
   ASSERT_EQ(plant.start(), "");
