@@ -131,6 +131,11 @@ wire::UserReply handle_request(core::Manager& manager, const wire::UserRequest& 
 
 wire::UserReply handle_hint(core::Manager& manager, const wire::Hint& hint, core::TimeUs now) {
   wire::UserReply reply = reply_to(hint);
+  for (auto why : {name_past_bound("client", hint.client().size()), name_past_bound("user", hint.user().size())}) {
+    if (!why) continue;
+    reject(reply, core::RejectReason::Malformed, "hint refused: " + *why);
+    return reply;
+  }
   if (hint.disc() < 0 || hint.post() < 0) {
     reject(reply, core::RejectReason::Malformed,
            "hint refused: disc " + std::to_string(hint.disc()) + ", post " + std::to_string(hint.post()) +
