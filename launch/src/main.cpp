@@ -7,7 +7,7 @@
 // processes, prefixes their lines with their names, keeps a one-line summary
 // from mhm/plant_state, and stops them all on Ctrl-C or SIGTERM: the load
 // generator first, so that it can still cut its users off at the manager
-// and print its summary, then the others.
+// and print its summary, then the manager, then the others.
 // Exit: 0 after a requested stop, 1 when a process failed to start or ended
 // early (or the manager ended), 2 on bad arguments, config or workload.
 
@@ -219,6 +219,8 @@ int Launcher::run(int signal_fd, const wire::NodeOptions& node_options) {
   }
   node.reset();
   show(children.stop(kLoadgenGrace, [](const Child& c) { return c.spec.name == kLoadgenName; }));
+  // The manager next: agents stopping under it would each be news to it ("gone").
+  show(children.stop(std::chrono::milliseconds(3000), [](const Child& c) { return c.spec.name == "manager"; }));
   show(children.stop_all(std::chrono::milliseconds(3000)));
   int clean = 0;
   for (const Child* c : children.exited()) {
