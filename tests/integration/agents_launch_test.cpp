@@ -334,7 +334,8 @@ TEST(Launch, TheConsoleShowsStateChangesNotTraffic) {
   const std::regex action_end(R"(\| \S+ \d+ done$)");
   const std::regex alarm(R"(is gone|out of service)");
   const std::regex old_stamp(R"(\] \[\d+\.\d{3}\] )");
-  for (const auto& l : lines_of(running)) {
+  // The stop included: the manager stops before the agents, so their stop is no alarm.
+  for (const auto& l : all) {
     EXPECT_FALSE(std::regex_search(l, action_end)) << "a line per action: " << l;
     EXPECT_FALSE(std::regex_search(l, alarm)) << "an alarm on a clean launch: " << l;
     EXPECT_FALSE(std::regex_search(l, old_stamp)) << "an absolute plant-time stamp: " << l;
