@@ -40,7 +40,7 @@ bool Prefetcher::player_free(int p) const {
          plan_.predicted().player_disc(p) == kNoDisc && !plan_.player_has_work(p, cfg_.column_of_player(p));
 }
 
-// The free player nearest the top of the column, if the column keeps its
+// The free player nearest the shelves (the players sit above them), if the column keeps its
 // reserve of free players besides it.
 int Prefetcher::free_player(int column) const {
   const int ppc = cfg_.players_per_column();
