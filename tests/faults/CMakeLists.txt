@@ -4,16 +4,14 @@
 if(TARGET mhm_it_support)
   set(plant_binaries mhm_manager mhmctl mhm_linear_element mhm_player mhm_carousel mhm_switching_matrix)
   foreach(t manager_restart_test agent_fault_test hostile_input_test)
-    if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${t}.cpp)
-      # A whole plant is 23 processes: two at once on 2 cores time each other out.
-      mhm_gtest(${t} LABEL faults SOURCES ${t}.cpp LIBS mhm_it_support mhm_store TIMEOUT 150
-        PROPERTIES RESOURCE_LOCK mhm_whole_plant)
-      target_include_directories(${t} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-      add_dependencies(${t} ${plant_binaries})
-    endif()
+    # A whole plant is 23 processes: two at once on 2 cores time each other out.
+    mhm_gtest(${t} LABEL faults SOURCES ${t}.cpp LIBS mhm_it_support mhm_store TIMEOUT 150
+      PROPERTIES RESOURCE_LOCK mhm_whole_plant)
+    target_include_directories(${t} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+    add_dependencies(${t} ${plant_binaries})
   endforeach()
 endif()
-if(TARGET mhm_sim AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/overload_test.cpp)
+if(TARGET mhm_sim)
   mhm_gtest(overload_test LABEL faults SOURCES overload_test.cpp LIBS nlohmann_json::nlohmann_json TIMEOUT 240)
   target_compile_definitions(overload_test PRIVATE MHM_SIM_BIN="$<TARGET_FILE:mhm_sim>"
                                                    MHM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

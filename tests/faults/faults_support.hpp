@@ -1,7 +1,7 @@
 #pragma once
 // What the fault tests share: listeners who keep the plant loaded through
 // faults (short calls, so a dead manager only stalls them briefly), the
-// record of every status they saw, and timestamps read from a process log.
+// record of every status they saw.
 
 #include <gtest/gtest.h>
 
@@ -17,6 +17,8 @@
 
 #include "mhm/clients/manager_client.hpp"
 #include "mhm/core/requests.hpp"
+#include "eventually.hpp"
+#include "logs.hpp"
 #include "plant_fixture.hpp"
 
 namespace mhm::testing {
@@ -174,42 +176,6 @@ inline int expect_ended_properly(const std::vector<std::uint64_t>& accepted, cli
     done += state == RequestState::Done;
   }
   return done;
-}
-
-// The wall time (system clock) of the first line of `log_path` after `after`
-// that contains `text`; spdlog's default "[YYYY-mm-dd HH:MM:SS.mmm]" prefix.
-inline std::optional<std::chrono::system_clock::time_point> logged_at(const std::string& log_path,
-                                                                      const std::string& text,
-                                                                      std::chrono::system_clock::time_point after) {
-  std::ifstream in(log_path);
-  std::string line;
-  static const std::regex stamp(R"(^\[(\d+)-(\d+)-(\d+) (\d+):(\d+):(\d+)\.(\d+)\])");
-  while (std::getline(in, line)) {
-    if (line.find(text) == std::string::npos) continue;
-    std::smatch m;
-    if (!std::regex_search(line, m, stamp)) continue;
-    std::tm tm{};
-    tm.tm_year = std::stoi(m[1]) - 1900;
-    tm.tm_mon = std::stoi(m[2]) - 1;
-    tm.tm_mday = std::stoi(m[3]);
-    tm.tm_hour = std::stoi(m[4]);
-    tm.tm_min = std::stoi(m[5]);
-    tm.tm_sec = std::stoi(m[6]);
-    tm.tm_isdst = -1;
-    const auto t = std::chrono::system_clock::from_time_t(std::mktime(&tm)) + std::chrono::milliseconds(std::stoi(m[7]));
-    if (t >= after) return t;
-  }
-  return std::nullopt;
-}
-
-template <class Pred>
-bool eventually(Pred&& p, Clock::duration within, Clock::duration every = 20ms) {
-  const auto deadline = Clock::now() + within;
-  while (Clock::now() < deadline) {
-    if (p()) return true;
-    std::this_thread::sleep_for(every);
-  }
-  return p();
 }
 
 }  // namespace mhm::testing

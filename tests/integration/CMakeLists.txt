@@ -1,14 +1,13 @@
 # Integration tests: real processes over loopback DDS, each test on its own
-# domain. support/ starts and always stops them (ProcessGroup) and stands up
-# the whole plant (Plant).
+# domain. tests/support starts and always stops them (ProcessGroup);
+# support/ here stands up the whole plant (Plant).
 if(TARGET mhm_manager AND TARGET mhm_linear_element)
-  add_library(mhm_it_support STATIC support/process_group.cpp support/plant_fixture.cpp)
+  add_library(mhm_it_support STATIC support/plant_fixture.cpp)
   target_include_directories(mhm_it_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
-  target_link_libraries(mhm_it_support PUBLIC mhm_client mhm_wire yaml-cpp)
+  target_link_libraries(mhm_it_support PUBLIC mhm_test_support mhm_client mhm_wire yaml-cpp)
   target_compile_definitions(mhm_it_support PUBLIC
     MHM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     MHM_MANAGER_BIN="$<TARGET_FILE:mhm_manager>"
-    MHM_MHMCTL_BIN="$<TARGET_FILE:mhmctl>"
     MHM_LINEAR_ELEMENT_BIN="$<TARGET_FILE:mhm_linear_element>"
     MHM_PLAYER_BIN="$<TARGET_FILE:mhm_player>"
     MHM_CAROUSEL_BIN="$<TARGET_FILE:mhm_carousel>"
@@ -37,14 +36,14 @@ endif()
 # Agent processes and the launcher over loopback DDS.
 if(TARGET mhm_linear_element AND TARGET mhm_launch)
   set(MHM_AGENT_BINARIES mhm_linear_element mhm_carousel mhm_player mhm_switching_matrix)
-  mhm_gtest(mhm_agents_test LABEL integration TIMEOUT 60 SOURCES agents_test.cpp LIBS mhm_wire)
-  set(agent_tests mhm_agents_test)
+  mhm_gtest(agents_test LABEL integration TIMEOUT 60 SOURCES agents_test.cpp LIBS mhm_wire mhm_test_support)
+  set(agent_tests agents_test)
   # The launcher's whole plant, with the manager, a load and mhmctl.
   if(TARGET mhm_it_support AND TARGET mhm_loadgen)
-    mhm_gtest(mhm_agents_launch_test LABEL integration TIMEOUT 120 SOURCES agents_launch_test.cpp
+    mhm_gtest(agents_launch_test LABEL integration TIMEOUT 120 SOURCES agents_launch_test.cpp
       LIBS mhm_wire mhm_it_support PROPERTIES RESOURCE_LOCK mhm_whole_plant)
-    add_dependencies(mhm_agents_launch_test mhm_manager mhm_loadgen mhmctl)
-    list(APPEND agent_tests mhm_agents_launch_test)
+    add_dependencies(agents_launch_test mhm_manager mhm_loadgen mhmctl)
+    list(APPEND agent_tests agents_launch_test)
   endif()
   foreach(t ${agent_tests})
     target_compile_definitions(${t} PRIVATE

@@ -4,11 +4,7 @@
 // With a load and no --load-duration, the load generator runs until the
 // launch stops, and its summary is in the launch's output.
 #include <dirent.h>
-#include <fcntl.h>
 #include <signal.h>
-#include <sys/prctl.h>
-#include <sys/stat.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -24,11 +20,12 @@
 
 #include <gtest/gtest.h>
 
+#include "eventually.hpp"
 #include "mhm/wire/node.hpp"
-#include "process_group.hpp"
-#include "mhm/wire/qos.hpp"
 #include "mhm/wire/partitions.hpp"
+#include "mhm/wire/qos.hpp"
 #include "mhm/wire/topics.hpp"
+#include "process_group.hpp"
 
 namespace mhm {
 namespace {
@@ -36,16 +33,8 @@ namespace {
 using namespace std::chrono_literals;
 using Clock = std::chrono::steady_clock;
 namespace fs = std::filesystem;
+using testing::eventually;
 using testing::read_text;
-
-bool eventually(const std::function<bool()>& cond, std::chrono::milliseconds within) {
-  const auto deadline = Clock::now() + within;
-  while (Clock::now() < deadline) {
-    if (cond()) return true;
-    std::this_thread::sleep_for(10ms);
-  }
-  return cond();
-}
 
 // Processes whose command line holds "--domain N": what a launch on N started.
 int processes_on_domain(int domain) {
@@ -63,49 +52,26 @@ int processes_on_domain(int domain) {
   return count;
 }
 
+// mhm_launch in a process group of its own (tests/support); its output goes
+// to `log`.
 class Launch {
  public:
-  Launch(std::vector<std::string> args, const std::string& log) {
-    args_.push_back(MHM_LAUNCH_BIN);
-    args_.insert(args_.end(), args.begin(), args.end());
-    std::vector<char*> argv;
-    for (auto& a : args_) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    pid_ = ::fork();
-    if (pid_ == 0) {
-      ::prctl(PR_SET_PDEATHSIG, SIGKILL);
-      const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-      ::dup2(fd, 1);
-      ::dup2(fd, 2);
-      ::execv(argv[0], argv.data());
-      ::_exit(127);
-    }
+  Launch(const std::vector<std::string>& args, const std::string& log)
+      : group_(fs::path(log).parent_path().string()), name_(fs::path(log).stem().string()) {
+    fs::remove(log);  // this run's log only
+    group_.start(name_, MHM_LAUNCH_BIN, args);
   }
-  ~Launch() {
-    if (pid_ > 0) {
-      ::kill(pid_, SIGKILL);
-      ::waitpid(pid_, nullptr, 0);
-    }
-  }
-  void signal(int sig) const { ::kill(pid_, sig); }
-  // The exit code, if it ended within `within`.
+  void signal(int sig) { group_.signal(name_, sig); }
+  // The exit code (128 + the signal when killed by one), if it ended within `within`.
   std::optional<int> wait_exit(std::chrono::milliseconds within) {
-    std::optional<int> code;
-    eventually(
-        [&] {
-          int status = 0;
-          if (::waitpid(pid_, &status, WNOHANG) != pid_) return false;
-          pid_ = -1;
-          code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-          return true;
-        },
-        within);
-    return code;
+    const auto e = group_.wait_exit(name_, within);
+    if (!e) return std::nullopt;
+    return e->signal != 0 ? 128 + e->signal : e->code;
   }
 
  private:
-  std::vector<std::string> args_;
-  pid_t pid_{-1};
+  testing::ProcessGroup group_;
+  std::string name_;
 };
 
 std::vector<std::string> plant_args(int domain) {
@@ -228,7 +194,7 @@ CommandResult mhmctl(int domain, const std::vector<std::string>& args) {
   }();
   std::vector<std::string> all{"--domain", std::to_string(domain)};
   all.insert(all.end(), args.begin(), args.end());
-  return run_command(MHM_MHMCTL_BIN, all, scratch, 90s);
+  return run_mhmctl(all, scratch, 90s);
 }
 
 TEST(Launch, WithAStateDirTheNextLaunchResumesTheLibraryAsItWas) {

@@ -1,13 +1,10 @@
 // Agent processes over loopback DDS, each test on its own domain: commands
 // in, reports and status out, a refusal, a malformed command, injected
 // faults, hand-off mirroring between agents, and liveliness lost on a kill.
-#include <fcntl.h>
 #include <signal.h>
-#include <sys/prctl.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <chrono>
+#include <filesystem>
 #include <functional>
 #include <optional>
 #include <set>
@@ -23,6 +20,8 @@
 #include "mhm/wire/qos.hpp"
 #include "mhm/wire/partitions.hpp"
 #include "mhm/wire/topics.hpp"
+#include "eventually.hpp"
+#include "process_group.hpp"
 
 namespace mhm {
 namespace {
@@ -31,67 +30,27 @@ using namespace std::chrono_literals;
 using Clock = std::chrono::steady_clock;
 namespace dds = eprosima::fastdds::dds;
 
-// A child process that cannot outlive the test (PR_SET_PDEATHSIG) and is
-// stopped when the object goes.
+using testing::eventually;
+
+// An agent process in a group of its own (tests/support): it cannot outlive
+// the test and is stopped when the object goes.
 class Process {
  public:
-  Process(const std::string& binary, std::vector<std::string> args, const std::string& log) {
-    args.insert(args.begin(), binary);
-    pid_ = ::fork();
-    if (pid_ == 0) {
-      ::prctl(PR_SET_PDEATHSIG, SIGKILL);
-      const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-      if (fd >= 0) {
-        ::dup2(fd, 1);
-        ::dup2(fd, 2);
-      }
-      std::vector<char*> argv;
-      for (auto& a : args) argv.push_back(a.data());
-      argv.push_back(nullptr);
-      ::execv(binary.c_str(), argv.data());
-      ::_exit(127);
-    }
+  Process(const std::string& binary, const std::vector<std::string>& args, const std::string& name)
+      : group_("/tmp"), name_(name) {
+    std::filesystem::remove(group_.log_path(name));  // this run's log only
+    group_.start(name, binary, args);
   }
-  ~Process() { stop(); }
-  Process(const Process&) = delete;
-  Process& operator=(const Process&) = delete;
-
-  void signal(int sig) const { ::kill(pid_, sig); }
+  void signal(int sig) { group_.signal(name_, sig); }
   void kill_hard() {
     signal(SIGKILL);
-    reap();
-  }
-  // SIGTERM, then SIGKILL if it has not gone within 3 s.
-  void stop() {
-    if (pid_ <= 0) return;
-    signal(SIGTERM);
-    const auto deadline = Clock::now() + 3s;
-    while (Clock::now() < deadline) {
-      if (::waitpid(pid_, nullptr, WNOHANG) == pid_) {
-        pid_ = -1;
-        return;
-      }
-      std::this_thread::sleep_for(10ms);
-    }
-    kill_hard();
+    (void)group_.wait_exit(name_, 3s);
   }
 
  private:
-  void reap() {
-    if (pid_ > 0) ::waitpid(pid_, nullptr, 0);
-    pid_ = -1;
-  }
-  pid_t pid_{-1};
+  testing::ProcessGroup group_;
+  std::string name_;
 };
-
-bool eventually(const std::function<bool()>& cond, std::chrono::milliseconds within) {
-  const auto deadline = Clock::now() + within;
-  while (Clock::now() < deadline) {
-    if (cond()) return true;
-    std::this_thread::sleep_for(5ms);
-  }
-  return cond();
-}
 
 std::string plant_file() { return MHM_PLANT_YAML; }
 std::string agent_binary(const std::string& kind) { return std::string(MHM_AGENTS_DIR) + "/mhm_" + kind; }
@@ -118,10 +77,9 @@ class Bench {
     std::vector<std::string> args{"--config", plant_file(), "--domain", std::to_string(domain_), "--time-scale",
                                   "50"};
     args.insert(args.end(), extra.begin(), extra.end());
-    std::string log = "/tmp/mhm_agents_test_" + std::to_string(domain_) + "_" + kind;
-    for (const auto& e : extra) log += "_" + e;
-    log += ".log";
-    return std::make_unique<Process>(agent_binary(kind), args, log);
+    std::string name = "mhm_agents_test_" + std::to_string(domain_) + "_" + kind;
+    for (const auto& e : extra) name += "_" + e;
+    return std::make_unique<Process>(agent_binary(kind), args, name);
   }
 
   // Waits until `n` agent processes read our commands.

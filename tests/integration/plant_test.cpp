@@ -195,10 +195,9 @@ TEST_F(PlantTest, MhmctlGivesTheRightReasonForEveryRejection) {
   refused({"cancel", "--request", "987654"}, "unknown_request");
 
   // No manager on another domain: a clear error and its own exit code.
-  const auto lonely = run_command(MHM_MHMCTL_BIN,
-                                  {"--domain", std::to_string((plant_->domain() + 100) % 232 + 1), "--timeout", "1",
-                                   "status"},
-                                  plant_->processes().log_dir());
+  const auto lonely = run_mhmctl(
+      {"--domain", std::to_string((plant_->domain() + 100) % 232 + 1), "--timeout", "1", "status"},
+      plant_->processes().log_dir());
   EXPECT_EQ(lonely.code, 3);
   EXPECT_NE(lonely.err.find("no plant snapshot"), std::string::npos) << lonely.err;
 }

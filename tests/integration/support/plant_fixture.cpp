@@ -201,7 +201,7 @@ std::optional<wire::RequestStatus> Plant::wait_for(std::uint64_t id, core::Reque
 CommandResult Plant::mhmctl(const std::vector<std::string>& args) {
   std::vector<std::string> all{"--domain", std::to_string(domain_), "--transport", "udp", "--timeout", "10"};
   all.insert(all.end(), args.begin(), args.end());
-  return run_command(MHM_MHMCTL_BIN, all, dir_);
+  return run_mhmctl(all, dir_);
 }
 
 std::optional<wire::PlantSnapshot> Plant::fresh_snapshot(std::chrono::seconds timeout) {

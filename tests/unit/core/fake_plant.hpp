@@ -18,7 +18,7 @@
 #include "mhm/core/manager.hpp"
 #include "mhm/core/timing.hpp"
 
-namespace mhm::test {
+namespace mhm::testing {
 
 using namespace mhm::core;
 
@@ -170,4 +170,4 @@ inline RequestId accepted(const Result<RequestId>& r) {
   return std::get<RequestId>(r);
 }
 
-}  // namespace mhm::test
+}  // namespace mhm::testing

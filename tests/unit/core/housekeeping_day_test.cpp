@@ -12,7 +12,7 @@
 #include "fake_plant.hpp"
 #include "mhm/core/housekeeper.hpp"
 
-namespace mhm::test {
+namespace mhm::testing {
 namespace {
 
 PlantConfig day_config() {
@@ -102,4 +102,4 @@ TEST(HousekeepingDay, UserWorkComesFirst) {
 }
 
 }  // namespace
-}  // namespace mhm::test
+}  // namespace mhm::testing

@@ -7,7 +7,7 @@
 
 #include "fake_plant.hpp"
 
-namespace mhm::test {
+namespace mhm::testing {
 namespace {
 
 TimeUs secs(double s) { return from_seconds(s); }
@@ -387,9 +387,9 @@ TEST(Manager, MaintenanceTakesAPlayerOutAndBack) {
 }
 
 }  // namespace
-}  // namespace mhm::test
+}  // namespace mhm::testing
 
-namespace mhm::test {
+namespace mhm::testing {
 namespace {
 
 TEST(Manager, RequestsSayWhatTheyWaitForAndGoOnWhenItIsBack) {
@@ -413,4 +413,4 @@ TEST(Manager, RequestsSayWhatTheyWaitForAndGoOnWhenItIsBack) {
 }
 
 }  // namespace
-}  // namespace mhm::test
+}  // namespace mhm::testing

@@ -1,9 +1,10 @@
 # Simulator building blocks: engine, devices, workloads (label unit).
-mhm_gtest(sim_engine_test LABEL unit SOURCES engine_test.cpp LIBS mhm_sim_engine TIMEOUT 30)
-mhm_gtest(sim_devices_test LABEL unit SOURCES devices_test.cpp LIBS mhm_sim_devices TIMEOUT 30)
-mhm_gtest(sim_workload_test LABEL unit SOURCES workload_test.cpp clientele_test.cpp LIBS mhm_sim_workloads TIMEOUT 30)
-target_compile_definitions(sim_workload_test PRIVATE
-  MHM_WORKLOADS_DIR="${PROJECT_SOURCE_DIR}/sim/workloads")
+mhm_gtest(sim_engine_test LABEL unit SOURCES sim_engine_test.cpp LIBS mhm_sim_engine TIMEOUT 30)
+mhm_gtest(sim_devices_test LABEL unit SOURCES sim_devices_test.cpp LIBS mhm_sim_devices TIMEOUT 30)
+foreach(t sim_workload_test sim_clientele_test)
+  mhm_gtest(${t} LABEL unit SOURCES ${t}.cpp LIBS mhm_sim_workloads TIMEOUT 30)
+  target_compile_definitions(${t} PRIVATE MHM_WORKLOADS_DIR="${PROJECT_SOURCE_DIR}/sim/workloads")
+endforeach()
 if(TARGET mhm_sim_simulation)
-  mhm_gtest(sim_lower_bound_test LABEL unit SOURCES lower_bound_test.cpp LIBS mhm_sim_simulation TIMEOUT 30)
+  mhm_gtest(sim_lower_bound_test LABEL unit SOURCES sim_lower_bound_test.cpp LIBS mhm_sim_simulation TIMEOUT 30)
 endif()

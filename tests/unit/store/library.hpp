@@ -13,7 +13,7 @@
 #include "mhm/store/store.hpp"
 #include "mhm/store/store_outputs.hpp"
 
-namespace mhm::test {
+namespace mhm::testing {
 
 class Library {
  public:
@@ -87,4 +87,4 @@ class Library {
   int starts_{0};
 };
 
-}  // namespace mhm::test
+}  // namespace mhm::testing

@@ -6,7 +6,7 @@
 
 #include "mhm/core/manager.hpp"
 
-namespace mhm::test {
+namespace mhm::testing {
 
 inline void expect_same_request(const core::RequestStatus& a, const core::RequestStatus& b) {
   EXPECT_EQ(a.id, b.id);
@@ -50,4 +50,4 @@ inline void expect_same(const core::PersistedState& a, const core::PersistedStat
   EXPECT_EQ(a.uncertain, b.uncertain);
 }
 
-}  // namespace mhm::test
+}  // namespace mhm::testing

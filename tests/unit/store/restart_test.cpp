@@ -15,7 +15,7 @@
 #include "library.hpp"
 #include "temp_dir.hpp"
 
-namespace mhm::test {
+namespace mhm::testing {
 namespace {
 
 constexpr int kUsers = 20;
@@ -453,9 +453,9 @@ TEST(Audit, ADiscNoAgentHasIsListedMissingAndStaysUncertain) {
 }
 
 }  // namespace
-}  // namespace mhm::test
+}  // namespace mhm::testing
 
-namespace mhm::test {
+namespace mhm::testing {
 namespace {
 
 TEST(AgentDeath, RequestsQueuedWhileTheMatrixIsDeadAreServedWhenItIsBack) {
@@ -480,9 +480,9 @@ TEST(AgentDeath, RequestsQueuedWhileTheMatrixIsDeadAreServedWhenItIsBack) {
 }
 
 }  // namespace
-}  // namespace mhm::test
+}  // namespace mhm::testing
 
-namespace mhm::test {
+namespace mhm::testing {
 namespace {
 
 TEST(Restart, ActionIdsGoOnFromTheStoreSoALateReportMatchesNoNewAction) {
@@ -509,4 +509,4 @@ TEST(Restart, ActionIdsGoOnFromTheStoreSoALateReportMatchesNoNewAction) {
 }
 
 }  // namespace
-}  // namespace mhm::test
+}  // namespace mhm::testing

@@ -18,7 +18,7 @@
 #include "persisted_eq.hpp"
 #include "temp_dir.hpp"
 
-namespace mhm::test {
+namespace mhm::testing {
 namespace {
 
 std::unique_ptr<store::Store> open_store(const std::string& path, const PlantConfig& cfg,
@@ -310,4 +310,4 @@ TEST(Store, HistoryOfEndedRequestsIsBounded) {
 }
 
 }  // namespace
-}  // namespace mhm::test
+}  // namespace mhm::testing

@@ -6,7 +6,7 @@
 
 #include <unistd.h>
 
-namespace mhm::test {
+namespace mhm::testing {
 
 class TempDir {
  public:
@@ -26,4 +26,4 @@ class TempDir {
   std::filesystem::path path_;
 };
 
-}  // namespace mhm::test
+}  // namespace mhm::testing

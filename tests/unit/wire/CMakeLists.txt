@@ -1,4 +1,5 @@
-mhm_gtest(mhm_wire_test LABEL unit
-  SOURCES convert_test.cpp qos_test.cpp cli_test.cpp agent_status_test.cpp
-  LIBS mhm_wire)
-target_compile_definitions(mhm_wire_test PRIVATE MHM_PLANT_YAML="${PROJECT_SOURCE_DIR}/launch/plant.yaml")
+# The wire types, their conversions, QoS and the command-line helpers (label unit).
+foreach(t convert_test qos_test cli_test agent_status_test)
+  mhm_gtest(${t} LABEL unit SOURCES ${t}.cpp LIBS mhm_wire)
+  target_compile_definitions(${t} PRIVATE MHM_PLANT_YAML="${PROJECT_SOURCE_DIR}/launch/plant.yaml")
+endforeach()

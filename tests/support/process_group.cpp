@@ -6,9 +6,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include <fstream>
 #include <functional>
-#include <sstream>
 #include <stdexcept>
 #include <thread>
 
@@ -47,13 +45,6 @@ pid_t spawn(pid_t group, const std::string& out_path, const std::string& err_pat
 }
 
 }  // namespace
-
-std::string read_text(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 pid_t ProcessGroup::start(const std::string& name, const std::string& binary, const std::vector<std::string>& args) {
   const pid_t pid = spawn(group_, log_path(name), log_path(name), binary, args);
@@ -134,6 +125,16 @@ CommandResult run_command(const std::string& binary, const std::vector<std::stri
   r.out = read_text(stem + ".out");
   r.err = read_text(stem + ".err");
   return r;
+}
+
+CommandResult run_mhmctl(const std::vector<std::string>& args, const std::string& scratch_dir,
+                         std::chrono::seconds timeout) {
+#ifdef MHM_MHMCTL_BIN
+  return run_command(MHM_MHMCTL_BIN, args, scratch_dir, timeout);
+#else
+  (void)args, (void)scratch_dir, (void)timeout;
+  return CommandResult{.code = 127, .out = "", .err = "mhmctl is not built"};
+#endif
 }
 
 int domain_for(const std::string& test_name) {

@@ -11,6 +11,8 @@
 #include <string>
 #include <vector>
 
+#include "logs.hpp"
+
 namespace mhm::testing {
 
 struct ChildExit {
@@ -54,9 +56,6 @@ class ProcessGroup {
   std::vector<Child> children_;
 };
 
-// A whole file ("" when there is none): a process's log, for a check or a failure message.
-std::string read_text(const std::string& path);
-
 // Runs a command to its end (killed after `timeout`), capturing its output.
 struct CommandResult {
   int code{-1};
@@ -65,6 +64,9 @@ struct CommandResult {
 };
 CommandResult run_command(const std::string& binary, const std::vector<std::string>& args,
                           const std::string& scratch_dir, std::chrono::seconds timeout = std::chrono::seconds(30));
+// mhmctl with `args` (its domain and transport among them), run to its end.
+CommandResult run_mhmctl(const std::vector<std::string>& args, const std::string& scratch_dir,
+                         std::chrono::seconds timeout = std::chrono::seconds(30));
 
 // Domain id for a test: derived from its name and the pid, in 1..232, so
 // parallel tests (and other sessions' tests) rarely meet.

@@ -1,0 +1,9 @@
+# The one test support library (mhm_test_support): process groups that never
+# outlive a test, `eventually`, log reading, commands and mhmctl run to their
+# end, and a domain of each test's own. Tests of real processes link it.
+add_library(mhm_test_support STATIC process_group.cpp logs.cpp)
+target_include_directories(mhm_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+if(TARGET mhmctl)
+  target_compile_definitions(mhm_test_support PRIVATE MHM_MHMCTL_BIN="$<TARGET_FILE:mhmctl>")
+endif()
+mhm_target(mhm_test_support)

@@ -1,0 +1,3 @@
+# The DDS adapter driven by hand (no participant, no process): label unit.
+mhm_gtest(adapter_test LABEL unit SOURCES adapter_test.cpp LIBS mhm_manager_dds TIMEOUT 30)
+mhm_gtest(agent_directory_test LABEL unit SOURCES agent_directory_test.cpp LIBS mhm_manager_dds TIMEOUT 30)
