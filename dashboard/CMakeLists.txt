@@ -1,15 +1,12 @@
-# The operator's dashboard: the plant's geometry (pure, Eigen), the view built
-# from the plant's samples (no DDS), and the mhm_dashboard process (DDS +
-# HTTP, cpp-httplib) serving the page of web/, built in.
-add_library(mhm_geometry STATIC src/geometry.cpp)
-target_include_directories(mhm_geometry PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(mhm_geometry PUBLIC mhm_core Eigen3::Eigen)
-mhm_target(mhm_geometry)
+# The operator's dashboard: the view built from the plant's samples (no DDS)
+# and drawn with the core's plant geometry (core::PlantGeometry), and the
+# mhm_dashboard process (DDS + HTTP, cpp-httplib) serving the page of web/,
+# built in.
 
 add_library(mhm_dashboard_view STATIC src/plant_view.cpp src/token.cpp)
 target_include_directories(mhm_dashboard_view PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                               PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(mhm_dashboard_view PUBLIC mhm_geometry mhm_wire nlohmann_json::nlohmann_json)
+target_link_libraries(mhm_dashboard_view PUBLIC mhm_core mhm_wire nlohmann_json::nlohmann_json)
 mhm_target(mhm_dashboard_view)
 
 file(GLOB web_files CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/web/*)

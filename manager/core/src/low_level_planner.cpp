@@ -109,7 +109,7 @@ void LowLevelPlanner::expand(TaskId t, const Route& r, DiscId d, TimeUs now) {
       break;
     }
     case PlaceKind::CarouselSlot: {
-      const NodeId rot = rotate(t, port_angle(cfg_, r.source.index, a), now);
+      const NodeId rot = rotate(t, timing_.geometry().port_angle_deg(r.source.index, a), now);
       move(t, a, cl, now);
       hand(t, ActionKind::Pick, a, r.source, d, {rot}, now);
       break;
@@ -122,10 +122,10 @@ void LowLevelPlanner::expand(TaskId t, const Route& r, DiscId d, TimeUs now) {
     // The carousel hand-off: an empty slot aligned with column a, place,
     // rotate it to column b, pick. Gripper b travels meanwhile.
     b = r.to_column;
-    const NodeId rot1 = rotate(t, port_angle(cfg_, r.slot, a), now);
+    const NodeId rot1 = rotate(t, timing_.geometry().port_angle_deg(r.slot, a), now);
     move(t, a, cl, now);
     hand(t, ActionKind::Place, a, slot_place(r.slot), d, {rot1}, now);
-    const NodeId rot2 = rotate(t, port_angle(cfg_, r.slot, b), now);
+    const NodeId rot2 = rotate(t, timing_.geometry().port_angle_deg(r.slot, b), now);
     move(t, b, cl, now);
     hand(t, ActionKind::Pick, b, slot_place(r.slot), d, {rot2}, now);
   }

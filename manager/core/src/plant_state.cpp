@@ -54,7 +54,7 @@ int PlantState::post_player(PostId post) const {
 int PlantState::aligned_slot(int column) const {
   if (column < 0 || column >= columns_) return -1;
   for (int k = 0; k < slots(); ++k) {
-    const double delta = TimingModel::angle_delta(column_angle_[ix(column)],
+    const double delta = PlantGeometry::angle_delta(column_angle_[ix(column)],
                                                   slot_angle_[ix(k)] + carousel_angle_);
     if (std::abs(delta) < kAlignToleranceDeg) return k;
   }

@@ -72,7 +72,7 @@ int RouteEstimator::empty_slot_nearest(int column) const {
   TimeUs best_t = kNever;
   for (int k = 0; k < plan_.predicted().slots(); ++k) {
     if (plan_.predicted().slot(k) != kNoDisc) continue;
-    const TimeUs t = timing_.rotate(plan_.predicted().carousel_angle(), port_angle(cfg_, k, column));
+    const TimeUs t = timing_.rotate(plan_.predicted().carousel_angle(), timing_.geometry().port_angle_deg(k, column));
     if (t < best_t) best = k, best_t = t;
   }
   return best;
@@ -92,7 +92,7 @@ double RouteEstimator::acquire_s(int column, const Place& src, int& at_level) co
       return to_seconds(timing_.move(g, at_level) + timing_.pick());
     case PlaceKind::CarouselSlot: {
       at_level = cl;
-      const TimeUs rot = timing_.rotate(plan_.predicted().carousel_angle(), port_angle(cfg_, src.index, column));
+      const TimeUs rot = timing_.rotate(plan_.predicted().carousel_angle(), timing_.geometry().port_angle_deg(src.index, column));
       return to_seconds(std::max(rot, timing_.move(g, cl)) + timing_.pick());
     }
     case PlaceKind::Gripper:
@@ -107,10 +107,10 @@ void RouteEstimator::finish_estimate(Route& r, double acquired_s, int level) con
   const int cl = cfg_.column.carousel_level;
   double t = acquired_s;
   if (r.to_column != r.column) {
-    const TimeUs rot1 = timing_.rotate(plan_.predicted().carousel_angle(), port_angle(cfg_, r.slot, r.column));
+    const TimeUs rot1 = timing_.rotate(plan_.predicted().carousel_angle(), timing_.geometry().port_angle_deg(r.slot, r.column));
     t = std::max(t + to_seconds(timing_.move(level, cl)), to_seconds(rot1)) +
         to_seconds(timing_.place());
-    t += to_seconds(timing_.rotate(port_angle(cfg_, r.slot, r.column), port_angle(cfg_, r.slot, r.to_column)));
+    t += to_seconds(timing_.rotate(timing_.geometry().port_angle_deg(r.slot, r.column), timing_.geometry().port_angle_deg(r.slot, r.to_column)));
     const TimeUs approach = timing_.move(plan_.predicted().gripper_level(r.to_column), cl);
     t = std::max(t, to_seconds(approach)) + to_seconds(timing_.pick());
     level = cl;

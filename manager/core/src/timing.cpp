@@ -16,7 +16,8 @@ TimeUs duration_us(double seconds) {
 }  // namespace
 
 TimingModel::TimingModel(const PlantConfig& cfg)
-    : gripper_(cfg.gripper),
+    : geometry_(cfg),
+      gripper_(cfg.gripper),
       carousel_(cfg.carousel),
       pick_(duration_us(cfg.gripper.pick_s)),
       place_(duration_us(cfg.gripper.place_s)),
@@ -33,20 +34,13 @@ double TimingModel::trapezoid_s(double distance, double v_max, double a_max) {
 }
 
 TimeUs TimingModel::move(int from_level, int to_level) const {
-  const double distance = std::abs(to_level - from_level) * gripper_.shelf_pitch_m;
+  const double distance = geometry_.travel_m(from_level, to_level);
   return duration_us(trapezoid_s(distance, gripper_.v_max_m_s, gripper_.a_max_m_s2));
 }
 
 TimeUs TimingModel::rotate(double from_deg, double to_deg) const {
-  const double distance = std::abs(angle_delta(from_deg, to_deg));
+  const double distance = std::abs(PlantGeometry::angle_delta(from_deg, to_deg));
   return duration_us(trapezoid_s(distance, carousel_.v_max_deg_s, carousel_.a_max_deg_s2));
-}
-
-double TimingModel::angle_delta(double from_deg, double to_deg) {
-  double delta = std::fmod(to_deg - from_deg, 360.0);  // in (-360, 360)
-  if (delta > 180.0) delta -= 360.0;
-  if (delta <= -180.0) delta += 360.0;
-  return delta;
 }
 
 }  // namespace mhm::core

@@ -129,7 +129,7 @@ class LinearElementDevice final : public SimulatedDevice {
       case PlaceKind::CarouselSlot: {
         if (p.index < 0 || p.index >= cfg.carousel.slots) return core::to_string(p) + " is not a carousel slot";
         if (plant.carousel_rotating) return "the carousel is rotating";
-        const double delta = core::TimingModel::angle_delta(
+        const double delta = core::PlantGeometry::angle_delta(
             cfg.column_angle_deg(column()), cfg.slot_angle_deg(p.index) + plant.truth.carousel_angle());
         if (std::abs(delta) >= kAlignToleranceDeg)
           return "slot " + std::to_string(p.index) + " is not aligned with column " + std::to_string(column()) +

@@ -73,15 +73,15 @@ TEST(TimingRotate, GoesTheShortWayRound) {
 }
 
 TEST(TimingRotate, AngleDeltaIsSignedAndHalfOpen) {
-  EXPECT_DOUBLE_EQ(TimingModel::angle_delta(350, 10), 20.0);
-  EXPECT_DOUBLE_EQ(TimingModel::angle_delta(10, 350), -20.0);
-  EXPECT_DOUBLE_EQ(TimingModel::angle_delta(0, 190), -170.0);
-  EXPECT_DOUBLE_EQ(TimingModel::angle_delta(0, 180), 180.0);
-  EXPECT_DOUBLE_EQ(TimingModel::angle_delta(180, 0), 180.0);  // -180 is outside (-180, 180]
-  EXPECT_DOUBLE_EQ(TimingModel::angle_delta(0, -180), 180.0);
-  EXPECT_DOUBLE_EQ(TimingModel::angle_delta(0, 540), 180.0);
-  EXPECT_DOUBLE_EQ(TimingModel::angle_delta(720, 0), 0.0);
-  EXPECT_DOUBLE_EQ(TimingModel::angle_delta(-30, 30), 60.0);
+  EXPECT_DOUBLE_EQ(PlantGeometry::angle_delta(350, 10), 20.0);
+  EXPECT_DOUBLE_EQ(PlantGeometry::angle_delta(10, 350), -20.0);
+  EXPECT_DOUBLE_EQ(PlantGeometry::angle_delta(0, 190), -170.0);
+  EXPECT_DOUBLE_EQ(PlantGeometry::angle_delta(0, 180), 180.0);
+  EXPECT_DOUBLE_EQ(PlantGeometry::angle_delta(180, 0), 180.0);  // -180 is outside (-180, 180]
+  EXPECT_DOUBLE_EQ(PlantGeometry::angle_delta(0, -180), 180.0);
+  EXPECT_DOUBLE_EQ(PlantGeometry::angle_delta(0, 540), 180.0);
+  EXPECT_DOUBLE_EQ(PlantGeometry::angle_delta(720, 0), 0.0);
+  EXPECT_DOUBLE_EQ(PlantGeometry::angle_delta(-30, 30), 60.0);
 }
 
 TEST(TimingFixed, DurationsComeFromTheConfigInMicroseconds) {

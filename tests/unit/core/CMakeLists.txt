@@ -16,3 +16,4 @@ mhm_gtest(route_estimator_test LABEL unit SOURCES route_estimator_test.cpp LIBS 
 mhm_gtest(reconciler_test LABEL unit SOURCES reconciler_test.cpp LIBS mhm_core)
 mhm_gtest(request_book_test LABEL unit SOURCES request_book_test.cpp LIBS mhm_core)
 mhm_gtest(recovery_parts_test LABEL unit SOURCES recovery_parts_test.cpp LIBS mhm_core)
+mhm_gtest(plant_geometry_test LABEL unit SOURCES plant_geometry_test.cpp LIBS mhm_core)

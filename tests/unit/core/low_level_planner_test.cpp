@@ -66,8 +66,8 @@ TEST_F(LowLevelPlannerTest, ACarouselTransferHandsTheDiscOverAtThePorts) {
   };
   EXPECT_TRUE(has_parent(4, 2));
   EXPECT_TRUE(has_parent(7, 5));
-  EXPECT_DOUBLE_EQ(n[2]->action.angle_deg, port_angle(cfg, 0, a));
-  EXPECT_DOUBLE_EQ(n[5]->action.angle_deg, port_angle(cfg, 0, b));
+  EXPECT_DOUBLE_EQ(n[2]->action.angle_deg, timing.geometry().port_angle_deg(0, a));
+  EXPECT_DOUBLE_EQ(n[5]->action.angle_deg, timing.geometry().port_angle_deg(0, b));
   EXPECT_EQ(n[12]->action.post, post);
 
   EXPECT_TRUE(notes.texts.empty());  // the predicted state took every action

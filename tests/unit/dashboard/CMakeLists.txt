@@ -1,7 +1,6 @@
-# The dashboard's geometry and its view of the plant, without DDS (label unit).
+# The dashboard's view of the plant, without DDS (label unit); the geometry
+# it draws is the core's (tests/unit/core/plant_geometry_test.cpp).
 if(TARGET mhm_dashboard_view)
-  foreach(t geometry_test plant_view_test)
-    mhm_gtest(${t} LABEL unit SOURCES ${t}.cpp LIBS mhm_dashboard_view TIMEOUT 30)
-    target_include_directories(${t} PRIVATE ${PROJECT_SOURCE_DIR}/dashboard/src)
-  endforeach()
+  mhm_gtest(plant_view_test LABEL unit SOURCES plant_view_test.cpp LIBS mhm_dashboard_view TIMEOUT 30)
+  target_include_directories(plant_view_test PRIVATE ${PROJECT_SOURCE_DIR}/dashboard/src)
 endif()

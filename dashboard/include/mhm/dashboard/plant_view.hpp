@@ -24,8 +24,8 @@
 #include <vector>
 
 #include "mhm/core/config.hpp"
+#include "mhm/core/plant_geometry.hpp"
 #include "mhm/core/types.hpp"
-#include "mhm/dashboard/geometry.hpp"
 #include "mhm/wire/types.hpp"
 
 namespace mhm::dashboard {
@@ -83,7 +83,7 @@ class PlantView {
   nlohmann::json figures_json() const;
 
   core::PlantConfig cfg_;
-  PlantGeometry geometry_;
+  core::PlantGeometry geometry_;
   double time_scale_;
   std::optional<wire::PlantSnapshot> snapshot_;
   WallClock::time_point snapshot_at_{};

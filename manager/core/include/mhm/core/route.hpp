@@ -4,8 +4,6 @@
 // estimator proposes it and times it; the low-level planner expands it into
 // elementary actions.
 
-#include <cmath>
-
 #include "mhm/core/config.hpp"
 #include "mhm/core/types.hpp"
 
@@ -20,11 +18,5 @@ struct Route {
   int slot{-1};          // carousel slot used for a transfer
   double estimate_s{0};
 };
-
-// The carousel angle that brings `slot` to `column`'s port, in [0, 360).
-inline double port_angle(const PlantConfig& cfg, int slot, int column) {
-  const double a = std::fmod(cfg.column_angle_deg(column) - cfg.slot_angle_deg(slot), 360.0);
-  return a < 0 ? a + 360.0 : a;
-}
 
 }  // namespace mhm::core

@@ -1,8 +1,10 @@
 #pragma once
-// Duration of every elementary action, from the config. The planner uses it
-// to estimate, the simulated devices to decide how long they really take.
+// Duration of every elementary action, from the config and the plant's
+// geometry (a gripper's travel, the carousel's turns). The planner uses it to
+// estimate, the simulated devices to decide how long they really take.
 
 #include "mhm/core/config.hpp"
+#include "mhm/core/plant_geometry.hpp"
 #include "mhm/core/types.hpp"
 
 namespace mhm::core {
@@ -22,11 +24,11 @@ class TimingModel {
   TimeUs play() const { return 0; }
   TimeUs connect() const { return connect_; }
 
-  // Shortest signed angular distance from -> to, in (-180, 180].
-  static double angle_delta(double from_deg, double to_deg);
+  const PlantGeometry& geometry() const { return geometry_; }
 
  private:
   static double trapezoid_s(double distance, double v_max, double a_max);
+  PlantGeometry geometry_;
   GripperSpec gripper_;
   CarouselSpec carousel_;
   TimeUs pick_, place_, load_, eject_, connect_;

@@ -1,15 +1,17 @@
-// The plant's geometry seen from above (label unit).
-#include "mhm/dashboard/geometry.hpp"
+// The plant's geometry: the timing model's distances and angles, and the
+// plant seen from above as the dashboard draws it.
+#include "mhm/core/plant_geometry.hpp"
+#include "mhm/core/timing.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-namespace mhm::dashboard {
+namespace mhm::core {
 namespace {
 
 TEST(PlantGeometry, FiveColumnsStandSeventyTwoDegreesApart) {
-  const core::PlantConfig cfg;  // 5 columns
+  const PlantConfig cfg;  // 5 columns
   const PlantGeometry g(cfg);
   for (int c = 0; c < cfg.columns; ++c) {
     const auto d = g.direction(c);
@@ -20,7 +22,7 @@ TEST(PlantGeometry, FiveColumnsStandSeventyTwoDegreesApart) {
 }
 
 TEST(PlantGeometry, LevelsGoOutwardsAPitchApartFromThePort) {
-  const core::PlantConfig cfg;  // carousel level -1, shelves 0..99, players 100..102
+  const PlantConfig cfg;  // carousel level -1, shelves 0..99, players 100..102
   const PlantGeometry g(cfg);
   EXPECT_LT(g.port_position(2).norm(), g.level_position(2, cfg.column.carousel_level).norm());
   EXPECT_NEAR(g.radius_of_level(1) - g.radius_of_level(0), cfg.gripper.shelf_pitch_m, 1e-12);
@@ -31,7 +33,7 @@ TEST(PlantGeometry, LevelsGoOutwardsAPitchApartFromThePort) {
 }
 
 TEST(PlantGeometry, SlotsTurnWithTheCarousel) {
-  const core::PlantConfig cfg;  // 10 slots, 36 degrees apart
+  const PlantConfig cfg;  // 10 slots, 36 degrees apart
   const PlantGeometry g(cfg);
   EXPECT_TRUE(g.slot_position(0, 36.0).isApprox(g.slot_position(1, 0.0), 1e-12));
   EXPECT_EQ(g.slot_at_port(0, 0.0), 0);
@@ -40,5 +42,26 @@ TEST(PlantGeometry, SlotsTurnWithTheCarousel) {
   EXPECT_EQ(g.slot_at_port(0, 18.0), -1);  // between two slots
 }
 
+// The timing model's distances and angles are the geometry's, and the slot
+// the planner turns to a port is the one the dashboard draws there.
+TEST(PlantGeometry, TravelsAndTurnsAreTheTimingModels) {
+  const PlantConfig cfg;
+  const PlantGeometry g(cfg);
+  const TimingModel timing(cfg);
+  EXPECT_DOUBLE_EQ(g.travel_m(10, 30), 20 * cfg.gripper.shelf_pitch_m);
+  EXPECT_DOUBLE_EQ(g.travel_m(30, 10), g.travel_m(10, 30));
+  EXPECT_EQ(timing.move(10, 30), timing.move(30, 10));
+  EXPECT_GT(timing.move(10, 30), timing.move(10, 20));
+  EXPECT_DOUBLE_EQ(g.port_angle_deg(0, 1), g.column_angle_deg(1));
+  for (int slot = 0; slot < cfg.carousel.slots; ++slot)
+    for (int c = 0; c < cfg.columns; ++c) {
+      const double a = g.port_angle_deg(slot, c);
+      EXPECT_GE(a, 0.0);
+      EXPECT_LT(a, 360.0);
+      EXPECT_EQ(g.slot_at_port(c, a), slot) << "slot " << slot << " column " << c;
+    }
+  EXPECT_EQ(timing.rotate(0, g.port_angle_deg(0, 1)), timing.rotate(g.port_angle_deg(0, 1), 0));
+}
+
 }  // namespace
-}  // namespace mhm::dashboard
+}  // namespace mhm::core
