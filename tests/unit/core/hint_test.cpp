@@ -9,7 +9,7 @@
 
 #include "fake_plant.hpp"
 
-namespace mhm::test {
+namespace mhm::testing {
 namespace {
 
 TimeUs secs(double s) { return from_seconds(s); }
@@ -209,4 +209,4 @@ TEST(Hints, AreIgnoredWhileTheColumnServesARequest) {
 }
 
 }  // namespace
-}  // namespace mhm::test
+}  // namespace mhm::testing
