@@ -60,8 +60,7 @@ void BM_ManagerPlay(benchmark::State& state, const char* policy) {
   Manager manager(cfg, out, 0);
   // Nothing ever reports, so after the first delivery of each column every
   // request waits as a pending macro action.
-  for (DiscId d = 0; d < cfg.columns * (n + 1); ++d)
-    (void)manager.play(PlayRequest{"u" + std::to_string(d), d, d}, 0);
+  for (DiscId d = 0; d < cfg.columns * (n + 1); ++d) (void)manager.play(PlayRequest{"u" + std::to_string(d), d, d}, 0);
   const DiscId extra = cfg.discs - 1;
   TimeUs now = 1;
   for (auto _ : state) {

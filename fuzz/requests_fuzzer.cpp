@@ -41,11 +41,16 @@ class Input {
   }
   double real() {
     switch (byte() % 6) {
-      case 0: return -1.0;
-      case 1: return 0.0;
-      case 2: return 1e308;
-      case 3: return __builtin_nan("");
-      default: return byte() / 16.0;
+      case 0:
+        return -1.0;
+      case 1:
+        return 0.0;
+      case 2:
+        return 1e308;
+      case 3:
+        return __builtin_nan("");
+      default:
+        return byte() / 16.0;
     }
   }
 
@@ -84,11 +89,21 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   for (int ops = 0; !in.empty() && ops < 2000; ++ops) {
     switch (in.byte() % 12) {
       case 0:
-      case 1: (void)m.play({in.text(), in.id(), in.id()}, now); break;
-      case 2: (void)m.stop(in.text(), now); break;
-      case 3: (void)m.cancel(static_cast<RequestId>(in.id()), now); break;
-      case 4: (void)m.abandon(static_cast<RequestId>(in.id()), now); break;
-      case 5: (void)m.set_priority(in.text(), in.real(), now); break;
+      case 1:
+        (void)m.play({in.text(), in.id(), in.id()}, now);
+        break;
+      case 2:
+        (void)m.stop(in.text(), now);
+        break;
+      case 3:
+        (void)m.cancel(static_cast<RequestId>(in.id()), now);
+        break;
+      case 4:
+        (void)m.abandon(static_cast<RequestId>(in.id()), now);
+        break;
+      case 5:
+        (void)m.set_priority(in.text(), in.real(), now);
+        break;
       case 6:
       case 7:
         if (!out.sent.empty()) {  // the oldest command ends, well or not
@@ -98,10 +113,18 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
           m.on_report({a.id, a.agent, ok, ok ? "" : in.text()}, now);
         }
         break;
-      case 8: m.on_report({static_cast<ActionId>(in.id()), agent_of(in), in.byte() % 2 == 0, in.text()}, now); break;
-      case 9: m.on_agent_alive(agent_of(in), in.byte() % 2 == 0, now); break;
-      case 10: m.set_in_service(agent_of(in), in.byte() % 2 == 0, now); break;
-      case 11: (void)m.audit(m.current_state(), in.byte() % 2 == 0, now); break;
+      case 8:
+        m.on_report({static_cast<ActionId>(in.id()), agent_of(in), in.byte() % 2 == 0, in.text()}, now);
+        break;
+      case 9:
+        m.on_agent_alive(agent_of(in), in.byte() % 2 == 0, now);
+        break;
+      case 10:
+        m.set_in_service(agent_of(in), in.byte() % 2 == 0, now);
+        break;
+      case 11:
+        (void)m.audit(m.current_state(), in.byte() % 2 == 0, now);
+        break;
     }
     now += static_cast<TimeUs>(in.byte()) * 100'000;
     if (m.next_wakeup() <= now) m.tick(now);

@@ -87,8 +87,7 @@ class Listener final : public dds::DataReaderListener {
   void take_statuses(dds::DataReader* reader) {
     wire::AgentStatus sample;
     dds::SampleInfo info;
-    while (reader->take_next_sample(&sample, &info) ==
-           eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+    while (reader->take_next_sample(&sample, &info) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
       std::lock_guard lock(inbox_.mutex);
       if (info.valid_data) {
         key_of_[info.instance_handle] = {sample.kind(), sample.index()};
@@ -123,10 +122,8 @@ json action_reply(bool ok, const std::string& reason, const std::string& text = 
 }
 
 // Turns a page's action into a manager request, or says why it cannot.
-std::variant<wire::UserRequest, std::string> request_of(const json& a,
-                                                        const core::PlantConfig& cfg) {
-  if (!a.is_object() || !a.contains("kind") || !a["kind"].is_string())
-    return std::string("no \"kind\" in the action");
+std::variant<wire::UserRequest, std::string> request_of(const json& a, const core::PlantConfig& cfg) {
+  if (!a.is_object() || !a.contains("kind") || !a["kind"].is_string()) return std::string("no \"kind\" in the action");
   const auto kind = a["kind"].get<std::string>();
   if (kind == "audit") return clients::audit_request();
   if (kind == "cancel") {
@@ -135,8 +132,7 @@ std::variant<wire::UserRequest, std::string> request_of(const json& a,
     return clients::cancel_request(a["request"].get<std::uint64_t>());
   }
   if (kind == "service") {
-    if (!a.contains("agent") || !a["agent"].is_string() || !a.contains("in_service") ||
-        !a["in_service"].is_boolean())
+    if (!a.contains("agent") || !a["agent"].is_string() || !a.contains("in_service") || !a["in_service"].is_boolean())
       return std::string("service needs \"agent\" (a name) and \"in_service\" (true or false)");
     core::AgentId id;
     const auto name = a["agent"].get<std::string>();
@@ -168,17 +164,12 @@ int run(const Options& o, const core::PlantConfig& cfg) {
   Inbox inbox;
   Listener listener(inbox);
   const auto limits = wire::limits_for(cfg);
-  node->reader<wire::PlantSnapshot>(wire::topics::kPlantState, wire::qos::snapshot_reader(),
-                                    &listener);
-  node->reader<wire::RequestStatus>(wire::topics::kRequestStatus,
-                                    wire::qos::request_status_reader(limits), &listener);
-  node->reader<wire::AgentStatus>(wire::topics::kAgentStatus,
-                                  wire::qos::agent_status_reader(limits), &listener,
+  node->reader<wire::PlantSnapshot>(wire::topics::kPlantState, wire::qos::snapshot_reader(), &listener);
+  node->reader<wire::RequestStatus>(wire::topics::kRequestStatus, wire::qos::request_status_reader(limits), &listener);
+  node->reader<wire::AgentStatus>(wire::topics::kAgentStatus, wire::qos::agent_status_reader(limits), &listener,
                                   wire::kEveryAgent);
-  node->reader<wire::Command>(wire::topics::kCommand, wire::qos::stream_reader(), &listener,
-                              wire::kEveryAgent);
-  node->reader<wire::Report>(wire::topics::kReport, wire::qos::stream_reader(), &listener,
-                             wire::kEveryAgent);
+  node->reader<wire::Command>(wire::topics::kCommand, wire::qos::stream_reader(), &listener, wire::kEveryAgent);
+  node->reader<wire::Report>(wire::topics::kReport, wire::qos::stream_reader(), &listener, wire::kEveryAgent);
 
   // Actions go through a client of the manager, only when they can be allowed.
   std::unique_ptr<clients::ManagerClient> manager;
@@ -200,25 +191,22 @@ int run(const Options& o, const core::PlantConfig& cfg) {
   httplib::Server http;
   http.new_task_queue = [] { return new httplib::ThreadPool(kHttpThreads); };
   for (const auto& asset : web_assets()) {
-    const std::string path =
-        asset.path == "/index.html" ? std::string("/") : std::string(asset.path);
+    const std::string path = asset.path == "/index.html" ? std::string("/") : std::string(asset.path);
     http.Get(path, [asset](const httplib::Request&, httplib::Response& res) {
       res.set_content(std::string(asset.content), std::string(asset.type));
     });
   }
-  http.Get("/api/geometry", [&](const httplib::Request&, httplib::Response& res) {
-    res.set_content(geometry, "application/json");
-  });
+  http.Get("/api/geometry",
+           [&](const httplib::Request&, httplib::Response& res) { res.set_content(geometry, "application/json"); });
   http.Get("/api/state", [&](const httplib::Request&, httplib::Response& res) {
     std::lock_guard lock(shared.mutex);
     res.set_content(shared.state, "application/json");
   });
   http.Get("/api/config", [&](const httplib::Request&, httplib::Response& res) {
-    res.set_content(
-        json{{"actions", token.has_value()},
-             {"why_read_only", token ? "" : "started without --token-file: the page is read-only"}}
-            .dump(),
-        "application/json");
+    res.set_content(json{{"actions", token.has_value()},
+                         {"why_read_only", token ? "" : "started without --token-file: the page is read-only"}}
+                        .dump(),
+                    "application/json");
   });
   http.Get("/metrics", [&](const httplib::Request&, httplib::Response& res) {
     std::lock_guard lock(view_mutex);
@@ -228,23 +216,21 @@ int run(const Options& o, const core::PlantConfig& cfg) {
     res.set_header("Cache-Control", "no-cache");
     res.set_header("X-Accel-Buffering", "no");
     auto seen = std::make_shared<std::uint64_t>(0);
-    res.set_chunked_content_provider(
-        "text/event-stream", [&shared, seen](std::size_t, httplib::DataSink& sink) {
-          std::string frame;
-          {
-            std::unique_lock lock(shared.mutex);
-            shared.fresh.wait_for(lock, std::chrono::seconds(2),
-                                  [&] { return shared.closing || shared.frame != *seen; });
-            if (shared.closing) return false;
-            if (shared.frame == *seen) {
-              frame = ": idle\n\n";
-            } else {
-              *seen = shared.frame;
-              frame = "data: " + shared.state + "\n\n";
-            }
-          }
-          return sink.write(frame.data(), frame.size());
-        });
+    res.set_chunked_content_provider("text/event-stream", [&shared, seen](std::size_t, httplib::DataSink& sink) {
+      std::string frame;
+      {
+        std::unique_lock lock(shared.mutex);
+        shared.fresh.wait_for(lock, std::chrono::seconds(2), [&] { return shared.closing || shared.frame != *seen; });
+        if (shared.closing) return false;
+        if (shared.frame == *seen) {
+          frame = ": idle\n\n";
+        } else {
+          *seen = shared.frame;
+          frame = "data: " + shared.state + "\n\n";
+        }
+      }
+      return sink.write(frame.data(), frame.size());
+    });
   });
   http.Post("/api/action", [&](const httplib::Request& req, httplib::Response& res) {
     const auto refuse = [&](int status, const std::string& reason) {
@@ -268,8 +254,8 @@ int run(const Options& o, const core::PlantConfig& cfg) {
     const auto& reply = std::get<wire::UserReply>(answer);
     if (!reply.ok()) {
       const auto code = static_cast<core::RejectReason>(reply.code());
-      return refuse(409, std::string("refused by the manager (") + core::to_string(code) +
-                             "): " + reply.reason().to_string());
+      return refuse(
+          409, std::string("refused by the manager (") + core::to_string(code) + "): " + reply.reason().to_string());
     }
     if (body["kind"] == "service") {
       core::AgentId id;
@@ -287,9 +273,8 @@ int run(const Options& o, const core::PlantConfig& cfg) {
     return 3;
   }
   std::thread server([&] { http.listen_after_bind(); });
-  std::cout << "mhm_dashboard: http://" << o.listen << ":" << o.http_port << "/ (domain "
-            << o.common.domain << (token ? ", actions with the token" : ", read-only") << ")"
-            << std::endl;
+  std::cout << "mhm_dashboard: http://" << o.listen << ":" << o.http_port << "/ (domain " << o.common.domain
+            << (token ? ", actions with the token" : ", read-only") << ")" << std::endl;
 
   std::atomic<bool> stop{false};
   signals.on_signal([&](int) {
@@ -322,8 +307,8 @@ int run(const Options& o, const core::PlantConfig& cfg) {
       }
       for (const auto& c : taken.commands) view.on_command(c, now);
       for (const auto& r : taken.reports) view.on_report(r);
-      changed = !taken.snapshots.empty() || !taken.requests.empty() || !taken.statuses.empty() ||
-                !taken.gone.empty() || !taken.commands.empty() || !taken.reports.empty();
+      changed = !taken.snapshots.empty() || !taken.requests.empty() || !taken.statuses.empty() || !taken.gone.empty() ||
+                !taken.commands.empty() || !taken.reports.empty();
     }
     const auto now = WallClock::now();
     if (now < next_frame) continue;
@@ -362,20 +347,15 @@ int run(const Options& o, const core::PlantConfig& cfg) {
 
 int main(int argc, char** argv) {
   using namespace mhm;
-  CLI::App app(
-      "mhm_dashboard: the plant live in a browser, its metrics, and the operator's actions");
+  CLI::App app("mhm_dashboard: the plant live in a browser, its metrics, and the operator's actions");
   dashboard::Options o;
   wire::add_common_options(app, o.common,
                            static_cast<unsigned>(wire::CommonFlag::Dds) |
                                static_cast<unsigned>(wire::CommonFlag::Config) |
                                static_cast<unsigned>(wire::CommonFlag::TimeScale));
-  app.add_option("--http", o.http_port, "HTTP port")
-      ->check(CLI::Range(1, 65535))
-      ->capture_default_str();
-  app.add_option("--listen", o.listen, "address to serve on (0.0.0.0: every interface)")
-      ->capture_default_str();
-  app.add_option("--token-file", o.token_file,
-                 "file holding the operator's token; without it the page is read-only")
+  app.add_option("--http", o.http_port, "HTTP port")->check(CLI::Range(1, 65535))->capture_default_str();
+  app.add_option("--listen", o.listen, "address to serve on (0.0.0.0: every interface)")->capture_default_str();
+  app.add_option("--token-file", o.token_file, "file holding the operator's token; without it the page is read-only")
       ->check(CLI::ExistingFile);
   CLI11_PARSE(app, argc, argv);
   auto cfg = wire::load_config(o.common);

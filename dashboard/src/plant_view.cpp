@@ -21,9 +21,7 @@ constexpr std::size_t kRecentWaits = 60;
 // Final requests kept for the page and the per-state gauges; counters go on.
 constexpr std::size_t kFinalsKept = 200;
 
-json xy(const Eigen::Vector2d& p) {
-  return {std::round(p.x() * 1e4) / 1e4, std::round(p.y() * 1e4) / 1e4};
-}
+json xy(const Eigen::Vector2d& p) { return {std::round(p.x() * 1e4) / 1e4, std::round(p.y() * 1e4) / 1e4}; }
 
 double round_to(double v, double step) { return std::round(v / step) * step; }
 
@@ -51,8 +49,7 @@ const char* agent_state(std::uint8_t s) {
   return "unknown";
 }
 
-std::optional<core::AgentId> agent_of(std::uint8_t kind, std::int32_t index,
-                                      const core::PlantConfig& cfg) {
+std::optional<core::AgentId> agent_of(std::uint8_t kind, std::int32_t index, const core::PlantConfig& cfg) {
   wire::AgentRef ref;
   ref.kind(kind);
   ref.index(index);
@@ -70,9 +67,7 @@ std::vector<core::AgentId> every_agent(const core::PlantConfig& cfg) {
   return out;
 }
 
-int content(const wire::AgentStatus& s, std::size_t i) {
-  return i < s.contents().size() ? s.contents()[i] : -1;
-}
+int content(const wire::AgentStatus& s, std::size_t i) { return i < s.contents().size() ? s.contents()[i] : -1; }
 
 // The q-quantile of sorted values (nearest rank).
 double quantile(std::vector<double> v, double q) {
@@ -122,8 +117,7 @@ void PlantView::on_request_status(const wire::RequestStatus& s) {
   auto [it, fresh] = requests_.try_emplace(s.id());
   const bool was_playing = !fresh && it->second.status.playing_at_us() > 0;
   it->second.status = s;
-  if (fresh && s.disc() >= 0 && s.disc() < cfg_.discs)
-    ++plays_of_disc_[static_cast<std::size_t>(s.disc())];
+  if (fresh && s.disc() >= 0 && s.disc() < cfg_.discs) ++plays_of_disc_[static_cast<std::size_t>(s.disc())];
   if (!was_playing && s.playing_at_us() > 0 && s.accepted_at_us() > 0) {
     const double wait = core::to_seconds(s.playing_at_us() - s.accepted_at_us());
     recent_waits_.push_back(wait);
@@ -164,8 +158,8 @@ void PlantView::on_command(const wire::Command& c, WallClock::time_point now) {
   m.from = static_cast<int>(std::lround(drawn_level(a->index, now)));
   m.to = c.level();
   m.start = now;
-  m.wall_estimate = std::chrono::microseconds(static_cast<std::int64_t>(
-      static_cast<double>(std::max<std::int64_t>(c.estimate_us(), 1)) / time_scale_));
+  m.wall_estimate = std::chrono::microseconds(
+      static_cast<std::int64_t>(static_cast<double>(std::max<std::int64_t>(c.estimate_us(), 1)) / time_scale_));
   m.action_id = c.action_id();
   motions_[a->index] = m;
 }
@@ -177,9 +171,7 @@ void PlantView::on_report(const wire::Report& r) {
   if (it != motions_.end() && it->second.action_id == r.action().action_id()) motions_.erase(it);
 }
 
-void PlantView::on_operator_service(core::AgentId agent, bool in_service) {
-  agents_[agent].operator_out = !in_service;
-}
+void PlantView::on_operator_service(core::AgentId agent, bool in_service) { agents_[agent].operator_out = !in_service; }
 
 double PlantView::drawn_level(int column, WallClock::time_point now) const {
   const auto m = motions_.find(column);
@@ -231,8 +223,7 @@ json PlantView::geometry_json() const {
   json columns = json::array();
   for (int c = 0; c < cfg_.columns; ++c) {
     json shelves = json::array();
-    for (int l = 0; l < cfg_.column.shelves; ++l)
-      shelves.push_back(round_to(geometry_.radius_of_level(l), 1e-4));
+    for (int l = 0; l < cfg_.column.shelves; ++l) shelves.push_back(round_to(geometry_.radius_of_level(l), 1e-4));
     columns.push_back({{"column", c},
                        {"angle_deg", cfg_.column_angle_deg(c)},
                        {"port", xy(geometry_.port_position(c))},
@@ -280,12 +271,9 @@ json PlantView::figures_json() const {
   f["wait_p50_s"] = waits.empty() ? json() : json(round_to(quantile(waits, 0.5), 0.1));
   f["wait_p99_s"] = waits.empty() ? json() : json(round_to(quantile(waits, 0.99), 0.1));
   f["abandoned"] = abandoned;
-  f["abandonment_pct"] =
-      finals == 0 ? 0.0 : round_to(100.0 * static_cast<double>(abandoned) / finals, 0.1);
-  f["request_to_command"] =
-      snapshot_ ? latency_json(snapshot_->request_to_command()) : json{{"samples", 0}};
-  f["report_to_command"] =
-      snapshot_ ? latency_json(snapshot_->report_to_command()) : json{{"samples", 0}};
+  f["abandonment_pct"] = finals == 0 ? 0.0 : round_to(100.0 * static_cast<double>(abandoned) / finals, 0.1);
+  f["request_to_command"] = snapshot_ ? latency_json(snapshot_->request_to_command()) : json{{"samples", 0}};
+  f["report_to_command"] = snapshot_ ? latency_json(snapshot_->report_to_command()) : json{{"samples", 0}};
   json recent = json::array();
   for (double w : recent_waits_) recent.push_back(round_to(w, 0.1));
   f["recent_waits_s"] = recent;
@@ -307,19 +295,17 @@ json PlantView::state_json(WallClock::time_point now) const {
   for (const auto& [id, r] : requests_) {
     const auto& s = r.status;
     const auto state = static_cast<core::RequestState>(s.state());
-    if (s.state() > static_cast<std::uint8_t>(core::RequestState::Failed) || core::is_final(state))
-      continue;
+    if (s.state() > static_cast<std::uint8_t>(core::RequestState::Failed) || core::is_final(state)) continue;
     if (s.player() >= 0) request_on_player[s.player()] = &s;
     const auto until = s.playing_at_us() > 0 ? s.playing_at_us() : plant_now_us(now);
-    queue.push_back(
-        {{"id", id},
-         {"user", s.user().to_string()},
-         {"disc", s.disc()},
-         {"post", s.post()},
-         {"player", s.player()},
-         {"state", request_state(s.state())},
-         {"wait_s", round_to(std::max(0.0, core::to_seconds(until - s.accepted_at_us())), 0.1)},
-         {"reason", s.reason().to_string()}});
+    queue.push_back({{"id", id},
+                     {"user", s.user().to_string()},
+                     {"disc", s.disc()},
+                     {"post", s.post()},
+                     {"player", s.player()},
+                     {"state", request_state(s.state())},
+                     {"wait_s", round_to(std::max(0.0, core::to_seconds(until - s.accepted_at_us())), 0.1)},
+                     {"reason", s.reason().to_string()}});
   }
   out["queue"] = queue;
   json recent = json::array();
@@ -341,8 +327,7 @@ json PlantView::state_json(WallClock::time_point now) const {
     for (int l = 0; l < cfg_.column.shelves; ++l) {
       const int disc = s ? content(*s, static_cast<std::size_t>(l)) : -1;
       contents.push_back(disc);
-      plays.push_back(
-          disc >= 0 && disc < cfg_.discs ? plays_of_disc_[static_cast<std::size_t>(disc)] : 0);
+      plays.push_back(disc >= 0 && disc < cfg_.discs ? plays_of_disc_[static_cast<std::size_t>(disc)] : 0);
     }
     columns.push_back({{"column", c},
                        {"level", round_to(drawn_level(c, now), 0.01)},
@@ -356,8 +341,7 @@ json PlantView::state_json(WallClock::time_point now) const {
   json carousel;
   if (const auto* s = status_of(core::carousel())) {
     json slots = json::array();
-    for (int i = 0; i < cfg_.carousel.slots; ++i)
-      slots.push_back(content(*s, static_cast<std::size_t>(i)));
+    for (int i = 0; i < cfg_.carousel.slots; ++i) slots.push_back(content(*s, static_cast<std::size_t>(i)));
     carousel = {{"angle_deg", round_to(s->angle_deg(), 0.1)}, {"slots", slots}};
   }
   out["carousel"] = carousel;
@@ -367,8 +351,7 @@ json PlantView::state_json(WallClock::time_point now) const {
   const auto* matrix = status_of(core::switching_matrix());
   for (int p = 0; p < cfg_.posts; ++p) {
     const int player = matrix ? content(*matrix, static_cast<std::size_t>(p)) : -1;
-    if (player >= 0 && player < cfg_.players())
-      post_of_player[static_cast<std::size_t>(player)] = p;
+    if (player >= 0 && player < cfg_.players()) post_of_player[static_cast<std::size_t>(player)] = p;
     posts.push_back(player);
   }
   out["posts"] = posts;
@@ -408,8 +391,7 @@ std::string PlantView::metrics_text() const {
   o << "# HELP mhm_requests Open requests by state, as the dashboard heard them.\n# TYPE "
        "mhm_requests gauge\n";
   std::map<std::string, int> open;
-  for (std::uint8_t s = 0; s <= static_cast<std::uint8_t>(core::RequestState::Playing); ++s)
-    open[request_state(s)] = 0;
+  for (std::uint8_t s = 0; s <= static_cast<std::uint8_t>(core::RequestState::Playing); ++s) open[request_state(s)] = 0;
   for (const auto& [id, r] : requests_) {
     const auto s = r.status.state();
     if (s <= static_cast<std::uint8_t>(core::RequestState::Failed) &&
@@ -446,10 +428,8 @@ std::string PlantView::metrics_text() const {
     for (const auto& [path, l] : {std::pair{"request_to_command", snapshot_->request_to_command()},
                                   std::pair{"report_to_command", snapshot_->report_to_command()}}) {
       if (l.samples() == 0 || l.p50_us() < 0) continue;
-      o << "mhm_dispatch_latency_seconds{path=\"" << path << "\",quantile=\"0.5\"} "
-        << l.p50_us() / 1e6 << "\n"
-        << "mhm_dispatch_latency_seconds{path=\"" << path << "\",quantile=\"0.99\"} "
-        << l.p99_us() / 1e6 << "\n"
+      o << "mhm_dispatch_latency_seconds{path=\"" << path << "\",quantile=\"0.5\"} " << l.p50_us() / 1e6 << "\n"
+        << "mhm_dispatch_latency_seconds{path=\"" << path << "\",quantile=\"0.99\"} " << l.p99_us() / 1e6 << "\n"
         << "mhm_dispatch_latency_seconds_count{path=\"" << path << "\"} " << l.samples() << "\n";
     }
   }
@@ -458,8 +438,7 @@ std::string PlantView::metrics_text() const {
   o << "# HELP mhm_agents_in_service Agents the manager has in service.\n# TYPE "
        "mhm_agents_in_service gauge\n"
     << "mhm_agents_in_service " << in << "\n"
-    << "# HELP mhm_agents Agents of the plant.\n# TYPE mhm_agents gauge\nmhm_agents "
-    << agents_.size() << "\n"
+    << "# HELP mhm_agents Agents of the plant.\n# TYPE mhm_agents gauge\nmhm_agents " << agents_.size() << "\n"
     << "# HELP mhm_manager_up Whether a plant snapshot was heard.\n# TYPE mhm_manager_up gauge\n"
     << "mhm_manager_up " << (snapshot_ ? 1 : 0) << "\n";
   return o.str();

@@ -169,10 +169,14 @@ std::optional<std::string> adopt_status(const AgentStatus& status, const core::P
   if (!value(agent)) return "status: " + error(agent);
   const core::AgentId id = *value(agent);
   switch (id.kind) {
-    case AgentKind::LinearElement: return adopt_linear_element(status, id.index, cfg, truth);
-    case AgentKind::Carousel: return adopt_carousel(status, cfg, truth);
-    case AgentKind::Player: return adopt_player(status, id.index, cfg, truth);
-    case AgentKind::SwitchingMatrix: return adopt_matrix(status, cfg, truth);
+    case AgentKind::LinearElement:
+      return adopt_linear_element(status, id.index, cfg, truth);
+    case AgentKind::Carousel:
+      return adopt_carousel(status, cfg, truth);
+    case AgentKind::Player:
+      return adopt_player(status, id.index, cfg, truth);
+    case AgentKind::SwitchingMatrix:
+      return adopt_matrix(status, cfg, truth);
   }
   return std::nullopt;
 }

@@ -120,8 +120,8 @@ Checked<core::Action> from_wire(const Command& c, const core::PlantConfig& cfg) 
   const auto agent = from_wire(c.agent(), cfg);
   if (!value(agent)) return "command " + std::to_string(c.action_id()) + ": " + error(agent);
   a.agent = *value(agent);
-  if (c.kind() >= kActionKinds) return "command " + std::to_string(c.action_id()) + ": action kind " +
-                                       std::to_string(c.kind()) + " is unknown";
+  if (c.kind() >= kActionKinds)
+    return "command " + std::to_string(c.action_id()) + ": action kind " + std::to_string(c.kind()) + " is unknown";
   a.kind = static_cast<core::ActionKind>(c.kind());
   const auto place = from_wire(c.place(), cfg);
   if (!value(place)) return "command " + std::to_string(c.action_id()) + ": " + error(place);

@@ -26,9 +26,12 @@ using eprosima::fastrtps::types::ReturnCode_t;
 
 const char* to_string(Transport t) {
   switch (t) {
-    case Transport::Udp: return "udp";
-    case Transport::Shm: return "shm";
-    case Transport::Builtin: return "default";
+    case Transport::Udp:
+      return "udp";
+    case Transport::Shm:
+      return "shm";
+    case Transport::Builtin:
+      return "default";
   }
   return "?";
 }
@@ -91,8 +94,8 @@ std::variant<ServerAddress, std::string> parse_server_address(const std::string&
   if (colon == std::string::npos || colon == 0 || colon + 1 == text.size())
     return "discovery server '" + text + "' is not ADDR:PORT (for example 10.0.0.1:11811)";
   const std::string port = text.substr(colon + 1);
-  if (!std::all_of(port.begin(), port.end(), [](unsigned char c) { return std::isdigit(c) != 0; }) ||
-      port.size() > 5 || std::stoi(port) < 1 || std::stoi(port) > 65535)
+  if (!std::all_of(port.begin(), port.end(), [](unsigned char c) { return std::isdigit(c) != 0; }) || port.size() > 5 ||
+      std::stoi(port) < 1 || std::stoi(port) > 65535)
     return "discovery server '" + text + "': port '" + port + "' is not 1..65535";
   return ServerAddress{text.substr(0, colon), static_cast<std::uint16_t>(std::stoi(port))};
 }
@@ -125,10 +128,17 @@ class Node::DiscoveryListener : public dds::DomainParticipantListener {
     guid << info.info.m_guid.guidPrefix;
     std::lock_guard<std::mutex> lock(node_.watch_mutex_);
     switch (info.status) {
-      case Status::DISCOVERED_PARTICIPANT: node_.watch_.discovered(guid.str()); break;
-      case Status::DROPPED_PARTICIPANT: node_.watch_.dropped(guid.str(), info.info.m_participantName.to_string()); break;
-      case Status::REMOVED_PARTICIPANT: node_.watch_.left(guid.str()); break;
-      case Status::CHANGED_QOS_PARTICIPANT: break;
+      case Status::DISCOVERED_PARTICIPANT:
+        node_.watch_.discovered(guid.str());
+        break;
+      case Status::DROPPED_PARTICIPANT:
+        node_.watch_.dropped(guid.str(), info.info.m_participantName.to_string());
+        break;
+      case Status::REMOVED_PARTICIPANT:
+        node_.watch_.left(guid.str());
+        break;
+      case Status::CHANGED_QOS_PARTICIPANT:
+        break;
     }
   }
 
@@ -167,8 +177,7 @@ std::optional<NodeError> Node::start() {
   // 10 s on.
   qos.wire_protocol().builtin.discovery_config.leaseDuration =
       eprosima::fastrtps::Duration_t(static_cast<std::int32_t>(kParticipantLease.count()), 0);
-  qos.wire_protocol().builtin.discovery_config.leaseDuration_announcementperiod =
-      eprosima::fastrtps::Duration_t(1, 0);
+  qos.wire_protocol().builtin.discovery_config.leaseDuration_announcementperiod = eprosima::fastrtps::Duration_t(1, 0);
   if (auto err = choose_discovery(qos)) return err;
   // Discovery events only (no status mask): data stays with each entity's own listener.
   discovery_listener_ = std::make_unique<DiscoveryListener>(*this);

@@ -44,8 +44,11 @@ std::vector<std::string> peer_partitions(AgentId agent, const core::PlantConfig&
     case AgentKind::Player:
       out.push_back(core::to_string(core::linear_element(cfg.column_of_player(agent.index))));
       break;
-    case AgentKind::Carousel: add_linear_elements(out, cfg, agent); break;
-    case AgentKind::SwitchingMatrix: break;
+    case AgentKind::Carousel:
+      add_linear_elements(out, cfg, agent);
+      break;
+    case AgentKind::SwitchingMatrix:
+      break;
   }
   return out;
 }

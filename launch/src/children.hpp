@@ -15,16 +15,16 @@
 namespace mhm::launch {
 
 struct ProcessSpec {
-  std::string name;     // "linear_element/2": the prefix of its lines
-  std::string binary;   // full path
+  std::string name;    // "linear_element/2": the prefix of its lines
+  std::string binary;  // full path
   std::vector<std::string> args;
 };
 
 struct Child {
   ProcessSpec spec;
   pid_t pid{-1};
-  int out_fd{-1};         // its stdout and stderr; -1 once closed
-  std::string partial;    // output after the last newline
+  int out_fd{-1};                  // its stdout and stderr; -1 once closed
+  std::string partial;             // output after the last newline
   std::optional<int> wait_status;  // set once reaped
 };
 

@@ -81,7 +81,8 @@ class Console {
     if (live_ || !fresh_ || now - last_printed_ < std::chrono::seconds(5)) return;
     fresh_ = false;
     last_printed_ = now;
-    std::cout << std::left << std::setw(18) << "summary" << "| " << summary_ << std::endl;
+    std::cout << std::left << std::setw(18) << "summary"
+              << "| " << summary_ << std::endl;
   }
   void finish() {
     clear_summary();
@@ -154,8 +155,10 @@ bool Launcher::start_all() {
     << ", time scale " << options.time_scale;
   if (options.posts) o << ", " << *options.posts << " posts from the workload";
   o << ")";
-  if (!options.discovery_server.empty()) o << ", discovery by the server " << options.discovery_server;
-  else if (!options.peers.empty()) o << ", discovery by unicast peers (no multicast)";
+  if (!options.discovery_server.empty())
+    o << ", discovery by the server " << options.discovery_server;
+  else if (!options.peers.empty())
+    o << ", discovery by unicast peers (no multicast)";
   console.note(o.str());
   if (options.dashboard_port)
     console.note("the dashboard: http://127.0.0.1:" + std::to_string(*options.dashboard_port) + "/");
@@ -224,8 +227,10 @@ int Launcher::run(int signal_fd, const wire::NodeOptions& node_options) {
   show(children.stop_all(std::chrono::milliseconds(3000)));
   int clean = 0;
   for (const Child* c : children.exited()) {
-    if (WIFEXITED(*c->wait_status) && WEXITSTATUS(*c->wait_status) == 0) ++clean;
-    else console.note(c->spec.name + " stopped (" + describe_wait_status(*c->wait_status) + ")");
+    if (WIFEXITED(*c->wait_status) && WEXITSTATUS(*c->wait_status) == 0)
+      ++clean;
+    else
+      console.note(c->spec.name + " stopped (" + describe_wait_status(*c->wait_status) + ")");
   }
   if (clean > 0) console.note(std::to_string(clean) + " processes stopped cleanly");
   console.note(code == 0 ? "all processes stopped" : "stopped everything after a failure");
@@ -242,8 +247,8 @@ int main(int argc, char** argv) {
   wire::CommonOptions common;
   launch::LaunchOptions options;
   app.add_option("file", options.plant_file, "plant file (launch/plant.yaml)")->required()->check(CLI::ExistingFile);
-  wire::add_common_options(app, common,
-                           static_cast<unsigned>(wire::CommonFlag::Dds) | static_cast<unsigned>(wire::CommonFlag::TimeScale));
+  wire::add_common_options(
+      app, common, static_cast<unsigned>(wire::CommonFlag::Dds) | static_cast<unsigned>(wire::CommonFlag::TimeScale));
   double load = 0.0;
   auto* load_opt = app.add_option("--load", load, "start mhm_loadgen with this many requests per minute")
                        ->check(CLI::PositiveNumber);
@@ -261,12 +266,14 @@ int main(int argc, char** argv) {
                                    "keep the manager's store (mhm.db) and the devices' state files here, "
                                    "so the next launch resumes the library as it was");
   int dashboard_port = 0;
-  auto* dashboard_opt = app.add_option("--dashboard", dashboard_port, "start mhm_dashboard on this HTTP port (loopback)")
-                            ->check(CLI::Range(1, 65535));
+  auto* dashboard_opt =
+      app.add_option("--dashboard", dashboard_port, "start mhm_dashboard on this HTTP port (loopback)")
+          ->check(CLI::Range(1, 65535));
   bool compose = false;
   app.add_flag("--compose", compose, "print the plant as a docker-compose file and exit (docker-compose.yml)");
   bool verbose = false;
-  app.add_flag("--verbose", verbose, "every action's end and each agent's start (by default: state changes, failures and faults)");
+  app.add_flag("--verbose", verbose,
+               "every action's end and each agent's start (by default: state changes, failures and faults)");
   bool no_manager = false;
   app.add_flag("--no-manager", no_manager, "agents only (tests, or a manager run elsewhere)");
   double startup_s = 3.0;

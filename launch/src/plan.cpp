@@ -46,7 +46,8 @@ std::vector<ProcessSpec> plant_processes(const core::PlantConfig& cfg, const Lau
   if (!o.discovery_server_binary.empty()) {
     // The server listens on the address and port its clients are given.
     const auto colon = o.discovery_server.rfind(':');
-    out.push_back({kDiscoveryServerName, o.discovery_server_binary,
+    out.push_back({kDiscoveryServerName,
+                   o.discovery_server_binary,
                    {"-i", "0", "-l", o.discovery_server.substr(0, colon), "-p", o.discovery_server.substr(colon + 1)}});
   }
   if (o.with_manager) {

@@ -20,10 +20,10 @@ struct LaunchOptions {
   int domain{0};
   std::string transport{"udp"};
   double time_scale{1.0};
-  std::optional<double> load_rate_per_min;   // mhm_loadgen --rate
-  std::optional<double> load_duration_s;     // mhm_loadgen --duration; none: as long as the launch
-  std::optional<std::string> workload;       // mhm_loadgen --workload
-  std::optional<int> posts;                  // --posts for every process (the workload's)
+  std::optional<double> load_rate_per_min;  // mhm_loadgen --rate
+  std::optional<double> load_duration_s;    // mhm_loadgen --duration; none: as long as the launch
+  std::optional<std::string> workload;      // mhm_loadgen --workload
+  std::optional<int> posts;                 // --posts for every process (the workload's)
   // Where the plant keeps its state between launches: the manager's store
   // (--db DIR/mhm.db) and each simulated device's own record (--state-file),
   // so a new launch finds every disc where the last one left it.

@@ -49,7 +49,9 @@ int fail(const std::string& why) {
 
 void common_options(CLI::App& cmd, Inputs& in) {
   cmd.add_option("--config", in.config, "plant file (launch/plant.yaml)")->required()->check(CLI::ExistingFile);
-  cmd.add_option("--workload", in.workload, "workload file (sim/workloads/*.yaml)")->required()->check(CLI::ExistingFile);
+  cmd.add_option("--workload", in.workload, "workload file (sim/workloads/*.yaml)")
+      ->required()
+      ->check(CLI::ExistingFile);
   cmd.add_option("--hours", in.hours, "simulated hours of arrivals per run")->check(CLI::PositiveNumber);
 }
 
@@ -61,8 +63,10 @@ int run(const Inputs& in, const std::string& policy, std::uint64_t seed, bool js
   if (auto* e = std::get_if<std::string>(&setup)) return fail(*e);
   std::get<sim::SimSetup>(setup).use_hints = !no_hints;
   const sim::SimResult r = sim::Simulation(std::get<sim::SimSetup>(std::move(setup))).run();
-  if (json) std::cout << sim::to_json(r).dump(2) << "\n";
-  else std::cout << sim::summary_text(r);
+  if (json)
+    std::cout << sim::to_json(r).dump(2) << "\n";
+  else
+    std::cout << sim::summary_text(r);
   return 0;
 }
 
@@ -76,8 +80,8 @@ int sweep(const Inputs& in, sim::SweepSpec spec) {
   auto out = sim::run_sweep(spec, std::cerr);
   if (auto* e = std::get_if<std::string>(&out)) return fail(*e);
   const auto& o = std::get<sim::SweepOutcome>(out);
-  std::cout << "mhm_sim sweep: " << o.runs.size() << " runs in " << o.wall_s << " s wall; wrote "
-            << spec.out_dir << "/results.csv, summary.csv" << (spec.plot ? ", wait_vs_rate.png" : "") << "\n";
+  std::cout << "mhm_sim sweep: " << o.runs.size() << " runs in " << o.wall_s << " s wall; wrote " << spec.out_dir
+            << "/results.csv, summary.csv" << (spec.plot ? ", wait_vs_rate.png" : "") << "\n";
   std::cout << "policy,rate_per_min,wait_mean_s,wait_ci95_s,wait_p99_s,abandonment_rate,wait_lower_bound_s\n";
   for (const auto& p : o.points)
     std::cout << p.policy << ',' << p.rate_per_min << ',' << p.wait_mean_s << ',' << p.wait_ci95_s << ','
@@ -99,7 +103,8 @@ int main(int argc, char** argv) {
   CLI::App* run_cmd = app.add_subcommand("run", "one run; prints JSON with --json, else a summary");
   common_options(*run_cmd, run_in);
   run_cmd->add_option("--policy", policy, "planner policy (fifo, spt, ...)");
-  run_cmd->add_option("--rate", run_in.rate, "arrivals per minute (default: the workload's)")->check(CLI::PositiveNumber);
+  run_cmd->add_option("--rate", run_in.rate, "arrivals per minute (default: the workload's)")
+      ->check(CLI::PositiveNumber);
   run_cmd->add_option("--seed", seed, "seed of the arrival trace and popularity");
   run_cmd->add_flag("--json", json, "print the result as JSON");
   run_cmd->add_flag("--no-hints", no_hints, "the workload's hints are drawn (same trace) and never sent");
@@ -112,7 +117,9 @@ int main(int argc, char** argv) {
   common_options(*sweep_cmd, sweep_in);
   sweep_cmd->add_option("--policies", spec.policies, "comma-separated policies")->delimiter(',');
   sweep_cmd->add_option("--rates", spec.rates, "comma-separated arrival rates per minute")
-      ->delimiter(',')->required()->check(CLI::PositiveNumber);
+      ->delimiter(',')
+      ->required()
+      ->check(CLI::PositiveNumber);
   sweep_cmd->add_option("--seeds", spec.seeds, "seeds per point (1..N)")->check(CLI::Range(1, 1000));
   sweep_cmd->add_option("--out", spec.out_dir, "output directory")->required();
   sweep_cmd->add_option("--threads", spec.threads, "worker threads (default: one per core)");

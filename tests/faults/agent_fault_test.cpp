@@ -58,7 +58,8 @@ std::string reason_of(const std::variant<std::uint64_t, core::Rejection>& r, Pla
   const auto r = plant.play(user, post, disc);
   if (!std::holds_alternative<std::uint64_t>(r)) return ::testing::AssertionFailure() << reason_of(r, plant);
   const auto s = plant.wait_for(std::get<std::uint64_t>(r), RequestState::Playing, 30s);
-  if (!s) return ::testing::AssertionFailure() << "disc " << disc << " not playing within 30 s: " << reason_of(r, plant);
+  if (!s)
+    return ::testing::AssertionFailure() << "disc " << disc << " not playing within 30 s: " << reason_of(r, plant);
   if (static_cast<RequestState>(s->state()) != RequestState::Playing)
     return ::testing::AssertionFailure() << "disc " << disc << ": " << s->reason().to_string();
   return ::testing::AssertionSuccess();
@@ -98,8 +99,10 @@ TEST(AgentKilled, EachKindIsNoticedWithinTheLeaseAndComesBackInService) {
           users.act(true);
           const auto gone = logged_at(manager_log, v.agent + " is gone", killed);
           const auto out = logged_at(manager_log, v.agent + " out of service", killed);
-          if (gone && out) noticed = std::min(*gone, *out);
-          else noticed = gone ? gone : out;
+          if (gone && out)
+            noticed = std::min(*gone, *out);
+          else
+            noticed = gone ? gone : out;
           return noticed.has_value();
         },
         10s, 50ms))
@@ -123,9 +126,9 @@ TEST(AgentKilled, EachKindIsNoticedWithinTheLeaseAndComesBackInService) {
 
     const auto relaunched = SysClock::now() - 1ms;
     plant.relaunch(v.process);
-    EXPECT_TRUE(eventually([&] { return logged_at(plant.processes().log_path("manager"), v.agent + " is alive",
-                                                  relaunched).has_value(); },
-                           10s))
+    EXPECT_TRUE(eventually(
+        [&] { return logged_at(plant.processes().log_path("manager"), v.agent + " is alive", relaunched).has_value(); },
+        10s))
         << v.agent << " not seen again";
     EXPECT_TRUE(eventually([&] { return !listed_out_of_service(plant, v.agent); }, 5s)) << v.agent << " not back";
     figures.push_back(v.agent + " noticed dead after " + std::to_string(notice_s) + " s");
@@ -157,8 +160,8 @@ TEST(AgentStalled, AnAgentFrozenPastItsLeaseComesBackInServiceByItself) {
   for (const Victim& v : victims) {
     const auto frozen = SysClock::now() - 1ms;
     plant.processes().signal(v.process, SIGSTOP);
-    const bool noticed = eventually([&] { return logged_at(manager_log, v.agent + " is gone", frozen).has_value(); },
-                                    5s, 50ms);
+    const bool noticed =
+        eventually([&] { return logged_at(manager_log, v.agent + " is gone", frozen).has_value(); }, 5s, 50ms);
     std::this_thread::sleep_for(500ms);  // well past the 1 s status lease
     plant.processes().signal(v.process, SIGCONT);
     ASSERT_TRUE(noticed) << v.agent << " frozen, never taken for dead; see " << manager_log;

@@ -177,8 +177,10 @@ TEST_F(Hostile, AStormFromManyUsersIsAnsweredAndShedAndServingGoesOn) {
   const auto t0 = Clock::now();
   for (int u = 0; u < 120; ++u) {
     const auto reply = answered(plant, clients::play_request("storm" + std::to_string(u), u % 40, (u * 7) % 480));
-    if (reply.ok()) ++accepted;
-    else EXPECT_FALSE(reply.reason().to_string().empty());
+    if (reply.ok())
+      ++accepted;
+    else
+      EXPECT_FALSE(reply.reason().to_string().empty());
     ++outcomes[reply.ok() ? "accepted" : core::to_string(code_of(reply))];
   }
   const double storm_s = std::chrono::duration<double>(Clock::now() - t0).count();

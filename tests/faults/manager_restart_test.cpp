@@ -63,7 +63,8 @@ TEST(ManagerKilled, FiveTimesDuringALoadedRunNothingIsLost) {
       plant.processes().signal("manager", SIGKILL);
       ASSERT_TRUE(eventually([&] { return !plant.processes().running("manager"); }, 5s));
       restart_s.push_back(restart_to_serving_s(plant));
-      ASSERT_GT(restart_s.back(), 0.0) << "the manager did not serve again; see " << plant.processes().log_path("manager");
+      ASSERT_GT(restart_s.back(), 0.0) << "the manager did not serve again; see "
+                                       << plant.processes().log_path("manager");
     }
     std::this_thread::sleep_for(50ms);
   }

@@ -78,11 +78,11 @@ TEST(Overload, TenHoursAtTwiceCapacityStayBoundedAndLoseNothing) {
   EXPECT_LT(long_run.max_rss_kb, short_run.max_rss_kb * 3 / 2 + 20 * 1024)
       << "2 h: " << short_run.max_rss_kb << " kB, 10 h: " << long_run.max_rss_kb << " kB";
   std::cout << "[ figures  ] capacity " << capacity_per_min << "/min; 10 h at " << rate << "/min: requests "
-            << n(j, "requests") << ", accepted " << n(j, "accepted") << ", served " << n(j, "served")
-            << ", abandoned " << n(j, "abandoned") << ", no post " << n(j, "no_post") << ", rejected "
-            << n(j, "rejected") << ", unfinished " << n(j, "unfinished") << ", failed " << n(j, "failed")
-            << "; peak RSS 2 h " << short_run.max_rss_kb << " kB, 10 h " << long_run.max_rss_kb << " kB; wall "
-            << j.value("wall_s", 0.0) << " s\n";
+            << n(j, "requests") << ", accepted " << n(j, "accepted") << ", served " << n(j, "served") << ", abandoned "
+            << n(j, "abandoned") << ", no post " << n(j, "no_post") << ", rejected " << n(j, "rejected")
+            << ", unfinished " << n(j, "unfinished") << ", failed " << n(j, "failed") << "; peak RSS 2 h "
+            << short_run.max_rss_kb << " kB, 10 h " << long_run.max_rss_kb << " kB; wall " << j.value("wall_s", 0.0)
+            << " s\n";
 }
 
 }  // namespace

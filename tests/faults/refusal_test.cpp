@@ -64,8 +64,7 @@ RunResult went_wrong(std::string why) {
 }
 
 RunResult loaded_run(const std::string& name, int kills, unsigned seed) {
-  const std::string db =
-      (fs::temp_directory_path() / ("mhm-refusal-" + std::to_string(::getpid()) + ".db")).string();
+  const std::string db = (fs::temp_directory_path() / ("mhm-refusal-" + std::to_string(::getpid()) + ".db")).string();
   struct Cleanup {
     std::string db;
     ~Cleanup() {
@@ -90,9 +89,8 @@ RunResult loaded_run(const std::string& name, int kills, unsigned seed) {
                                       "--config",     plant.dir() + "/plant.yaml",
                                       "--json"};
   CommandResult load;
-  std::thread loadgen([&] {
-    load = run_command(MHM_LOADGEN_BIN, args, plant.dir(), std::chrono::seconds(kLoadS + 90));
-  });
+  std::thread loadgen(
+      [&] { load = run_command(MHM_LOADGEN_BIN, args, plant.dir(), std::chrono::seconds(kLoadS + 90)); });
   // Kills spread over the run: at 8, 18 and 28 s.
   const auto t0 = Clock::now();
   for (int k = 0; k < kills; ++k) {
@@ -119,12 +117,10 @@ void expect_refusal_free(int kills) {
   int refusals = 0;
   std::uint64_t failed = 0, served = 0;
   for (int run = 0; run < MHM_REFUSAL_RUNS; ++run) {
-    const RunResult r =
-        loaded_run(test_name() + "." + std::to_string(run), kills, 14 + static_cast<unsigned>(run));
+    const RunResult r = loaded_run(test_name() + "." + std::to_string(run), kills, 14 + static_cast<unsigned>(run));
     ASSERT_EQ(r.error, "") << "run " << run;
-    std::cout << "[ refusals ] run " << run << " (" << kills << " manager kills): " << r.requests
-              << " requests, " << r.served << " served, " << r.failed << " failed, " << r.refusals
-              << " device refusals\n";
+    std::cout << "[ refusals ] run " << run << " (" << kills << " manager kills): " << r.requests << " requests, "
+              << r.served << " served, " << r.failed << " failed, " << r.refusals << " device refusals\n";
     std::string examples;
     for (const auto& e : r.examples) examples += "  " + e + "\n";
     EXPECT_EQ(r.refusals, 0) << "run " << run << ":\n" << examples;

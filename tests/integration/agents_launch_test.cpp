@@ -85,9 +85,8 @@ TEST(Launch, StartsEveryAgentAndStopsThemAllOnSigterm) {
   wire::NodeOptions o;
   o.domain = domain;
   auto node = std::move(std::get<std::unique_ptr<wire::Node>>(wire::Node::create(o)));
-  auto statuses = node->reader<wire::AgentStatus>(wire::topics::kAgentStatus,
-                                                  wire::qos::agent_status_reader(wire::limits_for(cfg)), nullptr,
-                                                  wire::kEveryAgent);
+  auto statuses = node->reader<wire::AgentStatus>(
+      wire::topics::kAgentStatus, wire::qos::agent_status_reader(wire::limits_for(cfg)), nullptr, wire::kEveryAgent);
   const auto t0 = Clock::now();
   Launch launch(plant_args(domain), "/tmp/mhm_launch_test_205.log");
   std::set<std::pair<int, int>> seen;
@@ -202,13 +201,13 @@ TEST(Launch, WithAStateDirTheNextLaunchResumesTheLibraryAsItWas) {
   const int domain = 210;
   const fs::path dir = fs::temp_directory_path() / "mhm_launch_test_state_210";
   fs::remove_all(dir);
-  const std::vector<std::string> args{MHM_PLANT_YAML, "--domain", std::to_string(domain), "--time-scale", "50",
-                                      "--state-dir", dir.string()};
+  const std::vector<std::string> args{MHM_PLANT_YAML, "--domain",  std::to_string(domain), "--time-scale", "50",
+                                      "--state-dir",  dir.string()};
   std::string where_before;
   {
     Launch launch(args, "/tmp/mhm_launch_test_210a.log");
-    ASSERT_TRUE(eventually([&] { return mhmctl(domain, {"status"}).out.find("out of service: none") != std::string::npos; },
-                           30s))
+    ASSERT_TRUE(eventually(
+        [&] { return mhmctl(domain, {"status"}).out.find("out of service: none") != std::string::npos; }, 30s))
         << read_text("/tmp/mhm_launch_test_210a.log");
     const auto played = mhmctl(domain, {"play", "--user", "ana", "--post", "3", "--disc", "117", "--wait", "60"});
     ASSERT_EQ(played.code, 0) << played.out << played.err;
@@ -228,7 +227,11 @@ TEST(Launch, WithAStateDirTheNextLaunchResumesTheLibraryAsItWas) {
   EXPECT_TRUE(fs::exists(dir / "switching_matrix.state"));
   {
     Launch launch(args, "/tmp/mhm_launch_test_210b.log");
-    ASSERT_TRUE(eventually([&] { return mhmctl(domain, {"where", "--disc", "117"}).out == where_before; }, 30s))
+    ASSERT_TRUE(eventually(
+        [&] {
+          return mhmctl(domain, {"where", "--disc", "117"}).out == where_before;
+        },
+        30s))
         << "the disc is not where the last launch left it: " << mhmctl(domain, {"where", "--disc", "117"}).out
         << read_text("/tmp/mhm_launch_test_210b.log");
     EXPECT_NE(read_text("/tmp/mhm_launch_test_210b.log").find("restarting with 1 request(s) in progress"),
@@ -259,7 +262,8 @@ TEST(Launch, TheConsoleShowsStateChangesNotTraffic) {
     return out;
   };
   Launch launch({MHM_PLANT_YAML, "--domain", std::to_string(domain), "--time-scale", "5", "--load", "6"}, log);
-  const std::regex in_service(R"(^manager +\| \[[^\]]+\] \[info\] \+\d{2,}:\d{2}:\d{2}\.\d every agent in service \(22\)$)");
+  const std::regex in_service(
+      R"(^manager +\| \[[^\]]+\] \[info\] \+\d{2,}:\d{2}:\d{2}\.\d every agent in service \(22\)$)");
   const auto started = Clock::now();
   ASSERT_TRUE(eventually(
       [&] {
@@ -280,8 +284,8 @@ TEST(Launch, TheConsoleShowsStateChangesNotTraffic) {
   const auto json = mhmctl(domain, {"status", "--json"});
   ASSERT_EQ(json.code, 0) << json.err;
   for (const char* key : {"\"time_s\":", "\"queued\":", "\"playing\":", "\"served\":", "\"ended\":", "\"wait_mean_s\":",
-                          "\"net_actions\":", "\"in_flight\":", "\"out_of_service\":[]", "\"request_to_command\":",
-                          "\"report_to_command\":", "\"discs\":480"})
+                          "\"net_actions\":", "\"in_flight\":", "\"out_of_service\":[]",
+                          "\"request_to_command\":", "\"report_to_command\":", "\"discs\":480"})
     EXPECT_NE(json.out.find(key), std::string::npos) << key << " not in " << json.out;
 
   // Served under load: actions ran, and their ends were not printed.
@@ -308,9 +312,10 @@ TEST(Launch, TheConsoleShowsStateChangesNotTraffic) {
   }
   const double rate = static_cast<double>(steady_lines) / steady_s;
   const double in_90_s = static_cast<double>(start_lines + stop_lines) + rate * std::max(0.0, 90.0 - start_s);
-  std::printf("console: %zu lines to every agent in service (%.1f s), %.2f lines/s after, %zu at the stop: "
-              "%.0f in 90 s\n",
-              start_lines, start_s, rate, stop_lines, in_90_s);
+  std::printf(
+      "console: %zu lines to every agent in service (%.1f s), %.2f lines/s after, %zu at the stop: "
+      "%.0f in 90 s\n",
+      start_lines, start_s, rate, stop_lines, in_90_s);
   EXPECT_LT(in_90_s, 100.0) << read_text(log);
   EXPECT_EQ(processes_on_domain(domain), 0);
 }

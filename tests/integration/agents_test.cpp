@@ -68,14 +68,14 @@ class Bench {
     // A stand-in manager: it writes in every agent's partition and hears them all.
     commands_ = node_->writer<wire::Command>(wire::topics::kCommand, wire::qos::stream_writer(), nullptr,
                                              wire::every_agent_partition(cfg_));
-    reports_ = node_->reader<wire::Report>(wire::topics::kReport, wire::qos::stream_reader(), nullptr, wire::kEveryAgent);
+    reports_ =
+        node_->reader<wire::Report>(wire::topics::kReport, wire::qos::stream_reader(), nullptr, wire::kEveryAgent);
     statuses_ = node_->reader<wire::AgentStatus>(wire::topics::kAgentStatus, wire::qos::agent_status_reader(limits),
                                                  nullptr, wire::kEveryAgent);
   }
 
   std::unique_ptr<Process> start(const std::string& kind, std::vector<std::string> extra = {}) {
-    std::vector<std::string> args{"--config", plant_file(), "--domain", std::to_string(domain_), "--time-scale",
-                                  "50"};
+    std::vector<std::string> args{"--config", plant_file(), "--domain", std::to_string(domain_), "--time-scale", "50"};
     args.insert(args.end(), extra.begin(), extra.end());
     std::string name = "mhm_agents_test_" + std::to_string(domain_) + "_" + kind;
     for (const auto& e : extra) name += "_" + e;

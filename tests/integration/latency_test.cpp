@@ -74,9 +74,12 @@ class Timeline final : public dds::DataReaderListener {
   void on_data_available(dds::DataReader* reader) override {
     const auto at = Wall::now();
     const std::string topic = reader->get_topicdescription()->get_name();
-    if (topic == wire::topics::kCommand) take<wire::Command>(reader, at, Heard::Command);
-    else if (topic == wire::topics::kReport) take<wire::Report>(reader, at, Heard::Report);
-    else take<wire::UserRequest>(reader, at, Heard::Request);
+    if (topic == wire::topics::kCommand)
+      take<wire::Command>(reader, at, Heard::Command);
+    else if (topic == wire::topics::kReport)
+      take<wire::Report>(reader, at, Heard::Report);
+    else
+      take<wire::UserRequest>(reader, at, Heard::Request);
   }
   // Waits until nothing has been heard for `quiet` (the plant is at rest).
   void wait_quiet(Wall::duration quiet, Wall::duration at_most) {
@@ -171,8 +174,8 @@ TEST(OverDds, LatencyMemoryAndDiscoveryOfTheWholePlant) {
   PlantOptions options;
   options.edit_config = [](YAML::Node& plant) { plant["housekeeper"]["enabled"] = false; };
   // As deployed: with its store, whose commit comes before every command.
-  const std::string db = (std::filesystem::temp_directory_path() /
-                          ("mhm-latency-" + std::to_string(::getpid()) + ".db")).string();
+  const std::string db =
+      (std::filesystem::temp_directory_path() / ("mhm-latency-" + std::to_string(::getpid()) + ".db")).string();
   struct Cleanup {
     std::string db;
     ~Cleanup() {
@@ -227,8 +230,8 @@ TEST(OverDds, LatencyMemoryAndDiscoveryOfTheWholePlant) {
   std::cout << "[ over dds ] hop out, command written -> heard by the probe: n " << hop_out.size() << ", p50 "
             << percentile(hop_out, 0.5) << " ms, p99 " << percentile(hop_out, 0.99) << " ms\n";
   std::cout << "[ over dds ] the manager's own, arrival -> command written: request p50 "
-            << own->request_to_command().p50_us() << " us, p99 " << own->request_to_command().p99_us()
-            << " us (n " << own->request_to_command().samples() << "); report p50 " << own->report_to_command().p50_us()
+            << own->request_to_command().p50_us() << " us, p99 " << own->request_to_command().p99_us() << " us (n "
+            << own->request_to_command().samples() << "); report p50 " << own->report_to_command().p50_us()
             << " us, p99 " << own->report_to_command().p99_us() << " us (n " << own->report_to_command().samples()
             << ")\n";
   for (const auto& [name, mb] : rss) {

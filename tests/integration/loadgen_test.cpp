@@ -53,8 +53,12 @@ std::vector<std::string> loadgen_args(const Plant& plant, const std::optional<st
   scale << kTimeScale;
   // 12 a minute is half what the kiosk's grippers can serve: requests are
   // served, and a few wait long.
-  std::vector<std::string> args{"--domain", std::to_string(plant.domain()), "--transport", "udp", "--time-scale",
-                                scale.str(), "--rate", "12", "--seed", "3", "--workload", kKiosk};
+  std::vector<std::string> args{"--domain",     std::to_string(plant.domain()),
+                                "--transport",  "udp",
+                                "--time-scale", scale.str(),
+                                "--rate",       "12",
+                                "--seed",       "3",
+                                "--workload",   kKiosk};
   if (duration_s) args.insert(args.end(), {"--duration", *duration_s});
   return args;
 }
@@ -108,7 +112,8 @@ class Heard {
   std::string describe() {
     std::lock_guard lock(mutex_);
     std::ostringstream out;
-    for (const auto& [id, r] : latest_) out << "  request " << id << ": " << r.user << " " << core::to_string(r.state) << "\n";
+    for (const auto& [id, r] : latest_)
+      out << "  request " << id << ": " << r.user << " " << core::to_string(r.state) << "\n";
     return out.str();
   }
 
@@ -313,7 +318,8 @@ TEST(Loadgen, ASignalMidRunEndsInTheSummaryOfWhatItSaw) {
       // test's client heard, before the plant goes.
       plant.processes().signal(name, SIGINT);
       plant.processes().wait_exit(name, 30s);
-      FAIL() << "no 3 new plays within 60 s\n" << name << ":\n"
+      FAIL() << "no 3 new plays within 60 s\n"
+             << name << ":\n"
              << read_text(plant.processes().log_path(name)) << "heard:\n"
              << heard.describe() << "manager:\n"
              << read_text(plant.processes().log_path("manager"));
@@ -353,10 +359,10 @@ TEST(Loadgen, ASignalMidRunEndsInTheSummaryOfWhatItSaw) {
 // request is made, saying how to start the plant (no plant needed).
 TEST(Loadgen, AWorkloadWithMorePostsThanThePlantIsRefused) {
   const std::string dir = ::testing::TempDir();
-  const auto r = run_command(MHM_LOADGEN_BIN,
-                             {"--domain", "231", "--config", MHM_SOURCE_DIR "/launch/plant.yaml", "--workload", kKiosk,
-                              "--duration", "1"},
-                             dir, 30s);
+  const auto r = run_command(
+      MHM_LOADGEN_BIN,
+      {"--domain", "231", "--config", MHM_SOURCE_DIR "/launch/plant.yaml", "--workload", kKiosk, "--duration", "1"},
+      dir, 30s);
   EXPECT_EQ(r.code, 2) << r.out << r.err;
   EXPECT_NE(r.err.find("--posts 200"), std::string::npos) << r.err;
   const auto ok = run_command(MHM_LOADGEN_BIN,

@@ -68,7 +68,8 @@ class PlantTest : public ::testing::Test {
   wire::RequestStatus play_until_playing(const std::string& user, int post, int disc) {
     const auto id = accepted(plant_->play(user, post, disc));
     const auto s = plant_->wait_for(id, RequestState::Playing, 30s);
-    EXPECT_EQ(state_of(s), RequestState::Playing) << user << " disc " << disc << ": " << (s ? s->reason().to_string() : "no status");
+    EXPECT_EQ(state_of(s), RequestState::Playing)
+        << user << " disc " << disc << ": " << (s ? s->reason().to_string() : "no status");
     return s.value_or(wire::RequestStatus{});
   }
 
@@ -196,9 +197,9 @@ TEST_F(PlantTest, MhmctlGivesTheRightReasonForEveryRejection) {
   refused({"cancel", "--request", "987654"}, "unknown_request");
 
   // No manager on another domain: a clear error and its own exit code.
-  const auto lonely = run_mhmctl(
-      {"--domain", std::to_string((plant_->domain() + 100) % 232 + 1), "--timeout", "1", "status"},
-      plant_->processes().log_dir());
+  const auto lonely =
+      run_mhmctl({"--domain", std::to_string((plant_->domain() + 100) % 232 + 1), "--timeout", "1", "status"},
+                 plant_->processes().log_dir());
   EXPECT_EQ(lonely.code, 3);
   EXPECT_NE(lonely.err.find("no plant snapshot"), std::string::npos) << lonely.err;
 }

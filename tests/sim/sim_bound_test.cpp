@@ -8,14 +8,12 @@
 namespace mhm::sim {
 namespace {
 
-SimResult run(const std::string& workload, const std::string& policy, double rate, std::uint64_t seed,
-              double hours) {
+SimResult run(const std::string& workload, const std::string& policy, double rate, std::uint64_t seed, double hours) {
   auto plant = core::load_plant_config(std::string(MHM_SOURCE_DIR) + "/launch/plant.yaml");
   auto w = load_workload(std::string(MHM_SOURCE_DIR) + "/sim/workloads/" + workload + ".yaml");
   if (auto* e = std::get_if<core::ConfigError>(&plant)) throw std::runtime_error(e->message());
   if (auto* e = std::get_if<WorkloadError>(&w)) throw std::runtime_error(e->message());
-  auto setup =
-      make_setup(std::get<core::PlantConfig>(plant), std::get<Workload>(w), policy, rate, hours, seed);
+  auto setup = make_setup(std::get<core::PlantConfig>(plant), std::get<Workload>(w), policy, rate, hours, seed);
   if (auto* e = std::get_if<std::string>(&setup)) throw std::runtime_error(*e);
   return Simulation(std::get<SimSetup>(std::move(setup))).run();
 }

@@ -31,8 +31,7 @@ TEST_P(Rest, EveryDiscBackOnAShelfAndNoImpossibleCommand) {
 INSTANTIATE_TEST_SUITE_P(Kiosk, Rest,
                          ::testing::Combine(::testing::Values("fifo", "spt"), ::testing::Values(20.0, 40.0)),
                          [](const auto& p) {
-                           return std::get<0>(p.param) + "_" +
-                                  std::to_string(static_cast<int>(std::get<1>(p.param)));
+                           return std::get<0>(p.param) + "_" + std::to_string(static_cast<int>(std::get<1>(p.param)));
                          });
 
 }  // namespace

@@ -63,8 +63,7 @@ TEST(Run, JsonHasEveryField) {
   const auto j = nlohmann::json::parse(a.out);
   for (const char* k : {"policy", "rate_per_min", "requests", "served", "abandoned", "wait_mean_s", "wait_p50_s",
                         "wait_p95_s", "wait_p99_s", "wait_max_s", "gripper_utilization", "carousel_transfers",
-                        "sim_hours", "wall_s", "wait_lower_bound_s", "offered_load", "rejected", "failed",
-                        "events"})
+                        "sim_hours", "wall_s", "wait_lower_bound_s", "offered_load", "rejected", "failed", "events"})
     EXPECT_TRUE(j.contains(k)) << k;
   EXPECT_EQ(j["policy"], "spt");
   EXPECT_EQ(j["rate_per_min"], 25.0);
@@ -112,9 +111,9 @@ TEST(Run, BadArgumentsAndFilesAreRefusedClearly) {
 
 TEST(Sweep, WritesCsvAndPlot) {
   const auto dir = std::filesystem::temp_directory_path() / ("mhm_sweep_" + std::to_string(::getpid()));
-  const Output o = shell("sweep --config " + kSrc + "/launch/plant.yaml --workload " + kSrc +
-                         "/sim/workloads/kiosk.yaml --policies fifo,spt --rates 10,30 --seeds 2 --hours 0.25 --out " +
-                         dir.string());
+  const Output o =
+      shell("sweep --config " + kSrc + "/launch/plant.yaml --workload " + kSrc +
+            "/sim/workloads/kiosk.yaml --policies fifo,spt --rates 10,30 --seeds 2 --hours 0.25 --out " + dir.string());
   ASSERT_EQ(o.code, 0) << o.err;
   EXPECT_NE(o.err.find("8/8 runs"), std::string::npos) << "progress on the terminal";
   std::ifstream csv(dir / "results.csv");

@@ -31,7 +31,8 @@ std::optional<std::chrono::system_clock::time_point> logged_at(const std::string
     tm.tm_min = std::stoi(m[5]);
     tm.tm_sec = std::stoi(m[6]);
     tm.tm_isdst = -1;
-    const auto t = std::chrono::system_clock::from_time_t(std::mktime(&tm)) + std::chrono::milliseconds(std::stoi(m[7]));
+    const auto t =
+        std::chrono::system_clock::from_time_t(std::mktime(&tm)) + std::chrono::milliseconds(std::stoi(m[7]));
     if (t >= after) return t;
   }
   return std::nullopt;

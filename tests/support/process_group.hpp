@@ -16,7 +16,7 @@
 namespace mhm::testing {
 
 struct ChildExit {
-  int code{-1};      // exit code, or -1 when killed by a signal
+  int code{-1};  // exit code, or -1 when killed by a signal
   int signal{0};
 };
 

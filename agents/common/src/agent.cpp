@@ -39,16 +39,14 @@ class Agent::Listener : public dds::DataReaderListener, public dds::DataWriterLi
     else if (topic == wire::topics::kAgentStatus)
       agent_.on_statuses(wire::Reader<wire::AgentStatus>(reader).take());
   }
-  void on_subscription_matched(dds::DataReader* reader,
-                               const dds::SubscriptionMatchedStatus& s) override {
+  void on_subscription_matched(dds::DataReader* reader, const dds::SubscriptionMatchedStatus& s) override {
     const auto& topic = reader->get_topicdescription()->get_name();
     if (topic == wire::topics::kCommand)
       agent_.on_match(s.last_publication_handle, Link::CommandWriter, s.current_count_change);
     else if (topic == wire::topics::kReport)
       agent_.on_match(s.last_publication_handle, Link::ReportWriter, s.current_count_change);
   }
-  void on_publication_matched(dds::DataWriter* writer,
-                              const dds::PublicationMatchedStatus& s) override {
+  void on_publication_matched(dds::DataWriter* writer, const dds::PublicationMatchedStatus& s) override {
     if (writer->get_topic()->get_name() == wire::topics::kReport)
       agent_.on_match(s.last_subscription_handle, Link::ReportReader, s.current_count_change);
   }
@@ -57,8 +55,8 @@ class Agent::Listener : public dds::DataReaderListener, public dds::DataWriterLi
   Agent& agent_;
 };
 
-Agent::Agent(core::AgentId id, const core::PlantConfig& cfg, AgentOptions options,
-             std::unique_ptr<Device> device, std::unique_ptr<wire::Node> node)
+Agent::Agent(core::AgentId id, const core::PlantConfig& cfg, AgentOptions options, std::unique_ptr<Device> device,
+             std::unique_ptr<wire::Node> node)
     : id_(id),
       options_(options),
       loop_(id, cfg, options.loop, std::move(device)),
@@ -83,20 +81,18 @@ void Agent::open_endpoints() {
   // Writers before readers: our first status is out before peers' arrive.
   // Each in its DDS partitions: only who needs a sample hears it.
   const auto own = wire::partition_of(id_);
-  report_writer_ = node_->writer<wire::Report>(wire::topics::kReport, wire::qos::stream_writer(),
-                                               listener_.get(), own);
-  status_writer_ = node_->writer<wire::AgentStatus>(
-      wire::topics::kAgentStatus, wire::qos::agent_status_writer(limits), nullptr, own);
-  command_reader_ =
-      node_->reader<wire::Command>(wire::topics::kCommand, wire::qos::stream_reader(),
-                                   listener_.get(), wire::command_partitions(id_, cfg));
+  report_writer_ = node_->writer<wire::Report>(wire::topics::kReport, wire::qos::stream_writer(), listener_.get(), own);
+  status_writer_ = node_->writer<wire::AgentStatus>(wire::topics::kAgentStatus, wire::qos::agent_status_writer(limits),
+                                                    nullptr, own);
+  command_reader_ = node_->reader<wire::Command>(wire::topics::kCommand, wire::qos::stream_reader(), listener_.get(),
+                                                 wire::command_partitions(id_, cfg));
   // A switching matrix mirrors nobody: no peer readers (the default
   // partition would be no partition of an agent).
   if (const auto peers = wire::peer_partitions(id_, cfg); !peers.empty()) {
-    report_reader_ = node_->reader<wire::Report>(wire::topics::kReport, wire::qos::stream_reader(),
-                                                 listener_.get(), peers);
-    status_reader_ = node_->reader<wire::AgentStatus>(
-        wire::topics::kAgentStatus, wire::qos::agent_status_reader(limits), listener_.get(), peers);
+    report_reader_ =
+        node_->reader<wire::Report>(wire::topics::kReport, wire::qos::stream_reader(), listener_.get(), peers);
+    status_reader_ = node_->reader<wire::AgentStatus>(wire::topics::kAgentStatus,
+                                                      wire::qos::agent_status_reader(limits), listener_.get(), peers);
   }
 }
 
@@ -158,8 +154,7 @@ void Agent::on_reports(std::vector<wire::Report> reports) {
   for (auto& r : reports) {
     if (addressed_to(r.action().agent(), id_)) continue;
     auto checked = wire::from_wire(r, loop_.plant().config);
-    if (const auto* rr = wire::value(checked))
-      enqueue(PeerReport{rr->action, rr->report.ok, rr->report.reason});
+    if (const auto* rr = wire::value(checked)) enqueue(PeerReport{rr->action, rr->report.ok, rr->report.reason});
   }
 }
 
@@ -171,8 +166,7 @@ void Agent::on_statuses(std::vector<wire::AgentStatus> statuses) {
 }
 
 void Agent::on_match(const dds::InstanceHandle_t& remote, Link link, int change) {
-  if (change != 0)
-    enqueue(Match{eprosima::fastrtps::rtps::iHandle2GUID(remote).guidPrefix, link, change});
+  if (change != 0) enqueue(Match{eprosima::fastrtps::rtps::iHandle2GUID(remote).guidPrefix, link, change});
 }
 
 void Agent::enqueue(Event e) {

@@ -16,8 +16,7 @@ constexpr std::size_t kHeardKept = 4096;
 
 // Peer actions that hold an interlock while they run.
 bool engages_carousel(const core::Action& a) {
-  return a.agent.kind == AgentKind::LinearElement &&
-         (a.kind == ActionKind::Pick || a.kind == ActionKind::Place) &&
+  return a.agent.kind == AgentKind::LinearElement && (a.kind == ActionKind::Pick || a.kind == ActionKind::Place) &&
          a.place.kind == PlaceKind::CarouselSlot;
 }
 
@@ -31,10 +30,7 @@ std::string ids_text(const std::vector<core::ActionId>& ids) {
 
 AgentLoop::AgentLoop(core::AgentId id, const core::PlantConfig& cfg, LoopOptions options,
                      std::unique_ptr<Device> device)
-    : id_(id),
-      options_(options),
-      plant_(cfg),
-      device_(std::make_unique<FaultyDevice>(std::move(device))) {
+    : id_(id), options_(options), plant_(cfg), device_(std::make_unique<FaultyDevice>(std::move(device))) {
   device_->inject(options_.inject);
 }
 
@@ -64,8 +60,7 @@ void AgentLoop::peer_command(const core::Action& a, Clock::time_point now) {
   if (!current_) start_next(now);
 }
 
-void AgentLoop::peer_report(const core::Action& a, bool ok, const std::string& reason,
-                            Clock::time_point now) {
+void AgentLoop::peer_report(const core::Action& a, bool ok, const std::string& reason, Clock::time_point now) {
   if (a.agent == id_) return;
   interlock(a, false);
   heard(a.id, ok, reason);
@@ -73,8 +68,7 @@ void AgentLoop::peer_report(const core::Action& a, bool ok, const std::string& r
     // We hear only our peers (mhm/wire/partitions.hpp): the report is the
     // truth even where our picture of the rest of the plant is stale.
     plant_.truth.mirror(a);
-    out_.status_changed =
-        true;  // only published if our own part changed (a disc on our tray, in our slot)
+    out_.status_changed = true;  // only published if our own part changed (a disc on our tray, in our slot)
   }
   if (!current_) start_next(now);
 }
@@ -155,18 +149,15 @@ void AgentLoop::start_next(Clock::time_point now) {
       const bool jammed = device_->fault() == Fault::Jam;
       if (!unheard.empty() && !jammed && now < p.received + options_.cause_wait) return;
       pending_.pop_front();
-      const auto waited =
-          std::chrono::duration_cast<std::chrono::milliseconds>(now - p.received).count();
-      refuse(a, unheard.empty() || jammed
-                    ? b.reason
-                    : b.reason + " (waited " + std::to_string(waited) +
-                          " ms for the report of cause " + ids_text(unheard) + ", not heard)");
+      const auto waited = std::chrono::duration_cast<std::chrono::milliseconds>(now - p.received).count();
+      refuse(a, unheard.empty() || jammed ? b.reason
+                                          : b.reason + " (waited " + std::to_string(waited) +
+                                                " ms for the report of cause " + ids_text(unheard) + ", not heard)");
       continue;
     }
     pending_.pop_front();
     if (b.hangs) {
-      log(std::string(core::to_string(a.kind)) + " " + std::to_string(a.id) +
-          " hangs (injected): no report");
+      log(std::string(core::to_string(a.kind)) + " " + std::to_string(a.id) + " hangs (injected): no report");
       continue;
     }
     current_ = InFlight{a, now + scaled(b.duration)};
@@ -189,8 +180,7 @@ void AgentLoop::finish_current() {
 }
 
 void AgentLoop::refuse(const core::Action& a, const std::string& reason) {
-  log("refused " + std::string(core::to_string(a.kind)) + " " + std::to_string(a.id) + ": " +
-      reason);
+  log("refused " + std::string(core::to_string(a.kind)) + " " + std::to_string(a.id) + ": " + reason);
   ++activity_.actions_failed;
   report(a, false, reason);
 }

@@ -14,9 +14,12 @@ AgentSignals* g_signals = nullptr;  // for the handlers: lock-free atomics only
 
 extern "C" void on_signal(int sig) {
   if (!g_signals) return;
-  if (sig == SIGUSR1) g_signals->arm.store(static_cast<int>(Fault::FailNext));
-  else if (sig == SIGUSR2) g_signals->arm.store(static_cast<int>(Fault::HangNext));
-  else g_signals->stop.store(true);
+  if (sig == SIGUSR1)
+    g_signals->arm.store(static_cast<int>(Fault::FailNext));
+  else if (sig == SIGUSR2)
+    g_signals->arm.store(static_cast<int>(Fault::HangNext));
+  else
+    g_signals->stop.store(true);
 }
 
 void install_handlers(AgentSignals& signals) {
@@ -55,17 +58,20 @@ int agent_main(int argc, char** argv, core::AgentKind kind) {
   int lease_ms = 1000;
   app.add_option("--lease-ms", lease_ms,
                  "liveliness lease of the status, refreshed every fifth of it (the manager's is 1000)")
-      ->check(CLI::Range(50, 1000))->capture_default_str();
+      ->check(CLI::Range(50, 1000))
+      ->capture_default_str();
   int cause_wait_ms = 0;
   app.add_option("--cause-wait-ms", cause_wait_ms,
                  "how long a command the device refuses waits for the reports of its causes before the refusal "
                  "is reported; 0: three quarters of the plant's planner.timeout_margin_s (at least 300 ms), so "
                  "the manager hears the refusal before it calls the action missing")
-      ->check(CLI::Range(0, 600000))->capture_default_str();
+      ->check(CLI::Range(0, 600000))
+      ->capture_default_str();
   bool verbose = false;
   app.add_flag("--verbose", verbose, "log every action's end, not only failures and faults");
   std::string state_file;
-  app.add_option("--state-file", state_file, "the simulated hardware's own record: written after every change, read at start");
+  app.add_option("--state-file", state_file,
+                 "the simulated hardware's own record: written after every change, read at start");
   CLI11_PARSE(app, argc, argv);
 
   auto cfg = wire::load_config(common);
@@ -88,7 +94,8 @@ int agent_main(int argc, char** argv, core::AgentKind kind) {
   options.loop.time_scale = common.time_scale;
   options.loop.inject = parse_fault(inject);
   options.loop.verbose = verbose;
-  const double wait_s = cause_wait_ms > 0 ? cause_wait_ms / 1000.0 : std::max(0.3, 0.75 * plant.planner.timeout_margin_s);
+  const double wait_s =
+      cause_wait_ms > 0 ? cause_wait_ms / 1000.0 : std::max(0.3, 0.75 * plant.planner.timeout_margin_s);
   options.loop.cause_wait = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(wait_s));
   options.lease = std::chrono::milliseconds(lease_ms);
   options.state_file = state_file;

@@ -17,8 +17,7 @@ const char* to_string(Fault f) {
 }
 
 Begun FaultyDevice::begin(const core::Action& a, PhysicalPlant& plant) {
-  if (fault_ == Fault::Jam && a.agent == id() && !inner_->busy())
-    return Begun{false, "jammed", 0, false};
+  if (fault_ == Fault::Jam && a.agent == id() && !inner_->busy()) return Begun{false, "jammed", 0, false};
   Begun b = inner_->begin(a, plant);
   // A refused action spends no fault: the fault is for the next action done.
   if (!b.ok) return b;

@@ -16,7 +16,8 @@ bool save_state(const std::string& path, const wire::AgentStatus& status) {
   const std::string tmp = path + ".tmp";
   {
     std::ofstream out(tmp, std::ios::trunc);
-    out << kMagic << "\n" << status.level() << " " << status.holding() << " " << status.angle_deg() << "\n"
+    out << kMagic << "\n"
+        << status.level() << " " << status.holding() << " " << status.angle_deg() << "\n"
         << status.contents().size();
     for (const auto v : status.contents()) out << " " << v;
     out << "\n";
@@ -40,8 +41,7 @@ std::optional<std::string> load_state(const std::string& path, core::AgentId age
   std::int32_t holding = -1;
   double angle = 0.0;
   std::size_t n = 0;
-  if (!(in >> magic) || magic != kMagic || !(in >> level >> holding >> angle >> n) ||
-      n > wire::kMaxStatusContents)
+  if (!(in >> magic) || magic != kMagic || !(in >> level >> holding >> angle >> n) || n > wire::kMaxStatusContents)
     return path + ": not an agent state file";
   wire::AgentStatus s;
   s.kind(static_cast<std::uint8_t>(agent.kind));

@@ -10,8 +10,8 @@
 
 namespace mhm::clients {
 
-using manager_dds::RequestKind;
 using eprosima::fastrtps::types::ReturnCode_t;
+using manager_dds::RequestKind;
 
 namespace {
 
@@ -76,8 +76,7 @@ wire::Hint hint_of(const std::string& user, int post, int disc) {
   h.user(user);
   h.post(post);
   h.disc(disc);
-  h.time_us(std::chrono::duration_cast<std::chrono::microseconds>(
-                std::chrono::system_clock::now().time_since_epoch())
+  h.time_us(std::chrono::duration_cast<std::chrono::microseconds>(std::chrono::system_clock::now().time_since_epoch())
                 .count());
   return h;
 }
@@ -137,8 +136,8 @@ ManagerClient::ManagerClient(std::unique_ptr<wire::Node> node)
   const wire::QosLimits limits;
   requests_ = node_->writer<wire::UserRequest>(wire::topics::kUserRequest, wire::qos::stream_writer());
   hints_ = node_->writer<wire::Hint>(wire::topics::kHint, wire::qos::stream_writer());
-  replies_ = node_->reader<wire::UserReply>(wire::topics::kUserReply, wire::qos::user_reply_reader(limits),
-                                            listener_.get());
+  replies_ =
+      node_->reader<wire::UserReply>(wire::topics::kUserReply, wire::qos::user_reply_reader(limits), listener_.get());
   node_->reader<wire::RequestStatus>(wire::topics::kRequestStatus, wire::qos::request_status_reader(limits),
                                      listener_.get());
   node_->reader<wire::PlantSnapshot>(wire::topics::kPlantState, wire::qos::snapshot_reader(), listener_.get());

@@ -80,8 +80,8 @@ struct Visit {
   sim::Arrival arrival;
   int post{-1};
   bool playing{false};
-  bool gave_up{false};   // we cancelled it: patience ran out
-  bool cut_off{false};   // we cancelled or stopped it: the run ended
+  bool gave_up{false};  // we cancelled it: patience ran out
+  bool cut_off{false};  // we cancelled or stopped it: the run ended
   // Its entries in the due list, taken out as soon as they no longer apply
   // (patience once it plays, both once it ends), so the list holds the users
   // in flight and nothing of those gone.
@@ -90,11 +90,11 @@ struct Visit {
 
 struct Tally {
   std::uint64_t requests{0}, accepted{0}, served{0}, done{0}, abandoned{0}, failed{0}, cut_off{0}, no_post{0};
-  std::map<std::string, std::uint64_t> rejected;  // by reason code
-  std::uint64_t hints{0};                          // sent (the workload's hints: section)
+  std::map<std::string, std::uint64_t> rejected;       // by reason code
+  std::uint64_t hints{0};                              // sent (the workload's hints: section)
   std::map<std::string, std::uint64_t> hints_refused;  // by reason code
-  mhm::clients::WaitHistogram waits;             // of the served, plant seconds
-  int stopped_by{0};  // the signal that ended the run; 0 when its duration did
+  mhm::clients::WaitHistogram waits;                   // of the served, plant seconds
+  int stopped_by{0};                                   // the signal that ended the run; 0 when its duration did
 };
 
 // What the run's thread waits for: a request status (from a DDS thread) or
@@ -141,12 +141,15 @@ class LoadGenerator {
   }
 
  private:
-  TimeUs plant(TimeUs wall_us) const { return static_cast<TimeUs>(static_cast<double>(wall_us) * options_.common.time_scale); }
+  TimeUs plant(TimeUs wall_us) const {
+    return static_cast<TimeUs>(static_cast<double>(wall_us) * options_.common.time_scale);
+  }
   TimeUs now() const {
     return plant(std::chrono::duration_cast<std::chrono::microseconds>(Clock::now() - start_).count());
   }
   Clock::time_point wall_at(TimeUs plant_t) const {
-    return start_ + std::chrono::microseconds(static_cast<TimeUs>(static_cast<double>(plant_t) / options_.common.time_scale));
+    return start_ +
+           std::chrono::microseconds(static_cast<TimeUs>(static_cast<double>(plant_t) / options_.common.time_scale));
   }
 
   // Handles the statuses that came in, then whatever is due, until `limit`.
@@ -168,8 +171,10 @@ class LoadGenerator {
       const bool arrival_due = arrival_at <= t && arrival_at < limit;
       if (arrival_due && (!request_due || arrival_at <= due_.begin()->first)) {
         const sim::HintedArrivalStream::Item item = arrivals_.next();
-        if (item.hint) browse(item);
-        else arrive(item.arrival);
+        if (item.hint)
+          browse(item);
+        else
+          arrive(item.arrival);
       } else if (request_due) {
         const Timed d = due_.begin()->second;
         due_.erase(due_.begin());
@@ -192,9 +197,7 @@ class LoadGenerator {
     std::cerr << "mhm_loadgen: " << signal_name(sig) << ": stopping\n";
   }
 
-  std::optional<wire::UserReply> call(const wire::UserRequest& r) {
-    return call(r, options_.timeout());
-  }
+  std::optional<wire::UserReply> call(const wire::UserRequest& r) { return call(r, options_.timeout()); }
   std::optional<wire::UserReply> call(const wire::UserRequest& r, Clock::duration timeout) {
     auto answer = client_.call(r, timeout);
     if (auto* reply = std::get_if<wire::UserReply>(&answer)) return *reply;
@@ -314,8 +317,8 @@ class LoadGenerator {
     const auto reply = call(mhm::clients::cancel_request(id));
     // Refused as playing: the disc came as the user turned away, and its
     // status is on the way; the user listens after all.
-    it->second.gave_up = !(reply && !reply->ok() &&
-                           reply->code() == static_cast<std::uint8_t>(core::RejectReason::NotCancellable));
+    it->second.gave_up =
+        !(reply && !reply->ok() && reply->code() == static_cast<std::uint8_t>(core::RejectReason::NotCancellable));
   }
 
   // The run is over (its duration, or a signal): waiting users leave,
@@ -348,8 +351,8 @@ class LoadGenerator {
   sim::Clientele clientele_;  // who the arrivals are, and who is here
   sim::Rng rng_{12345};
   sim::HintedArrivalStream arrivals_;  // with the workload's hints, if any
-  DueList due_;                // stops and give-ups of the users in flight
-  std::deque<int> free_posts_;  // least recently freed first
+  DueList due_;                        // stops and give-ups of the users in flight
+  std::deque<int> free_posts_;         // least recently freed first
   std::map<std::uint64_t, Visit> visits_;
   Clock::time_point start_;
   Tally tally_;
@@ -359,13 +362,22 @@ class LoadGenerator {
 nlohmann::json summary(const Tally& t) {
   std::uint64_t rejected = 0;
   for (const auto& [reason, n] : t.rejected) rejected += n;
-  return {{"requests", t.requests}, {"accepted", t.accepted},   {"served", t.served},
-          {"done", t.done},         {"abandoned", t.abandoned}, {"rejected", rejected},
-          {"rejected_by_reason", t.rejected}, {"failed", t.failed}, {"cut_off", t.cut_off},
-          {"no_free_post", t.no_post},        {"wait_mean_s", t.waits.mean_s()},
-          {"wait_p50_s", t.waits.percentile(0.50)}, {"wait_p99_s", t.waits.percentile(0.99)},
+  return {{"requests", t.requests},
+          {"accepted", t.accepted},
+          {"served", t.served},
+          {"done", t.done},
+          {"abandoned", t.abandoned},
+          {"rejected", rejected},
+          {"rejected_by_reason", t.rejected},
+          {"failed", t.failed},
+          {"cut_off", t.cut_off},
+          {"no_free_post", t.no_post},
+          {"wait_mean_s", t.waits.mean_s()},
+          {"wait_p50_s", t.waits.percentile(0.50)},
+          {"wait_p99_s", t.waits.percentile(0.99)},
           {"wait_max_s", t.waits.max_s()},
-          {"hints", t.hints}, {"hints_refused", t.hints_refused},
+          {"hints", t.hints},
+          {"hints_refused", t.hints_refused},
           {"ended_by", t.stopped_by ? signal_name(t.stopped_by) : "duration"}};
 }
 
@@ -422,7 +434,8 @@ int main(int argc, char** argv) {
   CLI::App app{"mhm_loadgen: simulated users over DDS"};
   Options o;
   wire::add_common_options(app, o.common, wire::kAllFlags, false);
-  app.add_option("--rate", o.rate_per_min, "arrivals per (plant) minute; default: the workload's")->check(CLI::PositiveNumber);
+  app.add_option("--rate", o.rate_per_min, "arrivals per (plant) minute; default: the workload's")
+      ->check(CLI::PositiveNumber);
   app.add_option("--duration", o.duration_s, "wall seconds; default: until SIGINT or SIGTERM")
       ->check(CLI::PositiveNumber);
   app.add_option("--seed", o.seed)->capture_default_str();

@@ -122,9 +122,15 @@ nlohmann::json latency_json(const wire::DispatchLatency& l) {
 nlohmann::json snapshot_json(const wire::PlantSnapshot& s) {
   nlohmann::json out_of_service = nlohmann::json::array();
   for (const auto& a : s.out_of_service()) out_of_service.push_back(agent_name(a));
-  return {{"time_s", core::to_seconds(s.time_us())}, {"queued", s.queued()},           {"playing", s.playing()},
-          {"served", s.served()},                    {"ended", s.ended()},             {"wait_mean_s", s.wait_mean_s()},
-          {"net_actions", s.net_actions()},          {"in_flight", s.in_flight()},     {"out_of_service", out_of_service},
+  return {{"time_s", core::to_seconds(s.time_us())},
+          {"queued", s.queued()},
+          {"playing", s.playing()},
+          {"served", s.served()},
+          {"ended", s.ended()},
+          {"wait_mean_s", s.wait_mean_s()},
+          {"net_actions", s.net_actions()},
+          {"in_flight", s.in_flight()},
+          {"out_of_service", out_of_service},
           {"request_to_command", latency_json(s.request_to_command())},
           {"report_to_command", latency_json(s.report_to_command())},
           {"discs", s.disc_place().size()}};
@@ -132,7 +138,7 @@ nlohmann::json snapshot_json(const wire::PlantSnapshot& s) {
 
 core::PlaceKind place_kind(const wire::PlaceRef& p) {
   return p.kind() > static_cast<std::uint8_t>(core::PlaceKind::Player) ? core::PlaceKind::None
-                                                                        : static_cast<core::PlaceKind>(p.kind());
+                                                                       : static_cast<core::PlaceKind>(p.kind());
 }
 
 std::string latency_text(const wire::DispatchLatency& l) {
@@ -202,8 +208,10 @@ void print_status(const wire::PlantSnapshot& s) {
   }
 
   std::cout << "\nqueue head (longest waiting first)";
-  if (s.queue_head().empty()) std::cout << ": empty\n";
-  else std::cout << "\n  request  user          disc   state      waited     why\n";
+  if (s.queue_head().empty())
+    std::cout << ": empty\n";
+  else
+    std::cout << "\n  request  user          disc   state      waited     why\n";
   for (const auto& r : s.queue_head()) {
     std::cout << "  " << std::left << std::setw(9) << r.id() << std::setw(14) << r.user().to_string() << std::setw(7)
               << r.disc() << std::setw(11) << state_name(r.state()) << std::setw(11)
@@ -264,7 +272,9 @@ int main(int argc, char** argv) {
   auto* priority = app.add_subcommand("priority", "set a user's priority factor (lower is sooner)");
   priority->add_option("--user", o.user)->required();
   priority->add_option("--factor", o.factor)->required();
-  auto* status = app.add_subcommand("status", "the plant: counts, columns, grippers, players, queue head, agents out of service (--json: the counts)");
+  auto* status = app.add_subcommand(
+      "status",
+      "the plant: counts, columns, grippers, players, queue head, agents out of service (--json: the counts)");
   status->add_flag("--json", o.json);
   auto* where = app.add_subcommand("where", "where the manager believes a disc is");
   where->add_option("--disc", o.disc)->required();

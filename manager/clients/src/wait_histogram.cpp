@@ -33,8 +33,8 @@ double WaitHistogram::mean_s() const { return count_ ? sum_s_ / static_cast<doub
 double WaitHistogram::percentile(double q) const {
   if (count_ == 0) return 0.0;
   const auto n = static_cast<double>(count_);
-  const auto rank = std::clamp<std::uint64_t>(static_cast<std::uint64_t>(std::ceil(std::clamp(q, 0.0, 1.0) * n)), 1,
-                                              count_);
+  const auto rank =
+      std::clamp<std::uint64_t>(static_cast<std::uint64_t>(std::ceil(std::clamp(q, 0.0, 1.0) * n)), 1, count_);
   if (rank == 1) return min_s_;
   if (rank == count_) return max_s_;
   std::uint64_t below = 0;

@@ -4,18 +4,24 @@ namespace mhm::core {
 
 const char* to_string(OutOfService reason) {
   switch (reason) {
-    case OutOfService::Operator: return "operator";
-    case OutOfService::Dead: return "dead";
-    case OutOfService::Faulted: return "faulted";
+    case OutOfService::Operator:
+      return "operator";
+    case OutOfService::Dead:
+      return "dead";
+    case OutOfService::Faulted:
+      return "faulted";
   }
   return "?";
 }
 
 bool& AgentService::Reasons::flag(OutOfService r) {
   switch (r) {
-    case OutOfService::Operator: return operator_out;
-    case OutOfService::Dead: return dead;
-    case OutOfService::Faulted: break;
+    case OutOfService::Operator:
+      return operator_out;
+    case OutOfService::Dead:
+      return dead;
+    case OutOfService::Faulted:
+      break;
   }
   return faulted;
 }

@@ -47,11 +47,15 @@ std::string join(const std::string& path, std::string_view name) {
 
 std::string describe(const YAML::Node& node) {
   switch (node.Type()) {
-    case YAML::NodeType::Scalar: return "'" + node.Scalar() + "'";
-    case YAML::NodeType::Sequence: return "a list";
-    case YAML::NodeType::Map: return "a map";
+    case YAML::NodeType::Scalar:
+      return "'" + node.Scalar() + "'";
+    case YAML::NodeType::Sequence:
+      return "a list";
+    case YAML::NodeType::Map:
+      return "a map";
     case YAML::NodeType::Null:
-    case YAML::NodeType::Undefined: break;
+    case YAML::NodeType::Undefined:
+      break;
   }
   return "nothing";
 }
@@ -91,8 +95,7 @@ class Reader {
   Failure fail(std::string key, std::string problem) const {
     return ConfigError{file_, std::move(key), std::move(problem)};
   }
-  Failure check_keys(const YAML::Node& map, const std::string& path,
-                     const std::vector<std::string_view>& known) const;
+  Failure check_keys(const YAML::Node& map, const std::string& path, const std::vector<std::string_view>& known) const;
   Failure read_keys(const YAML::Node& map, const std::string& path, const std::vector<Key>& keys,
                     bool keys_required) const;
   Failure read_section(const YAML::Node& root, const Section& section) const;
@@ -120,8 +123,8 @@ Failure Reader::check_keys(const YAML::Node& map, const std::string& path,
   return std::nullopt;
 }
 
-Failure Reader::read_keys(const YAML::Node& map, const std::string& path,
-                          const std::vector<Key>& keys, bool keys_required) const {
+Failure Reader::read_keys(const YAML::Node& map, const std::string& path, const std::vector<Key>& keys,
+                          bool keys_required) const {
   for (const auto& k : keys) {
     const std::string key = join(path, k.name);
     const YAML::Node value = map[std::string{k.name}];
@@ -160,8 +163,7 @@ Failure Reader::read_scalar(const YAML::Node& node, const std::string& key, T& o
   return std::nullopt;
 }
 
-Failure Reader::read_value(const YAML::Node& node, const std::string& key,
-                           const Target& target) const {
+Failure Reader::read_value(const YAML::Node& node, const std::string& key, const Target& target) const {
   return std::visit(
       [&](auto* out) -> Failure {
         if constexpr (std::is_same_v<decltype(out), std::vector<int>*>) {
@@ -173,15 +175,13 @@ Failure Reader::read_value(const YAML::Node& node, const std::string& key,
       target);
 }
 
-Failure Reader::read_list(const YAML::Node& node, const std::string& key,
-                          std::vector<int>& out) const {
+Failure Reader::read_list(const YAML::Node& node, const std::string& key, std::vector<int>& out) const {
   if (!node.IsSequence()) return fail(key, "expected a list of integers, got " + describe(node));
   std::vector<int> values;
   for (const auto& item : node) {
     int value = 0;
     if (!item.IsScalar() || !decode(item, value)) {
-      return fail(key, "item " + std::to_string(values.size()) + ": expected an integer, got " +
-                           describe(item));
+      return fail(key, "item " + std::to_string(values.size()) + ": expected an integer, got " + describe(item));
     }
     values.push_back(value);
   }
@@ -191,38 +191,45 @@ Failure Reader::read_list(const YAML::Node& node, const std::string& key,
 
 std::vector<Section> sections_of(PlantConfig& c) {
   return {
-      {"column", true,
+      {"column",
+       true,
        {{"shelves", &c.column.shelves},
         {"player_levels", &c.column.player_levels},
         {"carousel_level", &c.column.carousel_level}}},
-      {"gripper", true,
+      {"gripper",
+       true,
        {{"v_max_m_s", &c.gripper.v_max_m_s},
         {"a_max_m_s2", &c.gripper.a_max_m_s2},
         {"shelf_pitch_m", &c.gripper.shelf_pitch_m},
         {"pick_s", &c.gripper.pick_s},
         {"place_s", &c.gripper.place_s}}},
-      {"carousel", true,
+      {"carousel",
+       true,
        {{"slots", &c.carousel.slots},
         {"v_max_deg_s", &c.carousel.v_max_deg_s},
         {"a_max_deg_s2", &c.carousel.a_max_deg_s2}}},
       {"player", true, {{"load_s", &c.player.load_s}, {"eject_s", &c.player.eject_s}}},
       {"matrix", true, {{"connect_s", &c.matrix.connect_s}}},
-      {"planner", false,
+      {"planner",
+       false,
        {{"policy", &c.planner.policy},
         {"timeout_factor", &c.planner.timeout_factor},
         {"timeout_margin_s", &c.planner.timeout_margin_s}}},
-      {"users", false,
+      {"users",
+       false,
        {{"default_priority", &c.users.default_priority},
         {"max_active_requests", &c.users.max_active_requests},
         {"max_requests_per_window", &c.users.max_requests_per_window},
         {"window_s", &c.users.window_s},
         {"disqualify_s", &c.users.disqualify_s}}},
-      {"housekeeper", false,
+      {"housekeeper",
+       false,
        {{"enabled", &c.housekeeper.enabled},
         {"half_life_h", &c.housekeeper.half_life_h},
         {"idle_delay_s", &c.housekeeper.idle_delay_s},
         {"hysteresis", &c.housekeeper.hysteresis}}},
-      {"hints", false,
+      {"hints",
+       false,
        {{"enabled", &c.hints.enabled},
         {"horizon_s", &c.hints.horizon_s},
         {"max_per_user_per_min", &c.hints.max_per_user_per_min},
@@ -234,8 +241,7 @@ std::vector<Section> sections_of(PlantConfig& c) {
 Failure Reader::read_document(const YAML::Node& root, PlantConfig& cfg) const {
   if (!root.IsDefined() || root.IsNull()) return fail("<yaml>", "the document is empty");
   if (!root.IsMap()) return fail("<yaml>", "expected a map of sections, got " + describe(root));
-  const std::vector<Key> top_keys{
-      {"columns", &cfg.columns}, {"posts", &cfg.posts}, {"discs", &cfg.discs}};
+  const std::vector<Key> top_keys{{"columns", &cfg.columns}, {"posts", &cfg.posts}, {"discs", &cfg.discs}};
   const auto sections = sections_of(cfg);
   std::vector<std::string_view> known;
   for (const auto& k : top_keys) known.push_back(k.name);
@@ -282,9 +288,7 @@ class Validator {
   Failure check_users() const;
   Failure check_housekeeper() const;
   Failure check_hints() const;
-  std::string shelf_range() const {
-    return "shelves occupy levels 0.." + std::to_string(cfg_.column.shelves - 1);
-  }
+  std::string shelf_range() const { return "shelves occupy levels 0.." + std::to_string(cfg_.column.shelves - 1); }
 
   const PlantConfig& cfg_;
 };
@@ -329,8 +333,8 @@ Failure Validator::check_levels() const {
   std::set<int> seen;
   for (const int level : levels) {
     if (on_shelf(level)) {
-      return fail("column.player_levels", "level " + std::to_string(level) +
-                                              " collides with a shelf (" + shelf_range() + ")");
+      return fail("column.player_levels",
+                  "level " + std::to_string(level) + " collides with a shelf (" + shelf_range() + ")");
     }
     if (!seen.insert(level).second) {
       return fail("column.player_levels", "level " + std::to_string(level) + " appears twice");
@@ -338,12 +342,11 @@ Failure Validator::check_levels() const {
   }
   const int carousel = cfg_.column.carousel_level;
   if (on_shelf(carousel)) {
-    return fail("column.carousel_level", "level " + std::to_string(carousel) +
-                                             " collides with a shelf (" + shelf_range() + ")");
+    return fail("column.carousel_level",
+                "level " + std::to_string(carousel) + " collides with a shelf (" + shelf_range() + ")");
   }
   if (seen.count(carousel) != 0) {
-    return fail("column.carousel_level",
-                "level " + std::to_string(carousel) + " collides with a player level");
+    return fail("column.carousel_level", "level " + std::to_string(carousel) + " collides with a player level");
   }
   return std::nullopt;
 }
@@ -369,9 +372,8 @@ Failure Validator::check_discs() const {
   // 64-bit so that absurd sizes are refused rather than overflowing.
   const std::int64_t shelves = std::int64_t{cfg_.columns} * cfg_.column.shelves;
   if (cfg_.discs > shelves) {
-    return fail("discs", std::to_string(cfg_.discs) + " discs but only " + std::to_string(shelves) +
-                             " shelves (" + std::to_string(cfg_.columns) + " columns x " +
-                             std::to_string(cfg_.column.shelves) + ")");
+    return fail("discs", std::to_string(cfg_.discs) + " discs but only " + std::to_string(shelves) + " shelves (" +
+                             std::to_string(cfg_.columns) + " columns x " + std::to_string(cfg_.column.shelves) + ")");
   }
   return std::nullopt;
 }
@@ -413,17 +415,16 @@ Failure Validator::check_hints() const {
   if (auto f = greater_than("hints.max_load", h.max_load, 0)) return f;
   if (h.max_load > 1.0) return fail("hints.max_load", "must be at most 1 (a load of 1 is a gripper never idle)");
   if (h.reserve_players >= cfg_.players_per_column())
-    return fail("hints.reserve_players", "must be below the players per column (" +
-                                             std::to_string(cfg_.players_per_column()) + ")");
+    return fail("hints.reserve_players",
+                "must be below the players per column (" + std::to_string(cfg_.players_per_column()) + ")");
   return std::nullopt;
 }
 
 Failure Validator::run() const {
   // Sizes first: the level and disc checks rely on them.
   for (auto check : {&Validator::check_size, &Validator::check_levels, &Validator::check_motion,
-                     &Validator::check_durations, &Validator::check_discs,
-                     &Validator::check_planner, &Validator::check_users,
-                     &Validator::check_housekeeper, &Validator::check_hints}) {
+                     &Validator::check_durations, &Validator::check_discs, &Validator::check_planner,
+                     &Validator::check_users, &Validator::check_housekeeper, &Validator::check_hints}) {
     if (auto f = (this->*check)()) return f;
   }
   return std::nullopt;
@@ -431,8 +432,7 @@ Failure Validator::run() const {
 
 std::string yaml_problem(const YAML::Exception& e) {
   if (e.mark.is_null()) return e.msg;
-  return "line " + std::to_string(e.mark.line + 1) + ", column " +
-         std::to_string(e.mark.column + 1) + ": " + e.msg;
+  return "line " + std::to_string(e.mark.line + 1) + ", column " + std::to_string(e.mark.column + 1) + ": " + e.msg;
 }
 
 }  // namespace
@@ -460,8 +460,7 @@ std::variant<PlantConfig, ConfigError> parse_plant_config(const std::string& yam
 std::variant<PlantConfig, ConfigError> load_plant_config(const std::string& path) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) {
-    return ConfigError{path, "<file>", ec ? "cannot read: " + ec.message()
-                                          : "cannot read: not a regular file"};
+    return ConfigError{path, "<file>", ec ? "cannot read: " + ec.message() : "cannot read: not a regular file"};
   }
   std::ifstream in{path, std::ios::binary};
   if (!in) return ConfigError{path, "<file>", std::string{"cannot read: "} + std::strerror(errno)};

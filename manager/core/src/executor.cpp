@@ -26,8 +26,7 @@ void Executor::dispatch(TimeUs now, const std::function<void(const Task&)>& send
       plan_.set_estimate(id, timing_.move(current.gripper_level(agent.index), n->action.level));
     else if (n->action.kind == ActionKind::Rotate)
       plan_.set_estimate(id, timing_.rotate(current.carousel_angle(), n->action.angle_deg));
-    const double allowed =
-        cfg_.planner.timeout_factor * to_seconds(n->action.estimate) + cfg_.planner.timeout_margin_s;
+    const double allowed = cfg_.planner.timeout_factor * to_seconds(n->action.estimate) + cfg_.planner.timeout_margin_s;
     plan_.mark_sent(id, now, now + from_seconds(allowed));
     busy_.insert(agent);
     sending(plan_.task_copy(n->task));
@@ -40,8 +39,8 @@ std::variant<NetNode, std::string> Executor::accept(const ActionReport& r) {
   if (found == nullptr || found->state != NodeState::Sent)
     return "ignored a report for unknown or unsent action " + std::to_string(r.id) + " from " + to_string(r.agent);
   if (found->action.agent != r.agent)
-    return "ignored a report for action " + std::to_string(r.id) + " from " + to_string(r.agent) +
-           ": it was sent to " + to_string(found->action.agent);
+    return "ignored a report for action " + std::to_string(r.id) + " from " + to_string(r.agent) + ": it was sent to " +
+           to_string(found->action.agent);
   busy_.erase(r.agent);
   return *found;
 }

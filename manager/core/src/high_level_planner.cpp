@@ -7,9 +7,12 @@ namespace mhm::core {
 
 const char* to_string(MacroKind k) {
   switch (k) {
-    case MacroKind::Deliver: return "deliver";
-    case MacroKind::Return: return "return";
-    case MacroKind::Stow: return "stow";
+    case MacroKind::Deliver:
+      return "deliver";
+    case MacroKind::Return:
+      return "return";
+    case MacroKind::Stow:
+      return "stow";
   }
   return "?";
 }
@@ -19,17 +22,13 @@ namespace {
 class Fifo final : public Policy {
  public:
   std::string_view name() const override { return "fifo"; }
-  double rank(const MacroAction& m, double, TimeUs) const override {
-    return static_cast<double>(m.created);
-  }
+  double rank(const MacroAction& m, double, TimeUs) const override { return static_cast<double>(m.created); }
 };
 
 class ShortestFirst final : public Policy {
  public:
   std::string_view name() const override { return "spt"; }
-  double rank(const MacroAction& m, double estimate_s, TimeUs) const override {
-    return estimate_s * m.priority;
-  }
+  double rank(const MacroAction& m, double estimate_s, TimeUs) const override { return estimate_s * m.priority; }
 };
 
 // Divides the spt rank by (1 + wait / horizon): a request that has waited a
@@ -63,9 +62,7 @@ std::unique_ptr<Policy> make_policy(std::string_view name) {
 HighLevelPlanner::HighLevelPlanner(int columns, std::unique_ptr<Policy> policy)
     : lists_(static_cast<std::size_t>(columns)), policy_(std::move(policy)) {}
 
-void HighLevelPlanner::add(MacroAction m) {
-  lists_[static_cast<std::size_t>(m.column)].push_back(m);
-}
+void HighLevelPlanner::add(MacroAction m) { lists_[static_cast<std::size_t>(m.column)].push_back(m); }
 
 MacroAction* HighLevelPlanner::find(MacroId id) {
   for (auto& list : lists_)
@@ -96,8 +93,7 @@ std::size_t HighLevelPlanner::size() const {
   return n;
 }
 
-std::optional<MacroId> HighLevelPlanner::select(int column, const Estimator& estimate,
-                                                TimeUs now) const {
+std::optional<MacroId> HighLevelPlanner::select(int column, const Estimator& estimate, TimeUs now) const {
   std::optional<MacroId> best;
   double best_rank = std::numeric_limits<double>::infinity();
   TimeUs best_created = kNever;

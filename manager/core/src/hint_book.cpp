@@ -24,8 +24,10 @@ void HintBook::drop_oldest() {
 void HintBook::forget_quiet_users(TimeUs now) {
   if (recent_.size() < recent_pruned_at_) return;
   for (auto it = recent_.begin(); it != recent_.end();) {
-    if (it->second.empty() || now - it->second.back() >= kFloodWindow) it = recent_.erase(it);
-    else ++it;
+    if (it->second.empty() || now - it->second.back() >= kFloodWindow)
+      it = recent_.erase(it);
+    else
+      ++it;
   }
   recent_pruned_at_ = std::max<std::size_t>(64, 2 * recent_.size());
 }
@@ -35,12 +37,14 @@ std::optional<Rejection> HintBook::admit(const Hint& h, bool user_disqualified, 
     ++counts_.refused;
     return std::optional<Rejection>(Rejection{code, "hint refused: " + std::move(why)});
   };
-  if (h.user.empty() || h.user.size() > 64) return refuse(RejectReason::Malformed, "the user name must be 1 to 64 characters");
+  if (h.user.empty() || h.user.size() > 64)
+    return refuse(RejectReason::Malformed, "the user name must be 1 to 64 characters");
   if (user_disqualified)
     return refuse(RejectReason::UserDisqualified, "user " + h.user + " is disqualified for over-requesting");
   if (h.disc < 0 || h.disc >= discs_)
-    return refuse(RejectReason::UnknownDisc, "disc " + std::to_string(h.disc) + " is unknown (the library has discs 0.." +
-                                                 std::to_string(discs_ - 1) + ")");
+    return refuse(
+        RejectReason::UnknownDisc,
+        "disc " + std::to_string(h.disc) + " is unknown (the library has discs 0.." + std::to_string(discs_ - 1) + ")");
   if (h.post < 0 || h.post >= posts_)
     return refuse(RejectReason::UnknownPost,
                   "post " + std::to_string(h.post) + " is unknown (posts 0.." + std::to_string(posts_ - 1) + ")");
@@ -65,9 +69,8 @@ std::vector<Hint> HintBook::wanted(TimeUs now) const {
   for (const auto& [user, l] : live_)
     if (!expired(l, now) && !holds(l.hint.disc)) live.push_back(&l);
   // Newest first; ties by user name, so the order never depends on hashing.
-  std::sort(live.begin(), live.end(), [](const Live* a, const Live* b) {
-    return a->at != b->at ? a->at > b->at : a->hint.user < b->hint.user;
-  });
+  std::sort(live.begin(), live.end(),
+            [](const Live* a, const Live* b) { return a->at != b->at ? a->at > b->at : a->hint.user < b->hint.user; });
   std::vector<Hint> out;
   for (const Live* l : live) out.push_back(l->hint);
   return out;
@@ -136,8 +139,10 @@ void HintBook::sent_home(DiscId d) {
 
 void HintBook::called_off(DiscId d, bool disc_moved) {
   if (prefetches_.erase(d) == 0) return;
-  if (disc_moved) ++counts_.prefetches_wasted;
-  else ++counts_.prefetches_yielded;
+  if (disc_moved)
+    ++counts_.prefetches_wasted;
+  else
+    ++counts_.prefetches_yielded;
 }
 
 }  // namespace mhm::core

@@ -58,11 +58,10 @@ double Housekeeper::ideal_delivery_s(std::size_t rank) const {
 }
 
 Housekeeper::ColumnDiscs Housekeeper::column_discs(int column, const PlantState& s,
-                                                   const std::vector<double>& popularity,
-                                                   DiscId except) const {
+                                                   const std::vector<double>& popularity, DiscId except) const {
   if (popularity.size() < ix(s.discs()))
-    throw std::invalid_argument("Housekeeper: popularity has " + std::to_string(popularity.size()) +
-                                " entries for " + std::to_string(s.discs()) + " discs");
+    throw std::invalid_argument("Housekeeper: popularity has " + std::to_string(popularity.size()) + " entries for " +
+                                std::to_string(s.discs()) + " discs");
   ColumnDiscs cd;
   for (int l = 0; l < shelves_; ++l) {
     const DiscId d = s.shelf(column, l);
@@ -74,8 +73,7 @@ Housekeeper::ColumnDiscs Housekeeper::column_discs(int column, const PlantState&
   }
   // Without any recorded request every disc of the column is equally likely.
   const double n = static_cast<double>(cd.weight.size());
-  for (double w : cd.weight)
-    cd.share.push_back(cd.popularity_sum > 0.0 ? w / cd.popularity_sum : 1.0 / n);
+  for (double w : cd.weight) cd.share.push_back(cd.popularity_sum > 0.0 ? w / cd.popularity_sum : 1.0 / n);
   return cd;
 }
 
@@ -97,13 +95,11 @@ double Housekeeper::expected_service_s(int column, int level, const PlantState& 
   const ColumnDiscs cd = column_discs(column, s, popularity);
   double expected = 0.0;
   for (std::size_t i = 0; i < cd.disc.size(); ++i)
-    expected +=
-        cd.share[i] * (move_s(level, cd.level[i]) + handling_s_ + delivery_[ix(cd.level[i])]);
+    expected += cd.share[i] * (move_s(level, cd.level[i]) + handling_s_ + delivery_[ix(cd.level[i])]);
   return expected;
 }
 
-int Housekeeper::park_level(int column, const PlantState& s,
-                            const std::vector<double>& popularity) const {
+int Housekeeper::park_level(int column, const PlantState& s, const std::vector<double>& popularity) const {
   const ColumnDiscs cd = column_discs(column, s, popularity);
   if (cd.disc.empty()) return s.gripper_level(column);
   // Only the access move depends on where the gripper waits.
@@ -111,8 +107,7 @@ int Housekeeper::park_level(int column, const PlantState& s,
   double best_cost = std::numeric_limits<double>::infinity();
   for (int level : by_delivery_) {
     double cost = 0.0;
-    for (std::size_t i = 0; i < cd.disc.size(); ++i)
-      cost += cd.share[i] * move_s(level, cd.level[i]);
+    for (std::size_t i = 0; i < cd.disc.size(); ++i) cost += cd.share[i] * move_s(level, cd.level[i]);
     if (cost < best_cost - kEps) {
       best = level;
       best_cost = cost;
@@ -132,8 +127,8 @@ bool Housekeeper::worth(double gain_s, double cost_s) const {
   return gain_s > kMinGainS && gain_s > hysteresis_ * cost_s;
 }
 
-std::optional<Housekeeper::Offer> Housekeeper::owner(const ColumnDiscs& cd, const Ranking& r,
-                                                     int level, std::size_t above_rank) const {
+std::optional<Housekeeper::Offer> Housekeeper::owner(const ColumnDiscs& cd, const Ranking& r, int level,
+                                                     std::size_t above_rank) const {
   const double d_to = delivery_[ix(level)];
   for (std::size_t k = 0; k < std::min(above_rank, r.order.size()); ++k) {
     const std::size_t i = r.order[k];
@@ -150,8 +145,7 @@ std::optional<Housekeeper::Offer> Housekeeper::promotion(const ColumnDiscs& cd, 
   std::optional<Offer> best;
   for (int to : free) {
     const auto offer = owner(cd, r, to);
-    if (offer && (!best || offer->gain_s > best->gain_s))
-      best = Offer{offer->disc, offer->gain_s, to, offer->disc};
+    if (offer && (!best || offer->gain_s > best->gain_s)) best = Offer{offer->disc, offer->gain_s, to, offer->disc};
   }
   return best;
 }
@@ -164,8 +158,7 @@ std::optional<Housekeeper::Offer> Housekeeper::eviction(const ColumnDiscs& cd, c
   std::optional<Offer> best;
   for (std::size_t j = 0; j < cd.disc.size(); ++j) {
     const double d_j = delivery_[ix(cd.level[j])];
-    const auto beyond = std::find_if(free.begin(), free.end(),
-                                     [&](int level) { return delivery_[ix(level)] > d_j; });
+    const auto beyond = std::find_if(free.begin(), free.end(), [&](int level) { return delivery_[ix(level)] > d_j; });
     if (beyond == free.end()) continue;
     const auto offer = owner(cd, r, cd.level[j], r.rank[j]);  // more popular than j
     if (!offer) continue;
@@ -180,12 +173,9 @@ std::optional<Housekeeper::Offer> Housekeeper::eviction(const ColumnDiscs& cd, c
   return best;
 }
 
-double Housekeeper::rate_per_s(const ColumnDiscs& cd) const {
-  return cd.popularity_sum * std::log(2.0) / half_life_s_;
-}
+double Housekeeper::rate_per_s(const ColumnDiscs& cd) const { return cd.popularity_sum * std::log(2.0) / half_life_s_; }
 
-double Housekeeper::column_rate_per_s(int column, const PlantState& s,
-                                      const std::vector<double>& popularity) const {
+double Housekeeper::column_rate_per_s(int column, const PlantState& s, const std::vector<double>& popularity) const {
   return rate_per_s(column_discs(column, s, popularity));
 }
 
@@ -200,8 +190,7 @@ bool Housekeeper::pays(double saving_s, double cost_s, double load) const {
 double Housekeeper::load(const ColumnDiscs& cd, int gripper_level) const {
   double service = 0.0;
   for (std::size_t i = 0; i < cd.disc.size(); ++i)
-    service += cd.share[i] *
-               (move_s(gripper_level, cd.level[i]) + handling_s_ + delivery_[ix(cd.level[i])]);
+    service += cd.share[i] * (move_s(gripper_level, cd.level[i]) + handling_s_ + delivery_[ix(cd.level[i])]);
   return rate_per_s(cd) * 2.0 * service;
 }
 
@@ -215,16 +204,14 @@ double Housekeeper::relocation_saving_s(const ColumnDiscs& cd, const Offer& o) c
 
 // The approach (when the gripper is elsewhere) and each hand-off are busy
 // spells of their own; an eviction's promotion is counted as long as it.
-double Housekeeper::relocation_cost_s(const ColumnDiscs& cd, const Offer& o,
-                                      int gripper_level) const {
+double Housekeeper::relocation_cost_s(const ColumnDiscs& cd, const Offer& o, int gripper_level) const {
   const double rate = rate_per_s(cd);
   const int from = cd.level[o.disc];
   const double hand_off = handling_s_ + move_s(from, o.to_level);
   return exposure_s(rate, move_s(gripper_level, from)) + o.hand_offs * exposure_s(rate, hand_off);
 }
 
-std::optional<HousekeepingMove> Housekeeper::relocation(int column, const PlantState& s,
-                                                        const ColumnDiscs& cd) const {
+std::optional<HousekeepingMove> Housekeeper::relocation(int column, const PlantState& s, const ColumnDiscs& cd) const {
   const std::vector<int> free = free_shelves(column, s);
   if (free.empty() || cd.popularity_sum <= 0.0) return std::nullopt;
   const Ranking r = ranking(cd);
@@ -232,8 +219,7 @@ std::optional<HousekeepingMove> Housekeeper::relocation(int column, const PlantS
   if (!offer) offer = eviction(cd, r, free);
   if (!offer) return std::nullopt;
   const int at = s.gripper_level(column);
-  if (!pays(relocation_saving_s(cd, *offer), relocation_cost_s(cd, *offer, at), load(cd, at)))
-    return std::nullopt;
+  if (!pays(relocation_saving_s(cd, *offer), relocation_cost_s(cd, *offer, at), load(cd, at))) return std::nullopt;
   if (at != cd.level[offer->disc]) {
     // The approach first, alone: a request arriving meanwhile waits for this move only.
     HousekeepingMove approach{HousekeepingMove::Kind::Park, column};
@@ -258,11 +244,9 @@ std::optional<HousekeepingMove> Housekeeper::propose(int column, const PlantStat
   const int park = park_level(column, s, popularity);
   const int at = s.gripper_level(column);
   if (std::abs(at - park) <= 1) return std::nullopt;
-  const double gain = expected_service_s(column, at, s, popularity) -
-                      expected_service_s(column, park, s, popularity);
+  const double gain = expected_service_s(column, at, s, popularity) - expected_service_s(column, park, s, popularity);
   // The next request of the column gains; those arriving during the move wait for its end.
-  if (gain < kMinParkGainS ||
-      !pays(gain, exposure_s(rate_per_s(cd), move_s(at, park)), load(cd, park)))
+  if (gain < kMinParkGainS || !pays(gain, exposure_s(rate_per_s(cd), move_s(at, park)), load(cd, park)))
     return std::nullopt;
   HousekeepingMove move{HousekeepingMove::Kind::Park, column};
   move.park_level = park;
@@ -270,8 +254,7 @@ std::optional<HousekeepingMove> Housekeeper::propose(int column, const PlantStat
   return move;
 }
 
-int Housekeeper::return_shelf(int column, DiscId d, const PlantState& s,
-                              const std::vector<double>& popularity) const {
+int Housekeeper::return_shelf(int column, DiscId d, const PlantState& s, const std::vector<double>& popularity) const {
   const ColumnDiscs cd = column_discs(column, s, popularity, d);
   const double mine = s.known_disc(d) ? sane_weight(popularity[ix(d)]) : 0.0;
   std::size_t rank = 0;

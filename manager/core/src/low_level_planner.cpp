@@ -17,8 +17,7 @@ Action make(ActionKind k, AgentId agent) {
 
 }  // namespace
 
-LowLevelPlanner::LowLevelPlanner(const PlantConfig& cfg, const TimingModel& timing, Plan& plan,
-                                 ManagerOutputs& out)
+LowLevelPlanner::LowLevelPlanner(const PlantConfig& cfg, const TimingModel& timing, Plan& plan, ManagerOutputs& out)
     : cfg_(cfg),
       timing_(timing),
       plan_(plan),
@@ -65,8 +64,7 @@ NodeId LowLevelPlanner::hand(TaskId t, ActionKind k, int column, Place place, Di
   return add(t, a, std::move(after), std::move(chains), now);
 }
 
-NodeId LowLevelPlanner::player_action(TaskId t, ActionKind k, int p, DiscId d, std::vector<NodeId> after,
-                                      TimeUs now) {
+NodeId LowLevelPlanner::player_action(TaskId t, ActionKind k, int p, DiscId d, std::vector<NodeId> after, TimeUs now) {
   Action a = make(k, player(p));
   a.player = p;
   a.disc = d;
@@ -74,8 +72,7 @@ NodeId LowLevelPlanner::player_action(TaskId t, ActionKind k, int p, DiscId d, s
   return add(t, a, std::move(after), {a.agent}, now);
 }
 
-NodeId LowLevelPlanner::switching(TaskId t, ActionKind k, PostId post, int p, std::vector<NodeId> after,
-                                  TimeUs now) {
+NodeId LowLevelPlanner::switching(TaskId t, ActionKind k, PostId post, int p, std::vector<NodeId> after, TimeUs now) {
   Action a = make(k, switching_matrix());
   a.post = post;
   a.player = p;
@@ -115,7 +112,8 @@ void LowLevelPlanner::expand(TaskId t, const Route& r, DiscId d, TimeUs now) {
       break;
     }
     case PlaceKind::Gripper:
-    case PlaceKind::None: break;
+    case PlaceKind::None:
+      break;
   }
   int b = a;
   if (r.to_column != a) {

@@ -140,7 +140,8 @@ struct Manager::Impl {
 
   bool deliveries_waiting(int c) const {
     const auto& pending = planner.pending(c);
-    return std::any_of(pending.begin(), pending.end(), [](const MacroAction& m) { return m.kind == MacroKind::Deliver; });
+    return std::any_of(pending.begin(), pending.end(),
+                       [](const MacroAction& m) { return m.kind == MacroKind::Deliver; });
   }
 
   void commit(const MacroAction& m, const Route& r, TimeUs now) {
@@ -166,8 +167,7 @@ struct Manager::Impl {
       faults.on_success(n.action);
       if (auto err = current.apply(n.action))
         out.note(now, "report of " + to_string(n.action.agent) + " contradicts the manager's state: " + *err);
-      else if (n.action.disc != kNoDisc &&
-               (n.action.kind == ActionKind::Pick || n.action.kind == ActionKind::Place))
+      else if (n.action.disc != kNoDisc && (n.action.kind == ActionKind::Pick || n.action.kind == ActionKind::Place))
         out.disc_moved(n.action.disc, current.where(n.action.disc));
       if (const auto playing = plan.complete(n.action.id)) book.reached_playing(*playing, now);
       schedule.reported(n.action.agent);
@@ -261,14 +261,18 @@ Result<double> Manager::set_priority(const UserId& u, double f, TimeUs now) {
 void Manager::on_report(const ActionReport& r, TimeUs now) { impl_->on_report(r, now); }
 
 void Manager::on_agent_alive(AgentId a, bool alive, TimeUs now) {
-  if (alive) impl_->response.bring_in(a, OutOfService::Dead, now);
-  else impl_->response.agent_lost(a, now);
+  if (alive)
+    impl_->response.bring_in(a, OutOfService::Dead, now);
+  else
+    impl_->response.agent_lost(a, now);
   impl_->after_change(now);
 }
 
 void Manager::set_in_service(AgentId a, bool in, TimeUs now) {
-  if (in) impl_->response.bring_in(a, OutOfService::Operator, now);
-  else impl_->response.take_out(a, OutOfService::Operator, "taken out for maintenance", now);
+  if (in)
+    impl_->response.bring_in(a, OutOfService::Operator, now);
+  else
+    impl_->response.take_out(a, OutOfService::Operator, "taken out for maintenance", now);
   impl_->after_change(now);
 }
 

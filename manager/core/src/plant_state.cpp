@@ -37,9 +37,7 @@ PlantState PlantState::initial(const PlantConfig& cfg) {
   return s;
 }
 
-std::size_t PlantState::shelf_index(int column, int level) const {
-  return ix(column * shelves_ + level);
-}
+std::size_t PlantState::shelf_index(int column, int level) const { return ix(column * shelves_ + level); }
 
 DiscId PlantState::shelf(int column, int level) const {
   if (column < 0 || column >= columns_ || level < 0 || level >= shelves_) return kNoDisc;
@@ -54,8 +52,7 @@ int PlantState::post_player(PostId post) const {
 int PlantState::aligned_slot(int column) const {
   if (column < 0 || column >= columns_) return -1;
   for (int k = 0; k < slots(); ++k) {
-    const double delta = PlantGeometry::angle_delta(column_angle_[ix(column)],
-                                                  slot_angle_[ix(k)] + carousel_angle_);
+    const double delta = PlantGeometry::angle_delta(column_angle_[ix(column)], slot_angle_[ix(k)] + carousel_angle_);
     if (std::abs(delta) < kAlignToleranceDeg) return k;
   }
   return -1;
@@ -63,11 +60,16 @@ int PlantState::aligned_slot(int column) const {
 
 DiscId* PlantState::at(const Place& p) {
   switch (p.kind) {
-    case PlaceKind::Shelf: return &shelf_[shelf_index(p.column, p.index)];
-    case PlaceKind::Gripper: return &gripper_[ix(p.column)];
-    case PlaceKind::CarouselSlot: return &slot_[ix(p.index)];
-    case PlaceKind::Player: return &player_disc_[ix(p.index)];
-    case PlaceKind::None: break;
+    case PlaceKind::Shelf:
+      return &shelf_[shelf_index(p.column, p.index)];
+    case PlaceKind::Gripper:
+      return &gripper_[ix(p.column)];
+    case PlaceKind::CarouselSlot:
+      return &slot_[ix(p.index)];
+    case PlaceKind::Player:
+      return &player_disc_[ix(p.index)];
+    case PlaceKind::None:
+      break;
   }
   return nullptr;
 }
@@ -90,12 +92,15 @@ namespace {
 bool valid_place(const PlantState& s, const Place& p) {
   switch (p.kind) {
     case PlaceKind::Shelf:
-      return p.column >= 0 && p.column < s.columns() && p.index >= 0 &&
-             p.index < s.shelves_per_column();
-    case PlaceKind::Gripper: return p.column >= 0 && p.column < s.columns();
-    case PlaceKind::CarouselSlot: return p.index >= 0 && p.index < s.slots();
-    case PlaceKind::Player: return p.index >= 0 && p.index < s.players();
-    case PlaceKind::None: return false;
+      return p.column >= 0 && p.column < s.columns() && p.index >= 0 && p.index < s.shelves_per_column();
+    case PlaceKind::Gripper:
+      return p.column >= 0 && p.column < s.columns();
+    case PlaceKind::CarouselSlot:
+      return p.index >= 0 && p.index < s.slots();
+    case PlaceKind::Player:
+      return p.index >= 0 && p.index < s.players();
+    case PlaceKind::None:
+      return false;
   }
   return false;
 }
@@ -117,11 +122,12 @@ std::optional<std::string> PlantState::reachable(int column, const Place& p) con
       if (aligned_slot(column) != p.index) return "carousel slot not aligned with the column";
       level = carousel_level_;
       break;
-    default: return "not a place a gripper reaches";
+    default:
+      return "not a place a gripper reaches";
   }
   if (gripper_level_[ix(column)] != level)
-    return "gripper at level " + std::to_string(gripper_level_[ix(column)]) + ", " + to_string(p) +
-           " is at level " + std::to_string(level);
+    return "gripper at level " + std::to_string(gripper_level_[ix(column)]) + ", " + to_string(p) + " is at level " +
+           std::to_string(level);
   return std::nullopt;
 }
 
@@ -134,7 +140,8 @@ void PlantState::mirror(const Action& a) {
       const DiscId d = known_disc(a.disc) ? a.disc : *at(a.place);
       if (!known_disc(d)) return;
       if (a.place.kind == PlaceKind::Player) player_mode_[ix(a.place.index)] = PlayerMode::Empty;
-      if (DiscId* source = at(a.place); *source != d && known_disc(*source)) put(*source, Place{});  // stale: it is empty
+      if (DiscId* source = at(a.place); *source != d && known_disc(*source))
+        put(*source, Place{});  // stale: it is empty
       put(d, gripper_place(c));
       return;
     }
@@ -154,7 +161,9 @@ void PlantState::mirror(const Action& a) {
                             : a.kind == ActionKind::Play ? PlayerMode::Playing
                                                          : PlayerMode::Tray;
       return;
-    default: (void)apply(a); return;  // moves, rotations, connections: no container to disagree on
+    default:
+      (void)apply(a);
+      return;  // moves, rotations, connections: no container to disagree on
   }
 }
 

@@ -4,8 +4,7 @@
 
 namespace mhm::core {
 
-NodeId ProceduralNet::add(Action a, TaskId task, std::span<const NodeId> after,
-                          std::vector<AgentId> chains) {
+NodeId ProceduralNet::add(Action a, TaskId task, std::span<const NodeId> after, std::vector<AgentId> chains) {
   const NodeId id = next_id_++;
   a.id = id;
   NetNode n;
@@ -37,8 +36,10 @@ const NetNode* ProceduralNet::find(NodeId id) const {
 }
 
 void ProceduralNet::update_ready(NodeId id, const NetNode& n) {
-  if (n.state == NodeState::Waiting && n.parents.empty()) ready_.insert(id);
-  else ready_.erase(id);
+  if (n.state == NodeState::Waiting && n.parents.empty())
+    ready_.insert(id);
+  else
+    ready_.erase(id);
 }
 
 void ProceduralNet::mark_sent(NodeId id, TimeUs now, TimeUs deadline) {
@@ -76,7 +77,8 @@ void ProceduralNet::remove(NodeId id) {
   NetNode n = std::move(it->second);
   nodes_.erase(it);
   ready_.erase(id);
-  if (n.state == NodeState::Sent) --sent_;
+  if (n.state == NodeState::Sent)
+    --sent_;
   else
     for (AgentId agent : n.chains) --waiting_[agent];
   for (NodeId p : n.parents) {
@@ -85,8 +87,7 @@ void ProceduralNet::remove(NodeId id) {
   }
   for (NodeId c : n.children) {
     NetNode& child = nodes_.at(c);
-    child.parents.erase(std::remove(child.parents.begin(), child.parents.end(), id),
-                        child.parents.end());
+    child.parents.erase(std::remove(child.parents.begin(), child.parents.end(), id), child.parents.end());
     for (NodeId p : n.parents) {
       if (std::find(child.parents.begin(), child.parents.end(), p) != child.parents.end()) continue;
       child.parents.push_back(p);
@@ -103,8 +104,10 @@ void ProceduralNet::remove(NodeId id) {
       const auto& pc = nodes_.at(p).chains;
       if (std::find(pc.begin(), pc.end(), agent) != pc.end()) prev = std::max(prev, p);
     }
-    if (prev == 0) last_.erase(l);
-    else l->second = prev;
+    if (prev == 0)
+      last_.erase(l);
+    else
+      l->second = prev;
   }
 }
 

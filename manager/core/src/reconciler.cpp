@@ -6,18 +6,21 @@ namespace {
 
 const char* mode_name(PlayerMode m) {
   switch (m) {
-    case PlayerMode::Empty: return "empty";
-    case PlayerMode::Tray: return "on the tray";
-    case PlayerMode::Loaded: return "loaded";
-    case PlayerMode::Playing: return "playing";
+    case PlayerMode::Empty:
+      return "empty";
+    case PlayerMode::Tray:
+      return "on the tray";
+    case PlayerMode::Loaded:
+      return "loaded";
+    case PlayerMode::Playing:
+      return "playing";
   }
   return "?";
 }
 
 // What an audit finds for one disc, nullopt when its record is right. A repair
 // makes the record the agents' place, uncertain exactly when no agent has it.
-std::optional<AuditDifference::Kind> audit_finding(const Place& manager, const Place& agents,
-                                                   bool uncertain) {
+std::optional<AuditDifference::Kind> audit_finding(const Place& manager, const Place& agents, bool uncertain) {
   if (agents.kind == PlaceKind::None) return AuditDifference::Kind::Missing;
   if (uncertain) return AuditDifference::Kind::Found;
   if (manager != agents) return AuditDifference::Kind::Moved;
@@ -67,11 +70,15 @@ AuditReport Reconciler::audit(const PlantState& truth, bool repair, TimeUs now) 
     }
     const Place m = current_.where(d);
     const Place a = truth.where(d);
-    const bool idle_player = a.kind == PlaceKind::Player && !plan_.player_has_work(a.index, a.index / current_.players_per_column());
+    const bool idle_player =
+        a.kind == PlaceKind::Player && !plan_.player_has_work(a.index, a.index / current_.players_per_column());
     if (const auto kind = audit_finding(m, a, faults_.uncertain(d))) {
       report.differences.push_back({.disc = d, .manager = m, .agents = a, .kind = *kind});
     } else if (idle_player && current_.player_mode(a.index) != truth.player_mode(a.index)) {
-      report.differences.push_back({.disc = d, .manager = m, .agents = a, .kind = AuditDifference::Kind::Mode,
+      report.differences.push_back({.disc = d,
+                                    .manager = m,
+                                    .agents = a,
+                                    .kind = AuditDifference::Kind::Mode,
                                     .manager_mode = current_.player_mode(a.index),
                                     .agents_mode = truth.player_mode(a.index)});
     }
@@ -90,7 +97,6 @@ AuditReport Reconciler::audit(const PlantState& truth, bool repair, TimeUs now) 
   }
   return report;
 }
-
 
 std::string AuditReport::text() const {
   std::string t;
@@ -117,8 +123,8 @@ std::string AuditReport::text() const {
   if (differences.empty()) {
     t = "no differences\n";
   } else {
-    t += std::to_string(differences.size()) + " difference(s)" +
-         (repaired ? " repaired from the agents' truth" : "") + "\n";
+    t += std::to_string(differences.size()) + " difference(s)" + (repaired ? " repaired from the agents' truth" : "") +
+         "\n";
   }
   if (!skipped.empty()) t += std::to_string(skipped.size()) + " disc(s) in motion not compared\n";
   return t;

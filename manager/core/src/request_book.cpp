@@ -30,22 +30,25 @@ RequestBook::RequestBook(const PlantConfig& cfg, ManagerOutputs& out, UserRegist
 
 // ------------------------------------------------------------ a user's calls
 std::optional<Rejection> RequestBook::check(const PlayRequest& req, TimeUs now) {
-  if (req.user.empty() || req.user.size() > 64) return reject(RejectReason::Malformed, "the user name must be 1 to 64 characters");
+  if (req.user.empty() || req.user.size() > 64)
+    return reject(RejectReason::Malformed, "the user name must be 1 to 64 characters");
   if (auto no = users_.admit(req.user, now)) {
     user_touched(req.user);
     return *no;
   }
   if (!plan_.current().known_disc(req.disc))
-    return reject(RejectReason::UnknownDisc, "disc " + std::to_string(req.disc) + " is unknown (the library has discs 0.." +
+    return reject(RejectReason::UnknownDisc, "disc " + std::to_string(req.disc) +
+                                                 " is unknown (the library has discs 0.." +
                                                  std::to_string(cfg_.discs - 1) + ")");
   if (req.post < 0 || req.post >= cfg_.posts)
-    return reject(RejectReason::UnknownPost, "post " + std::to_string(req.post) + " is unknown (posts 0.." +
-                                                 std::to_string(cfg_.posts - 1) + ")");
+    return reject(RejectReason::UnknownPost,
+                  "post " + std::to_string(req.post) + " is unknown (posts 0.." + std::to_string(cfg_.posts - 1) + ")");
   if (auto u = by_user_.find(req.user); u != by_user_.end())
-    return reject(RejectReason::UserListening, "user " + req.user + " already has request " +
-                                                   std::to_string(u->second) + " (stop it first)");
+    return reject(RejectReason::UserListening,
+                  "user " + req.user + " already has request " + std::to_string(u->second) + " (stop it first)");
   if (RequestId other = by_post_[ix(req.post)]; other != 0)
-    return reject(RejectReason::PostBusy, "post " + std::to_string(req.post) + " is in use by request " + std::to_string(other));
+    return reject(RejectReason::PostBusy,
+                  "post " + std::to_string(req.post) + " is in use by request " + std::to_string(other));
   if (RequestId other = by_disc_[ix(req.disc)]; other != 0) {
     const RequestRecord& o = records_.at(other);
     return reject(RejectReason::DiscBusy, "disc " + std::to_string(req.disc) + " is " +
@@ -53,11 +56,13 @@ std::optional<Rejection> RequestBook::check(const PlayRequest& req, TimeUs now) 
                                               " for request " + std::to_string(other));
   }
   if (faults_.uncertain(req.disc))
-    return reject(RejectReason::DiscUnavailable, "disc " + std::to_string(req.disc) + "'s whereabouts are uncertain until an audit");
+    return reject(RejectReason::DiscUnavailable,
+                  "disc " + std::to_string(req.disc) + "'s whereabouts are uncertain until an audit");
   const Place w = plan_.predicted().where(req.disc);
   if (w.kind == PlaceKind::Shelf && !service_.in_service(linear_element(w.column)))
     return reject(RejectReason::DiscUnavailable, "disc " + std::to_string(req.disc) + " is in column " +
-                                                     std::to_string(w.column) + ", whose linear element is out of service");
+                                                     std::to_string(w.column) +
+                                                     ", whose linear element is out of service");
   return std::nullopt;
 }
 
@@ -255,8 +260,10 @@ bool RequestBook::carry_on_in_player(RequestRecord& rec, TimeUs now) {
   const bool was_playing = rec.status.state == RequestState::Playing;
   if (mode == PlayerMode::Playing && current.post_player(post) == p) {
     rec.status.player = p;
-    if (was_playing) publish(rec, RequestState::Playing, "still playing after a manager restart", now);
-    else now_playing(rec, "playing after a manager restart", now);
+    if (was_playing)
+      publish(rec, RequestState::Playing, "still playing after a manager restart", now);
+    else
+      now_playing(rec, "playing after a manager restart", now);
     return true;
   }
   // Planned again: a request that played and no longer does, a player whose
@@ -265,8 +272,12 @@ bool RequestBook::carry_on_in_player(RequestRecord& rec, TimeUs now) {
   if (was_playing || mode == PlayerMode::Empty) return false;
   if (const int q = current.post_player(post); q >= 0 && q != p) return false;
   // started: the disc is out of its shelf, taking it back needs a stop.
-  const TaskId t = plan_.open(Task{.kind = TaskKind::Deliver, .request = rec.status.id, .disc = rec.status.disc,
-                                   .player = p, .post = post, .started = true});
+  const TaskId t = plan_.open(Task{.kind = TaskKind::Deliver,
+                                   .request = rec.status.id,
+                                   .disc = rec.status.disc,
+                                   .player = p,
+                                   .post = post,
+                                   .started = true});
   low_level_.finish_delivery(t, p, rec.status.disc, mode, 0, now);
   rec.task = t;
   rec.status.player = p;
@@ -308,8 +319,10 @@ std::vector<RequestStatus> RequestBook::open() const {
 
 void RequestBook::count(ManagerSnapshot& s) const {
   for (const auto& [id, r] : records_) {
-    if (r.status.state == RequestState::Playing) ++s.playing;
-    else if (!is_final(r.status.state)) ++s.queued;
+    if (r.status.state == RequestState::Playing)
+      ++s.playing;
+    else if (!is_final(r.status.state))
+      ++s.queued;
   }
   s.served = served_;
   s.ended = ended_;
@@ -349,7 +362,8 @@ void RequestBook::queue_deliver(RequestRecord& rec) {
   m.priority = users_.priority(rec.status.user);
   m.created = rec.status.accepted_at;
   const Place w = plan_.predicted().where(m.disc);
-  m.column = routes_.acquiring_column(m.disc, w.kind == PlaceKind::CarouselSlot ? routes_.first_column_in_service() : 0);
+  m.column =
+      routes_.acquiring_column(m.disc, w.kind == PlaceKind::CarouselSlot ? routes_.first_column_in_service() : 0);
   if (m.column < 0) m.column = std::max(0, routes_.first_column_in_service());
   rec.macro = m.id;
   planner_.add(m);

@@ -92,11 +92,13 @@ double RouteEstimator::acquire_s(int column, const Place& src, int& at_level) co
       return to_seconds(timing_.move(g, at_level) + timing_.pick());
     case PlaceKind::CarouselSlot: {
       at_level = cl;
-      const TimeUs rot = timing_.rotate(plan_.predicted().carousel_angle(), timing_.geometry().port_angle_deg(src.index, column));
+      const TimeUs rot =
+          timing_.rotate(plan_.predicted().carousel_angle(), timing_.geometry().port_angle_deg(src.index, column));
       return to_seconds(std::max(rot, timing_.move(g, cl)) + timing_.pick());
     }
     case PlaceKind::Gripper:
-    case PlaceKind::None: break;
+    case PlaceKind::None:
+      break;
   }
   at_level = g;
   return 0.0;
@@ -107,10 +109,11 @@ void RouteEstimator::finish_estimate(Route& r, double acquired_s, int level) con
   const int cl = cfg_.column.carousel_level;
   double t = acquired_s;
   if (r.to_column != r.column) {
-    const TimeUs rot1 = timing_.rotate(plan_.predicted().carousel_angle(), timing_.geometry().port_angle_deg(r.slot, r.column));
-    t = std::max(t + to_seconds(timing_.move(level, cl)), to_seconds(rot1)) +
-        to_seconds(timing_.place());
-    t += to_seconds(timing_.rotate(timing_.geometry().port_angle_deg(r.slot, r.column), timing_.geometry().port_angle_deg(r.slot, r.to_column)));
+    const TimeUs rot1 =
+        timing_.rotate(plan_.predicted().carousel_angle(), timing_.geometry().port_angle_deg(r.slot, r.column));
+    t = std::max(t + to_seconds(timing_.move(level, cl)), to_seconds(rot1)) + to_seconds(timing_.place());
+    t += to_seconds(timing_.rotate(timing_.geometry().port_angle_deg(r.slot, r.column),
+                                   timing_.geometry().port_angle_deg(r.slot, r.to_column)));
     const TimeUs approach = timing_.move(plan_.predicted().gripper_level(r.to_column), cl);
     t = std::max(t, to_seconds(approach)) + to_seconds(timing_.pick());
     level = cl;
@@ -131,11 +134,14 @@ int RouteEstimator::acquiring_column(DiscId d, int preferred) const {
   const Place w = plan_.predicted().where(d);
   switch (w.kind) {
     case PlaceKind::Shelf:
-    case PlaceKind::Gripper: return w.column;
-    case PlaceKind::Player: return cfg_.column_of_player(w.index);
+    case PlaceKind::Gripper:
+      return w.column;
+    case PlaceKind::Player:
+      return cfg_.column_of_player(w.index);
     case PlaceKind::CarouselSlot:
       return service_.in_service(carousel()) ? preferred : -1;
-    case PlaceKind::None: break;
+    case PlaceKind::None:
+      break;
   }
   return -1;
 }
@@ -207,6 +213,5 @@ int RouteEstimator::first_column_in_service() const {
     if (service_.in_service(linear_element(c))) return c;
   return -1;
 }
-
 
 }  // namespace mhm::core

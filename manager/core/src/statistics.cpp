@@ -22,9 +22,7 @@ RequestStatistics::RequestStatistics(int discs, double half_life_s) : half_life_
   raw_.assign(static_cast<std::size_t>(discs), 0.0);
 }
 
-double RequestStatistics::growth(TimeUs now) const {
-  return std::exp2(to_seconds(now - reference_) / half_life_s_);
-}
+double RequestStatistics::growth(TimeUs now) const { return std::exp2(to_seconds(now - reference_) / half_life_s_); }
 
 void RequestStatistics::rebase(TimeUs now) {
   const double scale = 1.0 / growth(now);
@@ -34,8 +32,7 @@ void RequestStatistics::rebase(TimeUs now) {
 }
 
 void RequestStatistics::record(DiscId d, TimeUs now) {
-  if (d < 0 || d >= discs())
-    throw std::out_of_range("RequestStatistics::record: unknown disc " + std::to_string(d));
+  if (d < 0 || d >= discs()) throw std::out_of_range("RequestStatistics::record: unknown disc " + std::to_string(d));
   if (std::abs(to_seconds(now - reference_)) > kRebaseHalfLives * half_life_s_) rebase(now);
   const double g = growth(now);
   raw_[static_cast<std::size_t>(d)] += g;
@@ -58,8 +55,8 @@ double RequestStatistics::total(TimeUs now) const { return raw_total_ / growth(n
 
 void RequestStatistics::restore(std::vector<double> raw, TimeUs reference) {
   if (raw.size() != raw_.size())
-    throw std::invalid_argument("RequestStatistics::restore: " + std::to_string(raw.size()) +
-                                " weights for " + std::to_string(raw_.size()) + " discs");
+    throw std::invalid_argument("RequestStatistics::restore: " + std::to_string(raw.size()) + " weights for " +
+                                std::to_string(raw_.size()) + " discs");
   for (double w : raw)
     if (!(w >= 0.0) || !std::isfinite(w))
       throw std::invalid_argument("RequestStatistics::restore: negative or non-finite weight");

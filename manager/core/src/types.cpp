@@ -85,15 +85,24 @@ std::string to_string(const Place& p) {
 
 const char* to_string(ActionKind k) {
   switch (k) {
-    case ActionKind::Move: return "move";
-    case ActionKind::Pick: return "pick";
-    case ActionKind::Place: return "place";
-    case ActionKind::Rotate: return "rotate";
-    case ActionKind::Load: return "load";
-    case ActionKind::Play: return "play";
-    case ActionKind::Eject: return "eject";
-    case ActionKind::Connect: return "connect";
-    case ActionKind::Disconnect: return "disconnect";
+    case ActionKind::Move:
+      return "move";
+    case ActionKind::Pick:
+      return "pick";
+    case ActionKind::Place:
+      return "place";
+    case ActionKind::Rotate:
+      return "rotate";
+    case ActionKind::Load:
+      return "load";
+    case ActionKind::Play:
+      return "play";
+    case ActionKind::Eject:
+      return "eject";
+    case ActionKind::Connect:
+      return "connect";
+    case ActionKind::Disconnect:
+      return "disconnect";
   }
   return "unknown";
 }

@@ -51,8 +51,8 @@ const UserRegistry::User* UserRegistry::find(const UserId& u) const {
 
 // Attempts at t count while now - t < window.
 void UserRegistry::expire(User& user, TimeUs now) const {
-  const auto first_in = std::find_if(user.attempts.begin(), user.attempts.end(),
-                                     [&](TimeUs t) { return now - t < window_; });
+  const auto first_in =
+      std::find_if(user.attempts.begin(), user.attempts.end(), [&](TimeUs t) { return now - t < window_; });
   user.attempts.erase(user.attempts.begin(), first_in);
   if (user.disqualified_until != 0 && user.disqualified_until <= now) {
     user.disqualified_until = 0;
@@ -71,8 +71,7 @@ Rejection UserRegistry::disqualify(User& user, const UserId& u, TimeUs now, std:
   // A fresh start when the disqualification ends, not an instant relapse on old attempts.
   user.attempts.clear();
   return {RejectReason::TooManyRequests,
-          "user " + u + " is disqualified for " + seconds_text(disqualify_for_) + " s: " +
-              user.disqualified_because};
+          "user " + u + " is disqualified for " + seconds_text(disqualify_for_) + " s: " + user.disqualified_because};
 }
 
 std::optional<Rejection> UserRegistry::admit(const UserId& u, TimeUs now) {
@@ -80,19 +79,17 @@ std::optional<Rejection> UserRegistry::admit(const UserId& u, TimeUs now) {
   User& user = users_[u];
   expire(user, now);
   if (user.disqualified_until > now)
-    return Rejection{RejectReason::UserDisqualified,
-                     "user " + u + " is disqualified for another " +
-                         seconds_text(user.disqualified_until - now) +
-                         " s: " + user.disqualified_because};
+    return Rejection{RejectReason::UserDisqualified, "user " + u + " is disqualified for another " +
+                                                         seconds_text(user.disqualified_until - now) +
+                                                         " s: " + user.disqualified_because};
   user.attempts.push_back(now);
   const int in_window = static_cast<int>(user.attempts.size());
   if (in_window > spec_.max_requests_per_window)
-    return disqualify(user, u, now,
-                      over_limit(in_window, "requests in " + seconds_text(window_) + " s",
-                                 spec_.max_requests_per_window));
+    return disqualify(
+        user, u, now,
+        over_limit(in_window, "requests in " + seconds_text(window_) + " s", spec_.max_requests_per_window));
   if (user.active >= spec_.max_active_requests)
-    return disqualify(user, u, now,
-                      over_limit(user.active + 1, "active requests asked", spec_.max_active_requests));
+    return disqualify(user, u, now, over_limit(user.active + 1, "active requests asked", spec_.max_active_requests));
   return std::nullopt;
 }
 
@@ -146,18 +143,16 @@ TimeUs UserRegistry::disqualified_until(const UserId& u) const {
 std::optional<UserRecord> UserRegistry::record(const UserId& u) const {
   const User* user = find(u);
   if (user == nullptr) return std::nullopt;
-  return UserRecord{u, user->active, user->priority, user->disqualified_until,
-                    user->disqualified_because, user->attempts};
+  return UserRecord{
+      u, user->active, user->priority, user->disqualified_until, user->disqualified_because, user->attempts};
 }
 
 std::vector<UserRecord> UserRegistry::records() const {
   std::vector<UserRecord> out;
   out.reserve(users_.size());
   for (const auto& [id, user] : users_)
-    out.push_back({id, user.active, user.priority, user.disqualified_until,
-                   user.disqualified_because, user.attempts});
-  std::sort(out.begin(), out.end(),
-            [](const UserRecord& a, const UserRecord& b) { return a.user < b.user; });
+    out.push_back({id, user.active, user.priority, user.disqualified_until, user.disqualified_because, user.attempts});
+  std::sort(out.begin(), out.end(), [](const UserRecord& a, const UserRecord& b) { return a.user < b.user; });
   return out;
 }
 

@@ -47,14 +47,18 @@ std::vector<Readiness> AgentDirectory::status_lost(const Participant& p) {
 }
 
 std::vector<Readiness> AgentDirectory::command_reader(const Participant& p, core::AgentId partition, bool matched) {
-  if (matched) command_readers_.insert({p, core::to_string(partition)});
-  else command_readers_.erase({p, core::to_string(partition)});
+  if (matched)
+    command_readers_.insert({p, core::to_string(partition)});
+  else
+    command_readers_.erase({p, core::to_string(partition)});
   return changes();
 }
 
 std::vector<Readiness> AgentDirectory::report_writer(const Participant& p, bool matched) {
-  if (matched) report_writers_.insert(p);
-  else report_writers_.erase(p);
+  if (matched)
+    report_writers_.insert(p);
+  else
+    report_writers_.erase(p);
   return changes();
 }
 
@@ -100,8 +104,10 @@ AgentDirectory::Clock::time_point AgentDirectory::next_deadline() const {
   const bool stalled = host_suspected();
   auto due = Clock::time_point::max();
   for (const auto& [agent, h] : heard_) {
-    if (h.life == Life::Alive) due = std::min(due, h.at + lease_ / 2);
-    else if (h.life == Life::Suspect) due = std::min(due, h.at + verdict_after(agent, stalled));
+    if (h.life == Life::Alive)
+      due = std::min(due, h.at + lease_ / 2);
+    else if (h.life == Life::Suspect)
+      due = std::min(due, h.at + verdict_after(agent, stalled));
   }
   return due;
 }
@@ -143,8 +149,10 @@ std::vector<Readiness> AgentDirectory::changes() {
     const bool ready = !unready_because(agent);
     const bool was = ready_as_.count(agent) > 0;
     if (ready != was) changed.push_back({agent, ready});
-    if (ready) ready_as_[agent] = participant_of_.at(agent);
-    else ready_as_.erase(agent);
+    if (ready)
+      ready_as_[agent] = participant_of_.at(agent);
+    else
+      ready_as_.erase(agent);
   }
   return changed;
 }
@@ -168,7 +176,8 @@ std::optional<std::string> AgentDirectory::unready_because(core::AgentId agent) 
   if (const auto as = ready_as_.find(agent); as != ready_as_.end() && as->second == p) return std::nullopt;
   for (const core::AgentId peer : mirrors_.at(agent))
     if (alive(peer))
-      if (auto gap = link_gap(peer, agent)) return "the reports of " + core::to_string(peer) + " do not reach it: " + *gap;
+      if (auto gap = link_gap(peer, agent))
+        return "the reports of " + core::to_string(peer) + " do not reach it: " + *gap;
   for (const core::AgentId peer : readers_of_.at(agent))
     if (alive(peer))
       if (auto gap = link_gap(agent, peer)) return "its reports do not reach " + core::to_string(peer) + ": " + *gap;

@@ -10,8 +10,10 @@ LatencyWindow::LatencyWindow(std::size_t capacity) : capacity_(std::max<std::siz
 }
 
 void LatencyWindow::add(std::int64_t us) {
-  if (ring_.size() < capacity_) ring_.push_back(us);
-  else ring_[next_] = us;
+  if (ring_.size() < capacity_)
+    ring_.push_back(us);
+  else
+    ring_[next_] = us;
   next_ = (next_ + 1) % capacity_;
   ++total_;
 }

@@ -112,7 +112,7 @@ class ManagerNode::StatusListener final : public dds::DataReaderListener {
 };
 
 std::variant<std::unique_ptr<ManagerNode>, wire::NodeError> ManagerNode::create(const wire::NodeOptions& options,
-                                                                               const core::PlantConfig& cfg) {
+                                                                                const core::PlantConfig& cfg) {
   auto made = wire::Node::create(options);
   if (auto* err = std::get_if<wire::NodeError>(&made)) return *err;
   return std::unique_ptr<ManagerNode>(new ManagerNode(std::get<std::unique_ptr<wire::Node>>(std::move(made)), cfg));
@@ -120,8 +120,8 @@ std::variant<std::unique_ptr<ManagerNode>, wire::NodeError> ManagerNode::create(
 
 ManagerNode::ManagerNode(std::unique_ptr<wire::Node> node, const core::PlantConfig& cfg)
     : node_(std::move(node)), config_(cfg), limits_(wire::limits_for(cfg)) {
-  statuses_ = node_->writer<wire::RequestStatus>(wire::topics::kRequestStatus,
-                                                 wire::qos::request_status_writer(limits_));
+  statuses_ =
+      node_->writer<wire::RequestStatus>(wire::topics::kRequestStatus, wire::qos::request_status_writer(limits_));
   replies_ = node_->writer<wire::UserReply>(wire::topics::kUserReply, wire::qos::user_reply_writer(limits_));
   snapshots_ = node_->writer<wire::PlantSnapshot>(wire::topics::kPlantState, wire::qos::snapshot_writer());
 }
@@ -144,8 +144,8 @@ void ManagerNode::listen(PostEvent post) {
   node_->reader<wire::UserRequest>(wire::topics::kUserRequest, wire::qos::stream_reader(), streams.get());
   node_->reader<wire::Hint>(wire::topics::kHint, wire::qos::stream_reader(), streams.get());
   auto status = std::make_unique<StatusListener>(post, config_);
-  node_->reader<wire::AgentStatus>(wire::topics::kAgentStatus, wire::qos::agent_status_reader(limits_),
-                                   status.get(), wire::kEveryAgent);
+  node_->reader<wire::AgentStatus>(wire::topics::kAgentStatus, wire::qos::agent_status_reader(limits_), status.get(),
+                                   wire::kEveryAgent);
   listeners_.push_back(std::move(streams));
   listeners_.push_back(std::move(status));
 }

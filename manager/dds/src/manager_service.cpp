@@ -13,8 +13,7 @@
 
 namespace mhm::manager_dds {
 
-ManagerService::ManagerService(const core::PlantConfig& cfg, WireSink& sink, ServiceOptions options,
-                               StoreStart store)
+ManagerService::ManagerService(const core::PlantConfig& cfg, WireSink& sink, ServiceOptions options, StoreStart store)
     : options_(options),
       sink_(sink),
       config_(cfg),
@@ -54,8 +53,9 @@ void ManagerService::run() {
     const TimeUs wall = wall_clock();
     const TimeUs deadline = next_deadline(wall);
     const auto steady = Clock::now();
-    const auto until = deadline == core::kNever ? steady + std::chrono::hours(24 * 365)
-                                                : steady + std::chrono::microseconds(std::max<TimeUs>(0, deadline - wall));
+    const auto until = deadline == core::kNever
+                           ? steady + std::chrono::hours(24 * 365)
+                           : steady + std::chrono::microseconds(std::max<TimeUs>(0, deadline - wall));
     // Silence is judged only after every queued fact is handled (below).
     if (auto event = queue_.pop_until(std::min(until, agents_.next_deadline()))) {
       if (!handle(event->event, wall_clock(), event->at)) return;
@@ -72,7 +72,8 @@ void ManagerService::run() {
 bool ManagerService::handle(const ManagerEvent& event, TimeUs wall_now, Clock::time_point arrived) {
   if (std::holds_alternative<wire::UserRequest>(event) || std::holds_alternative<wire::Hint>(event))
     cause_ = Cause{&request_latency_, arrived};
-  else if (std::holds_alternative<wire::Report>(event)) cause_ = Cause{&report_latency_, arrived};
+  else if (std::holds_alternative<wire::Report>(event))
+    cause_ = Cause{&report_latency_, arrived};
   const bool go_on = handle(event, wall_now);
   cause_.reset();  // what it did not lead to at once is not its latency
   return go_on;
@@ -194,9 +195,10 @@ void ManagerService::on_time(TimeUs wall_now, Clock::time_point steady_now) {
 TimeUs ManagerService::next_deadline(TimeUs wall_now) const {
   if (restarting()) return wall_now;
   TimeUs deadline = wall_time(manager_->next_wakeup());
-  const TimeUs snapshot_due = last_snapshot_wall_ < 0 ? wall_now
-                              : last_snapshot_wall_ + (changed_ ? options_.snapshot_min_interval_us
-                                                                : options_.snapshot_period_us);
+  const TimeUs snapshot_due =
+      last_snapshot_wall_ < 0
+          ? wall_now
+          : last_snapshot_wall_ + (changed_ ? options_.snapshot_min_interval_us : options_.snapshot_period_us);
   deadline = std::min(deadline, snapshot_due);
   if (!finished_.empty()) deadline = std::min(deadline, finished_.front().at_wall + options_.forget_after_us);
   return deadline;

@@ -23,9 +23,12 @@ std::optional<std::string> malformed_service(const wire::UserRequest& r, const c
   if (!core::parse_agent(r.agent().to_string(), agent)) return "'" + r.agent().to_string() + "' names no agent";
   const bool in_plant = [&] {
     switch (agent.kind) {
-      case core::AgentKind::LinearElement: return agent.index >= 0 && agent.index < cfg.columns;
-      case core::AgentKind::Player: return agent.index >= 0 && agent.index < cfg.players();
-      default: return agent.index == 0;
+      case core::AgentKind::LinearElement:
+        return agent.index >= 0 && agent.index < cfg.columns;
+      case core::AgentKind::Player:
+        return agent.index >= 0 && agent.index < cfg.players();
+      default:
+        return agent.index == 0;
     }
   }();
   if (!in_plant) return "the plant has no agent " + r.agent().to_string();
@@ -69,9 +72,15 @@ void dispatch(core::Manager& m, const wire::UserRequest& r, core::TimeUs now, wi
     case RequestKind::Play:
       fill(reply, m.play(core::PlayRequest{r.user().to_string(), r.post(), r.disc()}, now));
       return;
-    case RequestKind::Stop: fill(reply, m.stop(r.user().to_string(), now)); return;
-    case RequestKind::Cancel: fill(reply, m.cancel(r.request_id(), now)); return;
-    case RequestKind::Priority: fill(reply, m.set_priority(r.user().to_string(), r.factor(), now)); return;
+    case RequestKind::Stop:
+      fill(reply, m.stop(r.user().to_string(), now));
+      return;
+    case RequestKind::Cancel:
+      fill(reply, m.cancel(r.request_id(), now));
+      return;
+    case RequestKind::Priority:
+      fill(reply, m.set_priority(r.user().to_string(), r.factor(), now));
+      return;
     case RequestKind::Service: {
       core::AgentId agent;
       core::parse_agent(r.agent().to_string(), agent);
@@ -110,12 +119,15 @@ std::optional<std::string> malformed(const wire::UserRequest& r, const core::Pla
   const auto kind = static_cast<RequestKind>(r.kind());
   if (needs_user(kind) && r.user().size() == 0) return "the request names no user";
   switch (kind) {
-    case RequestKind::Play: return malformed_play(r);
+    case RequestKind::Play:
+      return malformed_play(r);
     case RequestKind::Priority:
       if (!std::isfinite(r.factor())) return "priority factor is not a number";
       return std::nullopt;
-    case RequestKind::Service: return malformed_service(r, cfg);
-    default: return std::nullopt;
+    case RequestKind::Service:
+      return malformed_service(r, cfg);
+    default:
+      return std::nullopt;
   }
 }
 

@@ -84,7 +84,8 @@ wire::UserReply ManagerService::audit(const wire::UserRequest& request, TimeUs n
   call(now, [&] { report = manager_->audit(truth, true, now); });
   std::string not_compared;
   for (const core::AgentId a : behind)
-    not_compared += core::to_string(a) + ": not compared, its latest status is older than its latest report (audit again)\n";
+    not_compared +=
+        core::to_string(a) + ": not compared, its latest status is older than its latest report (audit again)\n";
   reply.ok(true);
   reply.text(report.text() + not_compared + std::to_string(truth_.heard()) + " of " +
              std::to_string(truth_.agent_count()) + " agents reported\n");

@@ -4,7 +4,6 @@
 
 #include "mhm/wire/convert.hpp"
 
-
 namespace mhm::manager_dds {
 
 namespace {

@@ -15,9 +15,9 @@
 namespace mhm::store {
 
 using core::DiscId;
+using core::PersistedState;
 using core::Place;
 using core::PlaceKind;
-using core::PersistedState;
 using core::PlantState;
 using core::RequestStatus;
 
@@ -267,8 +267,8 @@ bool Store::write(const PersistedState& s) {
 bool Store::write_plant(const PlantState& p, const std::vector<DiscId>& uncertain) {
   const PlantState* was = last_ ? &last_->plant : nullptr;
   const std::set<DiscId> now_uncertain(uncertain.begin(), uncertain.end());
-  const std::set<DiscId> was_uncertain = last_ ? std::set<DiscId>(last_->uncertain.begin(), last_->uncertain.end())
-                                               : std::set<DiscId>{};
+  const std::set<DiscId> was_uncertain =
+      last_ ? std::set<DiscId>(last_->uncertain.begin(), last_->uncertain.end()) : std::set<DiscId>{};
   for (DiscId d = 0; d < p.discs(); ++d) {
     const Place w = p.where(d);
     const bool u = now_uncertain.contains(d);
@@ -288,8 +288,7 @@ bool Store::write_plant(const PlantState& p, const std::vector<DiscId>& uncertai
   }
   for (int post = 0; post < p.posts(); ++post) {
     if (was && was->post_player(post) == p.post_player(post)) continue;
-    if (!st_->put_connection.bind(1, std::int64_t{post}).bind(2, std::int64_t{p.post_player(post)}).run())
-      return false;
+    if (!st_->put_connection.bind(1, std::int64_t{post}).bind(2, std::int64_t{p.post_player(post)}).run()) return false;
   }
   return true;
 }
@@ -336,8 +335,10 @@ bool Store::write_user(const core::UserRecord& r) {
   if (empty_record(r)) return st_->delete_user.bind(1, r.user).run();
   auto& put = st_->put_user;
   put.bind(1, r.user).bind(2, std::int64_t{r.active});
-  if (r.priority) put.bind(3, *r.priority);
-  else put.bind_null(3);
+  if (r.priority)
+    put.bind(3, *r.priority);
+  else
+    put.bind_null(3);
   put.bind(4, r.disqualified_until).bind(5, r.disqualified_because);
   if (!put.bind(6, std::vector<std::int64_t>(r.attempts.begin(), r.attempts.end())).run()) return false;
   if (r.disqualified_until == 0) return true;

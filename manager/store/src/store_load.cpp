@@ -6,9 +6,9 @@
 namespace mhm::store {
 
 using core::DiscId;
+using core::PersistedState;
 using core::Place;
 using core::PlaceKind;
-using core::PersistedState;
 using core::PlantState;
 using core::RequestStatus;
 
@@ -16,11 +16,16 @@ namespace {
 
 bool valid_place(const core::PlantConfig& c, const Place& p) {
   switch (p.kind) {
-    case PlaceKind::None: return true;
-    case PlaceKind::Shelf: return p.column >= 0 && p.column < c.columns && p.index >= 0 && p.index < c.column.shelves;
-    case PlaceKind::Gripper: return p.column >= 0 && p.column < c.columns;
-    case PlaceKind::CarouselSlot: return p.index >= 0 && p.index < c.carousel.slots;
-    case PlaceKind::Player: return p.index >= 0 && p.index < c.players();
+    case PlaceKind::None:
+      return true;
+    case PlaceKind::Shelf:
+      return p.column >= 0 && p.column < c.columns && p.index >= 0 && p.index < c.column.shelves;
+    case PlaceKind::Gripper:
+      return p.column >= 0 && p.column < c.columns;
+    case PlaceKind::CarouselSlot:
+      return p.index >= 0 && p.index < c.carousel.slots;
+    case PlaceKind::Player:
+      return p.index >= 0 && p.index < c.players();
   }
   return false;
 }
@@ -140,11 +145,16 @@ Loaded Store::load() {
   bool has_state = false;
   while (meta.step()) {
     const std::string key = meta.text(0);
-    if (key == "state") has_state = true;
-    else if (key == "next_request") s.next_request = static_cast<core::RequestId>(meta.integer(1));
-    else if (key == "next_action") s.next_action = static_cast<std::uint64_t>(meta.integer(1));
-    else if (key == "statistics_reference") s.statistics_reference = meta.integer(1);
-    else if (key == "carousel_angle") s.plant.set_carousel_angle(meta.real(1));
+    if (key == "state")
+      has_state = true;
+    else if (key == "next_request")
+      s.next_request = static_cast<core::RequestId>(meta.integer(1));
+    else if (key == "next_action")
+      s.next_action = static_cast<std::uint64_t>(meta.integer(1));
+    else if (key == "statistics_reference")
+      s.statistics_reference = meta.integer(1);
+    else if (key == "carousel_angle")
+      s.plant.set_carousel_angle(meta.real(1));
   }
   if (!has_state) return NoState{};
   for (const Problem& p : {load_discs(db_, cfg_, s), load_agents(db_, cfg_, s), load_requests(db_, s),

@@ -3,15 +3,19 @@
 namespace mhm::store {
 
 void StoreOutputs::send(const core::Action& command) {
-  if (holding_) held_.emplace_back(command);
-  else inner_.send(command);
+  if (holding_)
+    held_.emplace_back(command);
+  else
+    inner_.send(command);
 }
 
 void StoreOutputs::publish(const core::RequestStatus& status) {
   // A rejected play never became a request: there is nothing to keep.
   if (status.id != 0 && status.state != core::RequestState::Rejected) store_.request_changed(status);
-  if (holding_) held_.emplace_back(status);
-  else inner_.publish(status);
+  if (holding_)
+    held_.emplace_back(status);
+  else
+    inner_.publish(status);
 }
 
 void StoreOutputs::user_changed(const core::UserRecord& record) {

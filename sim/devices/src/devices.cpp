@@ -85,10 +85,14 @@ class LinearElementDevice final : public SimulatedDevice {
  protected:
   Check check(const Action& a, const PhysicalPlant& plant) const override {
     switch (a.kind) {
-      case ActionKind::Move: return check_move(a, plant);
-      case ActionKind::Pick: return check_pick(a, plant);
-      case ActionKind::Place: return check_place(a, plant);
-      default: return Check::refuse("a linear element cannot do this");
+      case ActionKind::Move:
+        return check_move(a, plant);
+      case ActionKind::Pick:
+        return check_pick(a, plant);
+      case ActionKind::Place:
+        return check_place(a, plant);
+      default:
+        return Check::refuse("a linear element cannot do this");
     }
   }
   void started(const Action& a, PhysicalPlant& plant) override { engage(a, plant, true); }
@@ -99,8 +103,7 @@ class LinearElementDevice final : public SimulatedDevice {
   int level(const PhysicalPlant& plant) const { return plant.truth.gripper_level(column()); }
 
   static void engage(const Action& a, PhysicalPlant& plant, bool on) {
-    if ((a.kind == ActionKind::Pick || a.kind == ActionKind::Place) &&
-        a.place.kind == PlaceKind::CarouselSlot)
+    if ((a.kind == ActionKind::Pick || a.kind == ActionKind::Place) && a.place.kind == PlaceKind::CarouselSlot)
       plant.engaged_with_carousel[ix(a.agent.index)] = on;
   }
 
@@ -132,21 +135,26 @@ class LinearElementDevice final : public SimulatedDevice {
         const double delta = core::PlantGeometry::angle_delta(
             cfg.column_angle_deg(column()), cfg.slot_angle_deg(p.index) + plant.truth.carousel_angle());
         if (std::abs(delta) >= kAlignToleranceDeg)
-          return "slot " + std::to_string(p.index) + " is not aligned with column " + std::to_string(column()) +
-                 " (" + std::to_string(delta) + " deg off)";
+          return "slot " + std::to_string(p.index) + " is not aligned with column " + std::to_string(column()) + " (" +
+                 std::to_string(delta) + " deg off)";
         return cfg.column.carousel_level;
       }
-      default: return core::to_string(p) + " is not a place a gripper reaches";
+      default:
+        return core::to_string(p) + " is not a place a gripper reaches";
     }
   }
 
   static DiscId content(const Place& p, const PhysicalPlant& plant) {
     const auto& t = plant.truth;
     switch (p.kind) {
-      case PlaceKind::Shelf: return t.shelf(p.column, p.index);
-      case PlaceKind::Player: return t.player_disc(p.index);
-      case PlaceKind::CarouselSlot: return t.slot(p.index);
-      default: return core::kNoDisc;
+      case PlaceKind::Shelf:
+        return t.shelf(p.column, p.index);
+      case PlaceKind::Player:
+        return t.player_disc(p.index);
+      case PlaceKind::CarouselSlot:
+        return t.slot(p.index);
+      default:
+        return core::kNoDisc;
     }
   }
 
@@ -221,7 +229,8 @@ class PlayerDevice final : public SimulatedDevice {
       case ActionKind::Eject:
         if (m != PlayerMode::Loaded && m != PlayerMode::Playing) return Check::refuse("not loaded");
         return Check::takes(plant.timing.eject());
-      default: return Check::refuse("a player cannot do this");
+      default:
+        return Check::refuse("a player cannot do this");
     }
   }
 };
@@ -240,24 +249,30 @@ class SwitchingMatrixDevice final : public SimulatedDevice {
     const int connected = t.post_player(a.post);
     if (a.kind == ActionKind::Disconnect) {
       if (connected != a.player)
-        return Check::refuse("post " + std::to_string(a.post) + " is not connected to player " + std::to_string(a.player));
+        return Check::refuse("post " + std::to_string(a.post) + " is not connected to player " +
+                             std::to_string(a.player));
       return Check::takes(plant.timing.connect());
     }
     if (connected != -1)
-      return Check::refuse("post " + std::to_string(a.post) + " is already connected to player " + std::to_string(connected));
+      return Check::refuse("post " + std::to_string(a.post) + " is already connected to player " +
+                           std::to_string(connected));
     for (int p = 0; p < t.posts(); ++p)
       if (t.post_player(p) == a.player)
-        return Check::refuse("player " + std::to_string(a.player) + " is already connected to post " + std::to_string(p));
+        return Check::refuse("player " + std::to_string(a.player) + " is already connected to post " +
+                             std::to_string(p));
     return Check::takes(plant.timing.connect());
   }
 };
 
 int agents_of(AgentKind k, const core::PlantConfig& cfg) {
   switch (k) {
-    case AgentKind::LinearElement: return cfg.columns;
-    case AgentKind::Player: return cfg.players();
+    case AgentKind::LinearElement:
+      return cfg.columns;
+    case AgentKind::Player:
+      return cfg.players();
     case AgentKind::Carousel:
-    case AgentKind::SwitchingMatrix: return 1;
+    case AgentKind::SwitchingMatrix:
+      return 1;
   }
   return 0;
 }
@@ -268,10 +283,14 @@ std::unique_ptr<Device> make_device(AgentId id, const core::PlantConfig& cfg) {
   if (id.index < 0 || id.index >= agents_of(id.kind, cfg))
     throw std::invalid_argument("no such agent in this plant: " + core::to_string(id));
   switch (id.kind) {
-    case AgentKind::LinearElement: return std::make_unique<LinearElementDevice>(id);
-    case AgentKind::Carousel: return std::make_unique<CarouselDevice>(id);
-    case AgentKind::Player: return std::make_unique<PlayerDevice>(id);
-    case AgentKind::SwitchingMatrix: return std::make_unique<SwitchingMatrixDevice>(id);
+    case AgentKind::LinearElement:
+      return std::make_unique<LinearElementDevice>(id);
+    case AgentKind::Carousel:
+      return std::make_unique<CarouselDevice>(id);
+    case AgentKind::Player:
+      return std::make_unique<PlayerDevice>(id);
+    case AgentKind::SwitchingMatrix:
+      return std::make_unique<SwitchingMatrixDevice>(id);
   }
   throw std::invalid_argument("unknown agent kind");
 }

@@ -55,8 +55,7 @@ Event EventSet::pop() {
 
 EventId Engine::at(TimeUs time, EventPriority priority, std::function<void()> action) {
   if (time < now_) {
-    throw std::logic_error("event scheduled in the past: " + std::to_string(time) + " < now " +
-                           std::to_string(now_));
+    throw std::logic_error("event scheduled in the past: " + std::to_string(time) + " < now " + std::to_string(now_));
   }
   return events_.push(time, priority, std::move(action));
 }

@@ -51,9 +51,7 @@ double least_total_mean_busy_s(std::vector<BoundJob> jobs, double speed) {
   std::size_t next = 0;
   // Mean busy time of a job run at `speed` over [t0, t1]: its share of work
   // times the mid-point of the interval.
-  const auto busy = [&](double work, double t0, double t1) {
-    return (t1 - t0) * speed / work * 0.5 * (t0 + t1);
-  };
+  const auto busy = [&](double work, double t0, double t1) { return (t1 - t0) * speed / work * 0.5 * (t0 + t1); };
   while (next < jobs.size() || !pending.empty()) {
     if (pending.empty()) now = std::max(now, core::to_seconds(jobs[next].release));
     while (next < jobs.size() && core::to_seconds(jobs[next].release) <= now) {
@@ -97,16 +95,14 @@ WaitBound wait_lower_bound(const std::vector<BoundRequest>& requests, int grippe
   if (requests.empty()) return b;
   std::vector<BoundJob> gripper_jobs, player_jobs;
   std::vector<std::vector<SetupJob>> by_column(static_cast<std::size_t>(std::max(0, grippers)));
-  double loads = 0.0, occupancy = 0.0, alone = 0.0, arrivals = 0.0, reaches = 0.0,
-         off_columns = 0.0;
+  double loads = 0.0, occupancy = 0.0, alone = 0.0, arrivals = 0.0, reaches = 0.0, off_columns = 0.0;
   for (const auto& r : requests) {
     // The reach is done after the arrival: the job is released that much later.
     gripper_jobs.push_back({r.arrival + core::from_seconds(r.reach_s), r.gripper_work_s});
     alone += r.reach_s + r.gripper_work_s;
     reaches += r.reach_s;
     if (r.column >= 0 && r.column < grippers)
-      by_column[static_cast<std::size_t>(r.column)].push_back(
-          {r.arrival, r.reach_s, r.setup_s, r.column_work_s});
+      by_column[static_cast<std::size_t>(r.column)].push_back({r.arrival, r.reach_s, r.setup_s, r.column_work_s});
     else
       off_columns += r.reach_s + r.gripper_work_s;
     player_jobs.push_back({r.arrival, r.occupancy_s});
@@ -123,9 +119,9 @@ WaitBound wait_lower_bound(const std::vector<BoundRequest>& requests, int grippe
   // (completion >= mean busy time + work / 2 at unit speed); and the
   // columns one by one. Jobs on the fast machine are released after their
   // reach, so their flow from the arrival is that much longer.
-  const double gripper_flow = std::max(
-      {alone, columns_flow, srpt_total_flow_s(gripper_jobs, grippers) + reaches,
-       least_total_mean_busy_s(gripper_jobs, grippers) + 0.5 * (alone - reaches) - arrivals});
+  const double gripper_flow =
+      std::max({alone, columns_flow, srpt_total_flow_s(gripper_jobs, grippers) + reaches,
+                least_total_mean_busy_s(gripper_jobs, grippers) + 0.5 * (alone - reaches) - arrivals});
   b.gripper_mean_s = (gripper_flow + loads) / n;
   // Players: load start = completion - occupancy = mean busy time -
   // occupancy / 2, since a player holds its disc without a break.

@@ -76,28 +76,26 @@ nlohmann::ordered_json to_json(const SimResult& r) {
 std::string summary_text(const SimResult& r) {
   std::ostringstream o;
   o << std::fixed << std::setprecision(1);
-  o << "mhm_sim: policy " << r.policy << ", workload " << r.workload << ", " << r.rate_per_min
-    << " requests/min for " << r.sim_hours << " h (seed " << r.seed << ")\n";
-  o << "  requests   " << r.requests << " arrived, " << r.accepted << " accepted, " << r.served
-    << " served, " << r.abandoned << " abandoned (" << 100.0 * abandonment_rate(r) << " %), "
-    << r.rejected << " rejected, " << r.no_post << " found no free post, " << r.failed
-    << " failed, " << r.unfinished << " unfinished\n";
-  o << "  wait       mean " << r.wait.mean_s << " s, p50 " << r.wait.p50_s << " s, p95 "
-    << r.wait.p95_s << " s, p99 " << r.wait.p99_s << " s, max " << r.wait.max_s << " s\n";
-  o << "  bound      no policy beats a mean of " << r.bound.mean_s << " s for these listeners ("
-    << r.bound.binding << " relaxation)\n";
+  o << "mhm_sim: policy " << r.policy << ", workload " << r.workload << ", " << r.rate_per_min << " requests/min for "
+    << r.sim_hours << " h (seed " << r.seed << ")\n";
+  o << "  requests   " << r.requests << " arrived, " << r.accepted << " accepted, " << r.served << " served, "
+    << r.abandoned << " abandoned (" << 100.0 * abandonment_rate(r) << " %), " << r.rejected << " rejected, "
+    << r.no_post << " found no free post, " << r.failed << " failed, " << r.unfinished << " unfinished\n";
+  o << "  wait       mean " << r.wait.mean_s << " s, p50 " << r.wait.p50_s << " s, p95 " << r.wait.p95_s << " s, p99 "
+    << r.wait.p99_s << " s, max " << r.wait.max_s << " s\n";
+  o << "  bound      no policy beats a mean of " << r.bound.mean_s << " s for these listeners (" << r.bound.binding
+    << " relaxation)\n";
   o << std::setprecision(2) << "  grippers   utilization";
   for (double u : r.gripper_utilization) o << ' ' << u;
   o << "; offered load";
   for (double u : r.offered_load) o << ' ' << u;
   o << "\n  carousel   " << r.carousel_transfers << " transfers\n";
-  o << "  engine     " << r.events << " events, " << r.actions << " actions ("
-    << r.device_refusals << " refused by the devices) in " << std::setprecision(3) << r.wall_s
-    << " s wall\n";
+  o << "  engine     " << r.events << " events, " << r.actions << " actions (" << r.device_refusals
+    << " refused by the devices) in " << std::setprecision(3) << r.wall_s << " s wall\n";
   if (r.hinted_workload)
     o << "  hints      " << (r.hints_used ? "" : "ignored (--no-hints); ") << r.hints.hints << " accepted, "
-      << r.hints.refused << " refused, " << r.hints.hint_hits << " hits; " << r.hints.prefetches
-      << " prefetches, " << r.hints.prefetch_hits << " taken over, " << r.hints.prefetches_wasted << " wasted, "
+      << r.hints.refused << " refused, " << r.hints.hint_hits << " hits; " << r.hints.prefetches << " prefetches, "
+      << r.hints.prefetch_hits << " taken over, " << r.hints.prefetches_wasted << " wasted, "
       << r.hints.prefetches_yielded << " called off\n";
   for (const auto& e : r.refusal_examples) o << "  refused    " << e << "\n";
   for (const auto& e : r.fault_examples) o << "  fault      " << e << "\n";

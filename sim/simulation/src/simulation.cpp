@@ -35,8 +35,8 @@ struct Simulation::Listener {
 };
 
 std::variant<SimSetup, std::string> make_setup(const core::PlantConfig& plant, const Workload& w,
-                                               const std::string& policy, double rate_per_min,
-                                               double hours, std::uint64_t seed) {
+                                               const std::string& policy, double rate_per_min, double hours,
+                                               std::uint64_t seed) {
   const auto& names = core::policy_names();
   if (std::find(names.begin(), names.end(), policy) == names.end()) {
     std::string known;
@@ -73,8 +73,7 @@ Simulation::Simulation(SimSetup setup)
       gripper_busy_(ix(setup_.plant.columns), 0),
       offered_work_s_(ix(setup_.plant.columns), 0.0) {
   for (int p = setup_.plant.posts - 1; p >= 0; --p) free_posts_.push_back(p);
-  manager_ = std::make_unique<core::Manager>(
-      setup_.plant, static_cast<core::ManagerOutputs&>(*this), engine_.now());
+  manager_ = std::make_unique<core::Manager>(setup_.plant, static_cast<core::ManagerOutputs&>(*this), engine_.now());
 }
 
 Simulation::~Simulation() = default;
@@ -145,15 +144,12 @@ void Simulation::send(const core::Action& a) {
     ++counts_.device_refusals;
     if (counts_.refusal_examples.size() < kRefusalExamples)
       counts_.refusal_examples.push_back(core::to_string(a.agent) + " at " +
-                                         std::to_string(core::to_seconds(engine_.now())) +
-                                         " s: " + b.reason);
-    schedule(engine_.now(), EventPriority::DeviceEnd,
-             [this, a, why = b.reason] { report(a, false, why); });
+                                         std::to_string(core::to_seconds(engine_.now())) + " s: " + b.reason);
+    schedule(engine_.now(), EventPriority::DeviceEnd, [this, a, why = b.reason] { report(a, false, why); });
     return;
   }
   if (b.hangs) return;
-  if (a.agent.kind == core::AgentKind::LinearElement)
-    gripper_busy_[ix(a.agent.index)] += b.duration;
+  if (a.agent.kind == core::AgentKind::LinearElement) gripper_busy_[ix(a.agent.index)] += b.duration;
   if (a.agent.kind == core::AgentKind::LinearElement)
     motion_[ix(a.agent.index)] = {
         a.kind == core::ActionKind::Move ? a.level : plant_.truth.gripper_level(a.agent.index),
@@ -192,8 +188,7 @@ void Simulation::publish(const core::RequestStatus& s) {
 DiscId Simulation::choose_disc(const Arrival& a) {
   DiscId d = a.disc;
   if (!setup_.workload.resample_busy_discs) return d;
-  for (int i = 0; i < kResampleTries && disc_users_[ix(d)] > 0; ++i)
-    d = popularity_.draw(rng_, engine_.now());
+  for (int i = 0; i < kResampleTries && disc_users_[ix(d)] > 0; ++i) d = popularity_.draw(rng_, engine_.now());
   return d;
 }
 
@@ -203,8 +198,7 @@ DiscId Simulation::choose_disc(const Arrival& a) {
 double Simulation::reach_s(int column, int level) const {
   const Motion& m = motion_[ix(column)];
   const TimeUs now = engine_.now();
-  if (now >= m.until)
-    return core::to_seconds(plant_.timing.move(plant_.truth.gripper_level(column), level));
+  if (now >= m.until) return core::to_seconds(plant_.timing.move(plant_.truth.gripper_level(column), level));
   return core::to_seconds(m.until - now) + core::to_seconds(plant_.timing.move(m.to, level));
 }
 
@@ -226,8 +220,8 @@ BoundRequest Simulation::bound_inputs(DiscId disc) const {
   const core::Place w = t.where(disc);
   switch (w.kind) {
     case core::PlaceKind::Shelf: {
-      b.gripper_work_s = std::min(handle + least_to_player(w.index),
-                                  handle + s(tm.move(w.index, port)) + from_carousel);
+      b.gripper_work_s =
+          std::min(handle + least_to_player(w.index), handle + s(tm.move(w.index, port)) + from_carousel);
       b.reach_s = reach_s(w.column, w.index);
       b.column = w.column;
       b.column_work_s = handle + std::min(least_to_player(w.index), s(tm.move(w.index, port)));
@@ -282,8 +276,7 @@ void Simulation::arrive(const Arrival& a) {
   bound.occupancy_s += core::to_seconds(a.listening);
   l->bound = bound;
   const core::Place w = plant_.truth.where(disc);
-  const int column =
-      w.kind == core::PlaceKind::Player ? setup_.plant.column_of_player(w.index) : w.column;
+  const int column = w.kind == core::PlaceKind::Player ? setup_.plant.column_of_player(w.index) : w.column;
   if (column >= 0) offered_work_s_[ix(column)] += 2.0 * bound.gripper_work_s;
   if (a.patience != core::kNever && a.patience < core::kNever - now) {
     const core::RequestId id = l->id;
@@ -316,8 +309,7 @@ UserId Simulation::user_for(const Arrival& a) {
 // (the last listener gone and the matrix done with it). The manager may still
 // hold such a post for a delivery that is being called off: then the next
 // one, a few times at most (each try counts against the user's limits).
-std::pair<core::Result<core::RequestId>, int> Simulation::play_at_a_free_post(const UserId& user,
-                                                                              DiscId disc,
+std::pair<core::Result<core::RequestId>, int> Simulation::play_at_a_free_post(const UserId& user, DiscId disc,
                                                                               TimeUs now) {
   core::Result<core::RequestId> result =
       core::Rejection{core::RejectReason::PostBusy, "every free post is still connected"};
@@ -374,8 +366,7 @@ void Simulation::ended(Listener& l, RequestState s) {
 SimResult Simulation::run() {
   const auto wall_start = std::chrono::steady_clock::now();
   const TimeUs horizon = core::from_seconds(setup_.hours * 3600.0);
-  const auto arrivals =
-      generate_arrivals(setup_.workload, popularity_, setup_.rate_per_min, horizon, setup_.seed);
+  const auto arrivals = generate_arrivals(setup_.workload, popularity_, setup_.rate_per_min, horizon, setup_.seed);
   counts_.requests = arrivals.size();
   // Arrivals chain: each schedules the next, so the event set stays small.
   std::function<void(std::size_t)> next = [&](std::size_t i) {

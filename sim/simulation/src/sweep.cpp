@@ -47,8 +47,8 @@ std::variant<std::vector<SimSetup>, std::string> setups(const SweepSpec& spec) {
   for (const auto& p : spec.policies)
     for (double rate : spec.rates)
       for (int k = 0; k < spec.seeds; ++k) {
-        auto s = make_setup(spec.plant, spec.workload, p, rate, spec.hours,
-                            spec.first_seed + static_cast<std::uint64_t>(k));
+        auto s =
+            make_setup(spec.plant, spec.workload, p, rate, spec.hours, spec.first_seed + static_cast<std::uint64_t>(k));
         if (auto* e = std::get_if<std::string>(&s)) return *e;
         std::get<SimSetup>(s).use_hints = spec.use_hints;
         out.push_back(std::get<SimSetup>(std::move(s)));
@@ -88,13 +88,12 @@ void write_results(const std::vector<SimResult>& runs, const fs::path& file) {
     const auto j = to_json(r);
     o << r.policy << ',' << j["rate_per_min"] << ',' << r.seed << ',' << r.requests << ',' << r.accepted << ','
       << r.served << ',' << r.abandoned << ',' << j["abandonment_rate"] << ',' << j["abandoned_wait_s"] << ','
-      << r.rejected << ',' << r.no_post
-      << ',' << r.failed << ',' << r.unfinished << ',' << j["wait_mean_s"] << ',' << j["wait_p50_s"] << ','
-      << j["wait_p95_s"] << ',' << j["wait_p99_s"] << ',' << j["wait_max_s"] << ',' << j["wait_lower_bound_s"]
-      << ',' << r.bound.binding << ',' << r.carousel_transfers << ',' << gripper_mean(r) << ',' << offered_max(r)
-      << ',' << r.device_refusals << ',' << r.discs_out_of_place << ',' << r.events << ',' << r.wall_s << ','
-      << r.hints.hints << ',' << r.hints.hint_hits << ',' << r.hints.prefetches << ',' << r.hints.prefetch_hits << ','
-      << r.hints.prefetches_wasted << '\n';
+      << r.rejected << ',' << r.no_post << ',' << r.failed << ',' << r.unfinished << ',' << j["wait_mean_s"] << ','
+      << j["wait_p50_s"] << ',' << j["wait_p95_s"] << ',' << j["wait_p99_s"] << ',' << j["wait_max_s"] << ','
+      << j["wait_lower_bound_s"] << ',' << r.bound.binding << ',' << r.carousel_transfers << ',' << gripper_mean(r)
+      << ',' << offered_max(r) << ',' << r.device_refusals << ',' << r.discs_out_of_place << ',' << r.events << ','
+      << r.wall_s << ',' << r.hints.hints << ',' << r.hints.hint_hits << ',' << r.hints.prefetches << ','
+      << r.hints.prefetch_hits << ',' << r.hints.prefetches_wasted << '\n';
   }
 }
 
@@ -104,8 +103,8 @@ void write_summary(const std::vector<SweepPoint>& points, const fs::path& file) 
        "wait_lower_bound_s\n";
   for (const auto& p : points)
     o << p.policy << ',' << p.rate_per_min << ',' << p.runs << ',' << p.wait_mean_s << ',' << p.wait_ci95_s << ','
-      << p.wait_p95_s << ',' << p.wait_p99_s << ',' << p.wait_max_s << ',' << p.abandonment_rate << ','
-      << p.bound_s << '\n';
+      << p.wait_p95_s << ',' << p.wait_p99_s << ',' << p.wait_max_s << ',' << p.abandonment_rate << ',' << p.bound_s
+      << '\n';
 }
 
 // The table of docs/RESULTS.md: one row per rate, each policy's mean, p95,
@@ -162,8 +161,8 @@ std::optional<std::string> plot(const SweepSpec& spec, const std::vector<SweepPo
         o << p.rate_per_min << ' ' << p.wait_mean_s << ' ' << p.wait_mean_s - p.wait_ci95_s << ' '
           << p.wait_mean_s + p.wait_ci95_s << ' ' << 100.0 * p.abandonment_rate << ' ' << p.bound_s << '\n';
     const std::string lc = " lc " + std::to_string(color);
-    script += (color > 1 ? ", \\\n  " : "") + quoted(data) + " u 1:3:4 w filledcurves fs transparent solid 0.2" +
-              lc + " notitle, '' u 1:2 w lp pt 7" + lc + " lw 2 title '" + policy + "', '' u 1:6 w l dt 2" + lc +
+    script += (color > 1 ? ", \\\n  " : "") + quoted(data) + " u 1:3:4 w filledcurves fs transparent solid 0.2" + lc +
+              " notitle, '' u 1:2 w lp pt 7" + lc + " lw 2 title '" + policy + "', '' u 1:6 w l dt 2" + lc +
               " title '" + policy + " lower bound', '' u 1:5 axes x1y2 w p pt 3 ps 2" + lc + " title '" + policy +
               " abandoned %'";
     ++color;

@@ -24,26 +24,34 @@ double uniform01(Rng& rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53
 
 TimeUs Distribution::sample(Rng& rng) const {
   switch (kind) {
-    case Kind::Constant: return core::from_seconds(value_s);
-    case Kind::Exponential: return core::from_seconds(exponential(rng, mean_s));
-    case Kind::Uniform: return core::from_seconds(min_s + (max_s - min_s) * uniform01(rng));
+    case Kind::Constant:
+      return core::from_seconds(value_s);
+    case Kind::Exponential:
+      return core::from_seconds(exponential(rng, mean_s));
+    case Kind::Uniform:
+      return core::from_seconds(min_s + (max_s - min_s) * uniform01(rng));
     case Kind::LogNormal: {
       // mean = exp(mu + sigma^2 / 2)
       const double mu = std::log(mean_s) - 0.5 * sigma * sigma;
       return core::from_seconds(std::exp(mu + sigma * standard_normal(rng)));
     }
-    case Kind::Never: return core::kNever;
+    case Kind::Never:
+      return core::kNever;
   }
   return core::kNever;
 }
 
 double Distribution::mean() const {
   switch (kind) {
-    case Kind::Constant: return value_s;
+    case Kind::Constant:
+      return value_s;
     case Kind::Exponential:
-    case Kind::LogNormal: return mean_s;
-    case Kind::Uniform: return 0.5 * (min_s + max_s);
-    case Kind::Never: return std::numeric_limits<double>::infinity();
+    case Kind::LogNormal:
+      return mean_s;
+    case Kind::Uniform:
+      return 0.5 * (min_s + max_s);
+    case Kind::Never:
+      return std::numeric_limits<double>::infinity();
   }
   return 0.0;
 }
@@ -61,7 +69,8 @@ Popularity::Popularity(const Workload& w, int discs, std::uint64_t seed)
     std::swap(ranking_[i], ranking_[std::min(j, i)]);
   }
   rank_of_.resize(ranking_.size());
-  for (std::size_t r = 0; r < ranking_.size(); ++r) rank_of_[static_cast<std::size_t>(ranking_[r])] = static_cast<int>(r);
+  for (std::size_t r = 0; r < ranking_.size(); ++r)
+    rank_of_[static_cast<std::size_t>(ranking_[r])] = static_cast<int>(r);
   double total = 0.0;
   for (int r = 1; r <= discs; ++r) {
     total += std::pow(static_cast<double>(r), -w.zipf_exponent);
@@ -207,8 +216,8 @@ HintedArrivalStream::Item HintedArrivalStream::next() {
   return r;
 }
 
-std::vector<Arrival> generate_arrivals(const Workload& w, const Popularity& popularity,
-                                       double rate_per_min, TimeUs horizon, std::uint64_t seed) {
+std::vector<Arrival> generate_arrivals(const Workload& w, const Popularity& popularity, double rate_per_min,
+                                       TimeUs horizon, std::uint64_t seed) {
   ArrivalStream stream(w, popularity, rate_per_min, seed);
   std::vector<Arrival> out;
   for (Arrival a = stream.next(); a.at < horizon; a = stream.next()) out.push_back(std::move(a));

@@ -158,8 +158,9 @@ void read_hints(const Reader& r, const YAML::Node& n, Workload& w) {
 }
 
 Workload read(const Reader& r, const YAML::Node& root, const std::string& source) {
-  r.only_keys(root, "", {"name", "description", "rate_per_min", "popularity", "listening", "patience", "priorities",
-                         "over_requesting", "posts", "resample_busy_discs", "population", "hints"});
+  r.only_keys(root, "",
+              {"name", "description", "rate_per_min", "popularity", "listening", "patience", "priorities",
+               "over_requesting", "posts", "resample_busy_discs", "population", "hints"});
   Workload w;
   w.source = source;
   w.name = r.get<std::string>(root, "", "name");
@@ -213,14 +214,17 @@ std::optional<WorkloadError> validate(const Workload& w) {
   if (!(w.zipf_exponent >= 0.0)) return bad("popularity.zipf_exponent", "must be >= 0");
   if (w.priorities.empty()) return bad("priorities", "must not be empty");
   if (w.listening.kind == Distribution::Kind::Never) return bad("listening", "listeners must stop some day");
-  if (w.over_requesting_share < 0.0 || w.over_requesting_share >= 1.0) return bad("over_requesting.share", "must be in [0, 1)");
-  if (w.over_requesting_share > 0.0 && w.over_requesting_users < 1) return bad("over_requesting.users", "must be at least 1");
+  if (w.over_requesting_share < 0.0 || w.over_requesting_share >= 1.0)
+    return bad("over_requesting.share", "must be in [0, 1)");
+  if (w.over_requesting_share > 0.0 && w.over_requesting_users < 1)
+    return bad("over_requesting.users", "must be at least 1");
   if (w.posts && *w.posts < 1) return bad("posts", "must be at least 1");
   if (w.population && *w.population < 1) return bad("population", "must be at least 1");
   if (w.hints) {
     if (!(w.hints->share >= 0.0 && w.hints->share <= 1.0)) return bad("hints.share", "must be in [0, 1]");
     if (!(w.hints->accuracy >= 0.0 && w.hints->accuracy <= 1.0)) return bad("hints.accuracy", "must be in [0, 1]");
-    if (w.hints->lead.kind == Distribution::Kind::Never) return bad("hints.lead", "a hint must come some time before its request");
+    if (w.hints->lead.kind == Distribution::Kind::Never)
+      return bad("hints.lead", "a hint must come some time before its request");
   }
   return std::nullopt;
 }

@@ -27,8 +27,8 @@ class Plant::TruthReader final : public dds::DataReaderListener {
     auto made = wire::Node::create(options);
     if (auto* err = std::get_if<wire::NodeError>(&made)) throw std::runtime_error(err->message);
     node_ = std::get<std::unique_ptr<wire::Node>>(std::move(made));
-    node_->reader<wire::AgentStatus>(wire::topics::kAgentStatus,
-                                     wire::qos::agent_status_reader(wire::limits_for(cfg)), this, wire::kEveryAgent);
+    node_->reader<wire::AgentStatus>(wire::topics::kAgentStatus, wire::qos::agent_status_reader(wire::limits_for(cfg)),
+                                     this, wire::kEveryAgent);
   }
   ~TruthReader() override { node_.reset(); }
   void on_data_available(dds::DataReader* reader) override {
@@ -51,8 +51,8 @@ class Plant::TruthReader final : public dds::DataReaderListener {
 namespace {
 
 std::string make_dir(int domain) {
-  const std::string dir = (fs::temp_directory_path() / ("mhm-it-" + std::to_string(::getpid()) + "-" +
-                                                        std::to_string(domain))).string();
+  const std::string dir =
+      (fs::temp_directory_path() / ("mhm-it-" + std::to_string(::getpid()) + "-" + std::to_string(domain))).string();
   fs::create_directories(dir);
   return dir;
 }
@@ -128,8 +128,8 @@ Plant::~Plant() {
 
 std::string Plant::start(std::chrono::seconds timeout) {
   const auto started = Clock::now();
-  const std::vector<std::string> common{"--config", config_path_, "--domain", std::to_string(domain_),
-                                        "--transport", "udp", "--time-scale", to_text(options_.time_scale)};
+  const std::vector<std::string> common{"--config",    config_path_, "--domain",     std::to_string(domain_),
+                                        "--transport", "udp",        "--time-scale", to_text(options_.time_scale)};
   for (const auto& a : agent_processes(config_)) {
     auto args = a.args;
     args.insert(args.end(), common.begin(), common.end());
@@ -158,8 +158,8 @@ std::string Plant::start(std::chrono::seconds timeout) {
     }
     std::this_thread::sleep_for(10ms);
   }
-  return "the plant was not up within the timeout: " + std::to_string(agents_seen()) + " of " +
-         std::to_string(agents) + " agents seen, logs in " + dir_;
+  return "the plant was not up within the timeout: " + std::to_string(agents_seen()) + " of " + std::to_string(agents) +
+         " agents seen, logs in " + dir_;
 }
 
 void Plant::relaunch(const std::string& name, const std::vector<std::string>& extra_args) {
@@ -237,7 +237,8 @@ std::string disc_differences(const core::PlantState& believed, const core::Plant
   for (core::DiscId d = 0; d < believed.discs(); ++d) {
     const core::Place b = believed.where(d);
     const core::Place t = d < truth.discs() ? truth.where(d) : core::Place{};
-    if (b != t) out += "disc " + std::to_string(d) + ": manager " + core::to_string(b) + ", agents " + core::to_string(t) + "\n";
+    if (b != t)
+      out += "disc " + std::to_string(d) + ": manager " + core::to_string(b) + ", agents " + core::to_string(t) + "\n";
   }
   return out;
 }

@@ -59,8 +59,7 @@ class AgentLoopTest : public ::testing::Test {
   static std::vector<std::string> reports(const Outbox& out) {
     std::vector<std::string> r;
     for (const auto& w : out.reports)
-      r.push_back(std::to_string(w.action().action_id()) +
-                  (w.ok() ? " ok" : " refused: " + w.reason().to_string()));
+      r.push_back(std::to_string(w.action().action_id()) + (w.ok() ? " ok" : " refused: " + w.reason().to_string()));
     return r;
   }
 
@@ -118,9 +117,8 @@ TEST_F(AgentLoopTest, TheCarouselRefusesToRotateWhileAGripperIsEngaged) {
   const core::Action bare = rotate(72.0);
   carousel.command(bare, t0);
   EXPECT_EQ(reports(carousel.take()),
-            std::vector<std::string>{
-                std::to_string(bare.id) +
-                " refused: rotate: gripper of column 2 is engaged with the carousel"});
+            std::vector<std::string>{std::to_string(bare.id) +
+                                     " refused: rotate: gripper of column 2 is engaged with the carousel"});
 
   // With the pick as its cause, the same rotation waits for the pick's end.
   core::Action after = rotate(72.0);
@@ -171,10 +169,9 @@ TEST_F(AgentLoopTest, AHoldPastItsBoundIsRefusedNamingTheMissingCause) {
   EXPECT_TRUE(reports(player.take()).empty());
   player.tick(t0 + kWait);
   EXPECT_EQ(reports(player.take()),
-            std::vector<std::string>{
-                std::to_string(load.id) +
-                " refused: load: no disc on the tray (waited 1500 ms for the report of cause 7, "
-                "not heard)"});
+            std::vector<std::string>{std::to_string(load.id) +
+                                     " refused: load: no disc on the tray (waited 1500 ms for the report of cause 7, "
+                                     "not heard)"});
   EXPECT_EQ(player.waiting(), 0u);
   EXPECT_FALSE(player.next_wake());
 }
@@ -187,8 +184,7 @@ TEST_F(AgentLoopTest, ACauseHeardFailedRefusesAtOnce) {
   load.causes = {place.id};
   player.command(load, t0 + milliseconds(1));
   EXPECT_EQ(reports(player.take()),
-            std::vector<std::string>{std::to_string(load.id) + " refused: cause " +
-                                     std::to_string(place.id) +
+            std::vector<std::string>{std::to_string(load.id) + " refused: cause " + std::to_string(place.id) +
                                      " failed: place failed (injected fault)"});
 }
 
@@ -216,8 +212,7 @@ TEST_F(AgentLoopTest, ACauseInThePastHoldsNothing) {
   pick.disc = 5;
   pick.causes = {r.id};
   gripper.command(pick, t0);
-  EXPECT_EQ(gripper.current_action(), pick.id)
-      << "its effect is in the mirror: the cause is satisfied";
+  EXPECT_EQ(gripper.current_action(), pick.id) << "its effect is in the mirror: the cause is satisfied";
 }
 
 TEST_F(AgentLoopTest, AJammedDeviceRefusesWithoutHolding) {
@@ -226,8 +221,7 @@ TEST_F(AgentLoopTest, AJammedDeviceRefusesWithoutHolding) {
   core::Action load = act(ActionKind::Load, core::player(0));
   load.causes = {3};
   player.command(load, t0);
-  EXPECT_EQ(reports(player.take()),
-            std::vector<std::string>{std::to_string(load.id) + " refused: jammed"});
+  EXPECT_EQ(reports(player.take()), std::vector<std::string>{std::to_string(load.id) + " refused: jammed"});
   EXPECT_EQ(player.activity().state, wire::AgentState::Jammed);
 }
 
@@ -239,8 +233,8 @@ TEST_F(AgentLoopTest, AnActionEndsAtItsScaledDuration) {
   EXPECT_EQ(gripper.activity().state, wire::AgentState::Busy);
   const auto ends = gripper.next_wake();
   ASSERT_TRUE(ends);
-  const auto expected = std::chrono::duration<double, std::micro>(
-      static_cast<double>(gripper.plant().timing.move(0, 50)) / 50.0);
+  const auto expected =
+      std::chrono::duration<double, std::micro>(static_cast<double>(gripper.plant().timing.move(0, 50)) / 50.0);
   EXPECT_EQ(*ends - t0, std::chrono::duration_cast<Clock::duration>(expected));
   gripper.tick(*ends - milliseconds(1));
   EXPECT_TRUE(reports(gripper.take()).empty());

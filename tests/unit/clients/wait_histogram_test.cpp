@@ -76,10 +76,10 @@ TEST(WaitHistogram, FewOrEqualSamplesAreExact) {
 
 TEST(WaitHistogram, WaitsOutsideItsRangeAreStillCounted) {
   WaitHistogram h;
-  h.add(-1.0);     // counts as 0
-  h.add(0.0004);   // below 1 ms
+  h.add(-1.0);    // counts as 0
+  h.add(0.0004);  // below 1 ms
   h.add(0.0006);
-  h.add(2e7);      // above the top
+  h.add(2e7);  // above the top
   EXPECT_EQ(h.count(), 4u);
   EXPECT_EQ(h.min_s(), 0.0);
   EXPECT_LE(std::abs(h.percentile(0.5) - 0.0004), WaitHistogram::kLowestS) << "within 1 ms below 1 ms";

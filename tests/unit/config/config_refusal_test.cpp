@@ -44,8 +44,7 @@ ConfigError refused(const std::string& text) {
 
 TEST(PlantConfigRefusal, TheBaseIsValid) {
   auto result = parse_plant_config(kValidPlant, "test.yaml");
-  ASSERT_TRUE(std::holds_alternative<PlantConfig>(result))
-      << std::get<ConfigError>(result).message();
+  ASSERT_TRUE(std::holds_alternative<PlantConfig>(result)) << std::get<ConfigError>(result).message();
 }
 
 struct Refusal {
@@ -75,8 +74,7 @@ TEST_P(PlantConfigRefuses, WithKeyAndProblem) {
 
 using N = YAML::Node;
 
-Refusal set(std::string name, std::string section, std::string key, N value,
-            std::vector<std::string> mentions) {
+Refusal set(std::string name, std::string section, std::string key, N value, std::vector<std::string> mentions) {
   auto mutate = [section, key, value](N& plant) {
     if (section.empty()) {
       plant[key] = value;
@@ -84,8 +82,7 @@ Refusal set(std::string name, std::string section, std::string key, N value,
       plant[section][key] = value;
     }
   };
-  return {std::move(name), mutate, section.empty() ? key : section + "." + key,
-          std::move(mentions)};
+  return {std::move(name), mutate, section.empty() ? key : section + "." + key, std::move(mentions)};
 }
 
 Refusal drop(std::string name, std::string section, std::string key, std::string problem) {
@@ -160,13 +157,13 @@ const std::vector<Refusal> kRefusals{
        p["columns"] = 100000;
        p["column"]["shelves"] = 100000;
      },
-     "columns", {"too large", "10000000000 shelves"}},
+     "columns",
+     {"too large", "10000000000 shelves"}},
     // levels
     set("PlayerLevelOnAShelf", "column", "player_levels", levels({100, 42}),
         {"level 42", "collides with a shelf", "0..99"}),
     set("PlayerLevelAtShelfZero", "column", "player_levels", levels({0}), {"level 0", "shelf"}),
-    set("DuplicatePlayerLevels", "column", "player_levels", levels({100, 101, 100}),
-        {"level 100", "twice"}),
+    set("DuplicatePlayerLevels", "column", "player_levels", levels({100, 101, 100}), {"level 100", "twice"}),
     set("NoPlayers", "column", "player_levels", levels({}), {"no players"}),
     set("CarouselLevelOnAShelf", "column", "carousel_level", N{5}, {"level 5", "shelf"}),
     set("CarouselLevelOnAPlayer", "column", "carousel_level", N{101}, {"level 101", "player"}),
@@ -225,8 +222,8 @@ TEST(PlantConfigRefusal, DirectoryIsNotAFile) {
 }
 
 TEST(PlantConfigRefusal, FileWithBadValueNamesTheFile) {
-  const auto path = std::filesystem::temp_directory_path() /
-                    ("mhm-config-test-" + std::to_string(::getpid()) + ".yaml");
+  const auto path =
+      std::filesystem::temp_directory_path() / ("mhm-config-test-" + std::to_string(::getpid()) + ".yaml");
   {
     std::ofstream out{path};
     out << kValidPlant << "\n";
@@ -235,8 +232,7 @@ TEST(PlantConfigRefusal, FileWithBadValueNamesTheFile) {
   EXPECT_TRUE(std::holds_alternative<PlantConfig>(ok));
   {
     std::ofstream out{path};
-    out << std::string{kValidPlant}.replace(std::string{kValidPlant}.find("discs: 480"), 10,
-                                            "discs: 9999");
+    out << std::string{kValidPlant}.replace(std::string{kValidPlant}.find("discs: 480"), 10, "discs: 9999");
   }
   auto bad = load_plant_config(path.string());
   std::filesystem::remove(path);

@@ -110,8 +110,7 @@ planner: {policy: fifo}
 housekeeper: {enabled: false}
 )";
   auto result = parse_plant_config(text, "inline-test");
-  ASSERT_TRUE(std::holds_alternative<PlantConfig>(result))
-      << std::get<ConfigError>(result).message();
+  ASSERT_TRUE(std::holds_alternative<PlantConfig>(result)) << std::get<ConfigError>(result).message();
   const auto& cfg = std::get<PlantConfig>(result);
   EXPECT_EQ(cfg.source, "inline-test");
   EXPECT_EQ(cfg.discs, 20);  // as many discs as shelves is allowed
@@ -123,8 +122,7 @@ housekeeper: {enabled: false}
 
 TEST(PlantConfigValidate, DefaultsAreValid) {
   auto result = validate(PlantConfig{});
-  ASSERT_TRUE(std::holds_alternative<PlantConfig>(result))
-      << std::get<ConfigError>(result).message();
+  ASSERT_TRUE(std::holds_alternative<PlantConfig>(result)) << std::get<ConfigError>(result).message();
 }
 
 TEST(PlantConfigValidate, AcceptsEveryPolicyThePlannerOffers) {

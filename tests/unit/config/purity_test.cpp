@@ -26,8 +26,7 @@ const std::array<Forbidden, 3> kForbidden{
     Forbidden{std::regex{R"(#\s*include\s*[<"](fastdds|fastrtps|fastcdr)/)"}, "includes Fast DDS"},
     Forbidden{std::regex{R"(std::(thread|jthread|async)\b|\bsleep_for\b|\bsleep_until\b)"},
               "starts a thread or sleeps"},
-    Forbidden{std::regex{R"((system_clock|steady_clock)\s*::\s*now\b|high_resolution_clock)"},
-              "reads a clock"},
+    Forbidden{std::regex{R"((system_clock|steady_clock)\s*::\s*now\b|high_resolution_clock)"}, "reads a clock"},
 };
 
 // Comments may name what is forbidden ("no std::thread here"); code may not.
@@ -92,9 +91,7 @@ class CorePurityScanner : public ::testing::Test {
     fs::create_directories(dir_ / "src");
   }
   void TearDown() override { fs::remove_all(dir_); }
-  void write(const std::string& name, const std::string& text) {
-    std::ofstream{dir_ / name} << text;
-  }
+  void write(const std::string& name, const std::string& text) { std::ofstream{dir_ / name} << text; }
   fs::path dir_;
 };
 
@@ -107,9 +104,8 @@ TEST_F(CorePurityScanner, NamesEachOffendingFile) {
   write("src/rtps.cpp", "#include \"fastrtps/attributes/ParticipantAttributes.h\"\n");
   const auto text = joined(offences_in(dir_));
   EXPECT_EQ(text.find("clean.cpp"), std::string::npos) << text;
-  for (const char* bad : {"dds.cpp: includes Fast DDS", "thread.hpp: starts a thread",
-                          "clock.cpp: reads a clock", "sleep.cpp: starts a thread or sleeps",
-                          "rtps.cpp: includes Fast DDS"}) {
+  for (const char* bad : {"dds.cpp: includes Fast DDS", "thread.hpp: starts a thread", "clock.cpp: reads a clock",
+                          "sleep.cpp: starts a thread or sleeps", "rtps.cpp: includes Fast DDS"}) {
     EXPECT_NE(text.find(bad), std::string::npos) << bad << " not in\n" << text;
   }
 }

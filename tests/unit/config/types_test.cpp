@@ -18,8 +18,8 @@ TEST(AgentNames, ToString) {
 }
 
 TEST(AgentNames, ParseIsTheInverse) {
-  for (const AgentId a : {linear_element(0), linear_element(4), carousel(), player(0), player(14),
-                          switching_matrix()}) {
+  for (const AgentId a :
+       {linear_element(0), linear_element(4), carousel(), player(0), player(14), switching_matrix()}) {
     AgentId parsed{AgentKind::SwitchingMatrix, 99};
     ASSERT_TRUE(parse_agent(to_string(a), parsed)) << to_string(a);
     EXPECT_EQ(parsed, a);
@@ -33,9 +33,8 @@ TEST(AgentNames, ParseAcceptsTheShortName) {
 }
 
 TEST(AgentNames, ParseRefusesWhatNamesNoAgent) {
-  for (const char* text : {"", "player", "player/", "player/x", "player/7x", "player/-1",
-                           "carousel/1", "switching_matrix/0", "robot/1", "le", "Player/7",
-                           "linear_element/99999999999"}) {
+  for (const char* text : {"", "player", "player/", "player/x", "player/7x", "player/-1", "carousel/1",
+                           "switching_matrix/0", "robot/1", "le", "Player/7", "linear_element/99999999999"}) {
     AgentId parsed = carousel();
     EXPECT_FALSE(parse_agent(text, parsed)) << text;
     EXPECT_EQ(parsed, carousel()) << "changed by a failed parse of " << text;
@@ -68,15 +67,12 @@ TEST(RequestStateNames, ToStringAndFinality) {
     const char* name;
     bool final;
   };
-  for (const auto& c : {Case{RequestState::Queued, "queued", false},
-                        Case{RequestState::Assigned, "assigned", false},
-                        Case{RequestState::Executing, "executing", false},
-                        Case{RequestState::Playing, "playing", false},
-                        Case{RequestState::Done, "done", true},
-                        Case{RequestState::Rejected, "rejected", true},
-                        Case{RequestState::Cancelled, "cancelled", true},
-                        Case{RequestState::Abandoned, "abandoned", true},
-                        Case{RequestState::Failed, "failed", true}}) {
+  for (const auto& c :
+       {Case{RequestState::Queued, "queued", false}, Case{RequestState::Assigned, "assigned", false},
+        Case{RequestState::Executing, "executing", false}, Case{RequestState::Playing, "playing", false},
+        Case{RequestState::Done, "done", true}, Case{RequestState::Rejected, "rejected", true},
+        Case{RequestState::Cancelled, "cancelled", true}, Case{RequestState::Abandoned, "abandoned", true},
+        Case{RequestState::Failed, "failed", true}}) {
     EXPECT_STREQ(to_string(c.state), c.name);
     EXPECT_EQ(is_final(c.state), c.final) << c.name;
   }

@@ -55,7 +55,8 @@ struct CoreParts {
     const int c = current.where(d).column;
     const MacroAction m = *planner.take(planner.pending(c).front().id);
     const Route r = *routes.route(m, 0);
-    const TaskId t = plan.open(Task{.kind = TaskKind::Deliver, .request = m.request, .disc = m.disc, .player = r.player});
+    const TaskId t =
+        plan.open(Task{.kind = TaskKind::Deliver, .request = m.request, .disc = m.disc, .player = r.player});
     book.assigned(m, r, t, 0);
     low_level.expand(t, r, d, 0);
     return t;

@@ -52,8 +52,8 @@ TEST_F(ExecutorTest, AMissingReportIsOverdueAtItsDeadline) {
   EXPECT_TRUE(executor.busy(carousel()));
   const NetNode* n = plan.net().find(rotate);
   // The rotation's estimate is made again from the current angle (0: no motion).
-  const TimeUs deadline = from_seconds(cfg.planner.timeout_factor * to_seconds(n->action.estimate) +
-                                       cfg.planner.timeout_margin_s);
+  const TimeUs deadline =
+      from_seconds(cfg.planner.timeout_factor * to_seconds(n->action.estimate) + cfg.planner.timeout_margin_s);
   EXPECT_EQ(executor.next_deadline(), deadline);
   EXPECT_TRUE(executor.overdue(deadline - 1).empty());
   const auto late = executor.overdue(deadline);

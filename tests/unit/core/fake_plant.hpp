@@ -24,8 +24,7 @@ using namespace mhm::core;
 
 class FakePlant : public ManagerOutputs {
  public:
-  explicit FakePlant(const PlantConfig& cfg)
-      : cfg_(cfg), timing_(cfg), truth_(PlantState::initial(cfg)) {}
+  explicit FakePlant(const PlantConfig& cfg) : cfg_(cfg), timing_(cfg), truth_(PlantState::initial(cfg)) {}
 
   void attach(Manager& m) { manager_ = &m; }
   // The manager is gone (killed): actions in flight still end in the truth,
@@ -131,8 +130,10 @@ class FakePlant : public ManagerOutputs {
   }
 
   void call(const std::function<void()>& f) {
-    if (wrap_) wrap_(f);
-    else f();
+    if (wrap_)
+      wrap_(f);
+    else
+      f();
   }
 
   PlantConfig cfg_;

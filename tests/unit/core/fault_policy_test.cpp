@@ -55,10 +55,10 @@ TEST(FaultPolicy, ThreeFailuresOnADiscByAnyAgentsMakeItUncertainOnce) {
   EXPECT_NE(why->find("disc 7: 3 failed actions in a row"), std::string::npos);
   EXPECT_TRUE(f.uncertain(7));
   EXPECT_EQ(f.disc_failed(pick(linear_element(0), 7), false), std::nullopt);  // said once
-  f.set_uncertain(7, false);  // an audit found it
+  f.set_uncertain(7, false);                                                  // an audit found it
   EXPECT_FALSE(f.uncertain(7));
   EXPECT_EQ(f.disc_failed(pick(linear_element(0), 7), false), std::nullopt);  // counting afresh
-  EXPECT_FALSE(f.uncertain(99));  // no such disc
+  EXPECT_FALSE(f.uncertain(99));                                              // no such disc
 }
 
 }  // namespace

@@ -32,9 +32,8 @@ struct Rig {
     return to_seconds(s->playing_at - s->accepted_at);
   }
   int picks_of(DiscId d) const {
-    return static_cast<int>(std::count_if(plant.sent().begin(), plant.sent().end(), [&](const Action& a) {
-      return a.kind == ActionKind::Pick && a.disc == d;
-    }));
+    return static_cast<int>(std::count_if(plant.sent().begin(), plant.sent().end(),
+                                          [&](const Action& a) { return a.kind == ActionKind::Pick && a.disc == d; }));
   }
   PlantConfig cfg;
   TimingModel timing;
@@ -121,7 +120,8 @@ TEST(Hints, SpeculativeWorkNeverDelaysARealRequest) {
       return std::find_if(sent.begin(), sent.end(), [&](const Action& x) { return x.kind == k && x.disc == d; });
     };
     ASSERT_NE(first(ActionKind::Place, b), sent.end());
-    EXPECT_GT(first(ActionKind::Pick, a), first(ActionKind::Place, b)) << "the fetch stopped before its disc left the shelf";
+    EXPECT_GT(first(ActionKind::Pick, a), first(ActionKind::Place, b))
+        << "the fetch stopped before its disc left the shelf";
     EXPECT_EQ(r.manager.hint_counts().prefetches_yielded, 1u);
     EXPECT_EQ(r.manager.hint_counts().prefetches_wasted, 0u);
     EXPECT_TRUE(r.plant.violations().empty()) << r.plant.violations().front();

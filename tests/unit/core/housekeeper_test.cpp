@@ -25,8 +25,7 @@ PlantConfig column_config(int shelves, int discs) {
 // Disc k on shelf levels[k] of column 0.
 PlantState layout(const PlantConfig& cfg, const std::vector<int>& levels) {
   PlantState s = PlantState::empty(cfg);
-  for (std::size_t k = 0; k < levels.size(); ++k)
-    s.put(static_cast<DiscId>(k), shelf_place(0, levels[k]));
+  for (std::size_t k = 0; k < levels.size(); ++k) s.put(static_cast<DiscId>(k), shelf_place(0, levels[k]));
   return s;
 }
 
@@ -58,8 +57,7 @@ std::optional<HousekeepingMove> after_approach(const Housekeeper& hk, int column
 }
 
 // Applies proposals until there is none; returns the number of relocations.
-int settle(const Housekeeper& hk, int column, PlantState& s, const std::vector<double>& pop,
-           int limit = 2000) {
+int settle(const Housekeeper& hk, int column, PlantState& s, const std::vector<double>& pop, int limit = 2000) {
   int relocations = 0;
   for (int step = 0; step < limit; ++step) {
     const auto m = hk.propose(column, s, pop);
@@ -72,8 +70,7 @@ int settle(const Housekeeper& hk, int column, PlantState& s, const std::vector<d
 }
 
 // Sum over the column's discs of share * delivery time: what relocations minimise.
-double mean_delivery(const Housekeeper& hk, const PlantState& s, int column,
-                     const std::vector<double>& pop) {
+double mean_delivery(const Housekeeper& hk, const PlantState& s, int column, const std::vector<double>& pop) {
   double sum = 0, weight = 0;
   for (int l = 0; l < s.shelves_per_column(); ++l) {
     const DiscId d = s.shelf(column, l);
@@ -101,12 +98,11 @@ TEST(Housekeeper, DeliveryAndServiceComeFromTheTimingModel) {
   const PlantState s = layout(cfg, {10, 80});
   const std::vector<double> pop{3.0, 1.0};
   const double handling = to_seconds(timing.pick() + timing.place());
-  const double expected = 0.75 * (sec(50, 10) + handling + sec(10, 100)) +
-                          0.25 * (sec(50, 80) + handling + sec(80, 100));
+  const double expected =
+      0.75 * (sec(50, 10) + handling + sec(10, 100)) + 0.25 * (sec(50, 80) + handling + sec(80, 100));
   EXPECT_NEAR(hk.expected_service_s(0, 50, s, pop), expected, 1e-9);
   // No recorded request yet: both discs equally likely.
-  const double uniform =
-      0.5 * (sec(50, 10) + handling + sec(10, 100)) + 0.5 * (sec(50, 80) + handling + sec(80, 100));
+  const double uniform = 0.5 * (sec(50, 10) + handling + sec(10, 100)) + 0.5 * (sec(50, 80) + handling + sec(80, 100));
   EXPECT_NEAR(hk.expected_service_s(0, 50, s, {0.0, 0.0}), uniform, 1e-9);
 }
 
@@ -343,8 +339,7 @@ TEST(Housekeeper, StaticPopularityConverges) {
   double ideal = 0;
   for (int k = 0; k < 90; ++k) ideal += sorted[std::size_t(k)] * hk.delivery_s(99 - k);
   ideal /= std::accumulate(pop.begin(), pop.end(), 0.0);
-  EXPECT_LT(after - ideal, 0.35 * (before - ideal))
-      << before << " -> " << after << ", best " << ideal;
+  EXPECT_LT(after - ideal, 0.35 * (before - ideal)) << before << " -> " << after << ", best " << ideal;
   RecordProperty("mean_delivery_before_s", std::to_string(before));
   RecordProperty("mean_delivery_after_s", std::to_string(after));
 }
@@ -410,9 +405,8 @@ TEST(Housekeeper, SimulatedDayBringsPopularDiscsNearThePlayers) {
   const auto top20 = [&](const PlantState& state) {
     std::vector<DiscId> order(static_cast<std::size_t>(cfg.discs));
     std::iota(order.begin(), order.end(), 0);
-    std::partial_sort(order.begin(), order.begin() + 20, order.end(), [&](DiscId a, DiscId b) {
-      return truth[std::size_t(a)] > truth[std::size_t(b)];
-    });
+    std::partial_sort(order.begin(), order.begin() + 20, order.end(),
+                      [&](DiscId a, DiscId b) { return truth[std::size_t(a)] > truth[std::size_t(b)]; });
     double sum = 0;
     for (int k = 0; k < 20; ++k) sum += hk.delivery_s(state.where(order[std::size_t(k)]).index);
     return sum / 20;
@@ -421,8 +415,7 @@ TEST(Housekeeper, SimulatedDayBringsPopularDiscsNearThePlayers) {
   double start = 0;
   int moves = 0;
   for (int hour = 0; hour < 24; ++hour) {
-    for (int k = 0; k < 5; ++k)
-      std::swap(truth[std::size_t(any_disc(rng))], truth[std::size_t(any_disc(rng))]);
+    for (int k = 0; k < 5; ++k) std::swap(truth[std::size_t(any_disc(rng))], truth[std::size_t(any_disc(rng))]);
     if (hour == 0) start = top20(s);
     std::discrete_distribution<DiscId> request(truth.begin(), truth.end());
     const TimeUs hour_start = from_seconds(3600.0 * hour);

@@ -25,8 +25,7 @@ PlantConfig day_config() {
 }
 
 // Mean delivery time (shelf -> nearest player) of the given discs, as they are now.
-double mean_delivery_s(const PlantState& s, const Housekeeper& hk,
-                       const std::vector<DiscId>& discs) {
+double mean_delivery_s(const PlantState& s, const Housekeeper& hk, const std::vector<DiscId>& discs) {
   double sum = 0;
   for (DiscId d : discs) sum += hk.delivery_s(s.where(d).index);
   return sum / static_cast<double>(discs.size());
@@ -48,9 +47,8 @@ TEST(HousekeepingDay, BringsPopularDiscsNearerThePlayersAndParksAtTheDemand) {
 
   std::mt19937 rng(11);
   std::uniform_int_distribution<std::size_t> pick(0, favourites.size() - 1);
-  std::exponential_distribution<double> gap(1.0 /
-                                            180.0);  // a quiet library: one request every 3 min
-  for (int n = 0; n < 480; ++n) {                    // about a day
+  std::exponential_distribution<double> gap(1.0 / 180.0);  // a quiet library: one request every 3 min
+  for (int n = 0; n < 480; ++n) {                          // about a day
     plant.advance(from_seconds(gap(rng)));
     const std::string user = "u" + std::to_string(n % cfg.posts);
     (void)manager.play({user, n % cfg.posts, favourites[pick(rng)]}, plant.now());
@@ -69,9 +67,8 @@ TEST(HousekeepingDay, BringsPopularDiscsNearerThePlayersAndParksAtTheDemand) {
   const auto popularity = manager.popularity(plant.now());
   for (int c = 0; c < cfg.columns; ++c) {
     const int want = hk.park_level(c, plant.truth(), popularity);
-    const double missed =
-        hk.expected_service_s(c, plant.truth().gripper_level(c), plant.truth(), popularity) -
-        hk.expected_service_s(c, want, plant.truth(), popularity);
+    const double missed = hk.expected_service_s(c, plant.truth().gripper_level(c), plant.truth(), popularity) -
+                          hk.expected_service_s(c, want, plant.truth(), popularity);
     EXPECT_LT(missed, Housekeeper::kMinParkGainS) << "column " << c;
   }
 }
@@ -96,8 +93,7 @@ TEST(HousekeepingDay, UserWorkComesFirst) {
   ASSERT_EQ(st->state, RequestState::Playing);
   // At most one housekeeping move (a few seconds) ran ahead of the user.
   const TimingModel timing(cfg);
-  const TimeUs alone =
-      timing.move(100, 90) + timing.pick() + timing.move(90, 100) + timing.place() + timing.load();
+  const TimeUs alone = timing.move(100, 90) + timing.pick() + timing.move(90, 100) + timing.place() + timing.load();
   EXPECT_LT(st->playing_at - asked, alone + from_seconds(12));
 }
 

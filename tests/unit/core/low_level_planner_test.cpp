@@ -48,10 +48,10 @@ TEST_F(LowLevelPlannerTest, ACarouselTransferHandsTheDiscOverAtThePorts) {
   const auto n = nodes();
   using K = ActionKind;
   const std::vector<std::pair<K, AgentId>> expected{
-      {K::Move, linear_element(a)},  {K::Pick, linear_element(a)},   {K::Rotate, carousel()},
-      {K::Move, linear_element(a)},  {K::Place, linear_element(a)},  {K::Rotate, carousel()},
-      {K::Move, linear_element(b)},  {K::Pick, linear_element(b)},   {K::Move, linear_element(b)},
-      {K::Place, linear_element(b)}, {K::Load, player(p)},           {K::Play, player(p)},
+      {K::Move, linear_element(a)},    {K::Pick, linear_element(a)},  {K::Rotate, carousel()},
+      {K::Move, linear_element(a)},    {K::Place, linear_element(a)}, {K::Rotate, carousel()},
+      {K::Move, linear_element(b)},    {K::Pick, linear_element(b)},  {K::Move, linear_element(b)},
+      {K::Place, linear_element(b)},   {K::Load, player(p)},          {K::Play, player(p)},
       {K::Connect, switching_matrix()}};
   ASSERT_EQ(n.size(), expected.size());
   for (std::size_t i = 0; i < n.size(); ++i) {

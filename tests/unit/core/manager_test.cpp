@@ -13,9 +13,7 @@ namespace {
 TimeUs secs(double s) { return from_seconds(s); }
 
 struct Rig {
-  explicit Rig(PlantConfig c = small_config()) : cfg(c), plant(cfg), manager(cfg, plant, 0) {
-    plant.attach(manager);
-  }
+  explicit Rig(PlantConfig c = small_config()) : cfg(c), plant(cfg), manager(cfg, plant, 0) { plant.attach(manager); }
   RequestId play(const std::string& user, PostId post, DiscId disc) {
     return accepted(manager.play({user, post, disc}, plant.now()));
   }
@@ -60,8 +58,8 @@ TEST(Manager, PublishesTheLifeOfARequestInOrder) {
   std::vector<RequestState> seen;
   for (const auto& s : r.plant.statuses())
     if (s.id == id) seen.push_back(s.state);
-  const std::vector<RequestState> want{RequestState::Queued, RequestState::Assigned,
-                                       RequestState::Executing, RequestState::Playing};
+  const std::vector<RequestState> want{RequestState::Queued, RequestState::Assigned, RequestState::Executing,
+                                       RequestState::Playing};
   EXPECT_EQ(seen, want);
 }
 
@@ -148,8 +146,10 @@ TEST_P(RandomStreams, KeepTheNetsInvariants) {
     r.plant.advance(secs(gap(rng)));
     const std::string user = "u" + std::to_string(post(rng));
     const int a = action(rng);
-    if (a < 6) (void)r.manager.play({user, post(rng), disc(rng)}, r.plant.now());
-    else if (a < 9) (void)r.manager.stop(user, r.plant.now());
+    if (a < 6)
+      (void)r.manager.play({user, post(rng), disc(rng)}, r.plant.now());
+    else if (a < 9)
+      (void)r.manager.stop(user, r.plant.now());
     else if (auto live = r.manager.requests(); !live.empty())
       (void)r.manager.cancel(live[static_cast<std::size_t>(step) % live.size()].id, r.plant.now());
   }
@@ -160,8 +160,7 @@ TEST_P(RandomStreams, KeepTheNetsInvariants) {
   EXPECT_TRUE(r.plant.violations().empty()) << r.plant.violations().front();
   EXPECT_TRUE(r.manager.requests().empty());
   EXPECT_EQ(r.manager.current_state(), r.plant.truth());
-  for (DiscId d = 0; d < cfg.discs; ++d)
-    EXPECT_EQ(r.plant.truth().where(d).kind, PlaceKind::Shelf) << "disc " << d;
+  for (DiscId d = 0; d < cfg.discs; ++d) EXPECT_EQ(r.plant.truth().where(d).kind, PlaceKind::Shelf) << "disc " << d;
   // A pick from a slot before the rotation bringing it has ended would be a
   // pick from an unaligned slot, which the fake plant refuses: no violation
   // above proves it did not happen, provided transfers happened at all.
@@ -314,8 +313,7 @@ TEST(Manager, AFailedActionIsReplannedAndTheUserServed) {
   r.plant.run_all();
   EXPECT_EQ(r.state(id), RequestState::Playing);
   bool replanned = false;
-  for (const auto& s : r.plant.statuses())
-    replanned |= s.id == id && s.reason.find("replanned") != std::string::npos;
+  for (const auto& s : r.plant.statuses()) replanned |= s.id == id && s.reason.find("replanned") != std::string::npos;
   EXPECT_TRUE(replanned);
 }
 
@@ -406,8 +404,10 @@ TEST(Manager, RequestsSayWhatTheyWaitForAndGoOnWhenItIsBack) {
   bool waiting = false, cleared = false;
   for (const auto& s : r.plant.statuses()) {
     if (s.id != id) continue;
-    if (s.reason.rfind("waiting:", 0) == 0) waiting = true;
-    else if (waiting) cleared = true;
+    if (s.reason.rfind("waiting:", 0) == 0)
+      waiting = true;
+    else if (waiting)
+      cleared = true;
   }
   EXPECT_TRUE(cleared);
 }

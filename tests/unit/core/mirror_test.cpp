@@ -27,8 +27,7 @@ TEST(Mirror, FollowsAHandOffItOnlyPartlyHeard) {
   const DiscId d = partial.shelf(0, 0);
   ASSERT_NE(d, kNoDisc);
   const int p = cfg.players_per_column();  // column 1's first player
-  EXPECT_NE(partial.apply(act(ActionKind::Place, linear_element(1), d, Place{PlaceKind::Player, 1, p})),
-            std::nullopt)
+  EXPECT_NE(partial.apply(act(ActionKind::Place, linear_element(1), d, Place{PlaceKind::Player, 1, p})), std::nullopt)
       << "apply refuses: in this picture column 1's gripper holds nothing";
   partial.mirror(act(ActionKind::Place, linear_element(1), d, Place{PlaceKind::Player, 1, p}));
   EXPECT_EQ(partial.player_disc(p), d);

@@ -41,7 +41,8 @@ TEST_F(PartsTest, HomingStopsAPlayingDiscWithDisconnectEjectAndReturn) {
 
 TEST_F(PartsTest, AFailedActionPlansItsRequestAgain) {
   const NetNode n = deliver_and_send();
-  ASSERT_TRUE(std::holds_alternative<NetNode>(executor.accept(ActionReport{.id = n.action.id, .agent = n.action.agent, .ok = false, .reason = "jammed"})));
+  ASSERT_TRUE(std::holds_alternative<NetNode>(
+      executor.accept(ActionReport{.id = n.action.id, .agent = n.action.agent, .ok = false, .reason = "jammed"})));
   response.fault(n, "jammed", false, 0);
   EXPECT_EQ(out.statuses.back().state, RequestState::Queued);
   EXPECT_NE(out.statuses.back().reason.find("jammed"), std::string::npos);

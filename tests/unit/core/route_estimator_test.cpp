@@ -18,7 +18,12 @@ struct RouteEstimatorTest : ::testing::Test {
   AgentService service;
   FaultPolicy faults{cfg.discs};
   std::vector<double> popularity = std::vector<double>(static_cast<std::size_t>(cfg.discs), 1.0);
-  RouteEstimator routes{cfg, timing, plan, service, faults, housekeeper,
+  RouteEstimator routes{cfg,
+                        timing,
+                        plan,
+                        service,
+                        faults,
+                        housekeeper,
                         [this](TimeUs) -> const std::vector<double>& { return popularity; }};
   const DiscId disc = 0;
   const Place shelf = current.where(disc);

@@ -53,8 +53,7 @@ TEST(RequestStatistics, MahlerToSinatraRankingFlips) {
   bool flipped_early = false;
   for (; t < switched + 3 * kHalfLife; t += every) {
     stats.record(kSinatra, t);
-    if (t < switched + kHalfLife / 2)
-      flipped_early |= stats.weight(kSinatra, t) > stats.weight(kMahler, t);
+    if (t < switched + kHalfLife / 2) flipped_early |= stats.weight(kSinatra, t) > stats.weight(kMahler, t);
   }
   EXPECT_FALSE(flipped_early) << "half a half-life of Sinatra must not outweigh a day of Mahler";
   EXPECT_GT(stats.weight(kSinatra, t), 4.0 * stats.weight(kMahler, t));
@@ -85,8 +84,7 @@ TEST(RequestStatistics, RecordIsConstantTime) {
   RequestStatistics stats(kDiscs, 60.0);
   const auto start = std::chrono::steady_clock::now();
   for (int k = 0; k < 1'000'000; ++k) stats.record(k % kDiscs, from_seconds(0.05 * k));
-  const double elapsed =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   EXPECT_LT(elapsed, 2.0);
   EXPECT_GT(stats.total(from_seconds(50'000)), 0.0);
 }

@@ -51,8 +51,7 @@ TEST(UserRegistry, TooManyActiveRequestsDisqualifies) {
   const auto r = users.admit("bo", at(5));
   ASSERT_TRUE(r);
   EXPECT_EQ(r->code, RejectReason::TooManyRequests);
-  EXPECT_EQ(r->reason,
-            "user bo is disqualified for 900 s: 3 active requests asked, limit 2");
+  EXPECT_EQ(r->reason, "user bo is disqualified for 900 s: 3 active requests asked, limit 2");
   EXPECT_TRUE(users.disqualified("bo", at(5)));
   EXPECT_EQ(users.disqualified_until("bo"), at(905));
 }
@@ -63,8 +62,7 @@ TEST(UserRegistry, TooManyRequestsInTheWindowDisqualifies) {
   const auto r = users.admit("cy", at(100));
   ASSERT_TRUE(r);
   EXPECT_EQ(r->code, RejectReason::TooManyRequests);
-  EXPECT_EQ(r->reason,
-            "user cy is disqualified for 900 s: 11 requests in 600 s, limit 10");
+  EXPECT_EQ(r->reason, "user cy is disqualified for 900 s: 11 requests in 600 s, limit 10");
 }
 
 TEST(UserRegistry, DisqualifiedUserIsRefusedUntilItExpires) {
@@ -118,8 +116,7 @@ TEST(UserRegistry, Priority) {
   }
   EXPECT_DOUBLE_EQ(users.priority("gus"), 100.0);  // a refusal changes nothing
   const auto r = users.set_priority("hal", -2);
-  EXPECT_EQ(std::get<Rejection>(r).reason,
-            "priority factor for user hal must be > 0 and <= 100, got -2");
+  EXPECT_EQ(std::get<Rejection>(r).reason, "priority factor for user hal must be > 0 and <= 100, got -2");
 }
 
 TEST(UserRegistry, MemoryStaysBoundedUnderAFloodOfUsers) {

@@ -11,8 +11,7 @@ namespace {
 
 using namespace std::chrono_literals;
 
-wire::RequestStatus request(std::uint64_t id, core::RequestState state, std::int64_t accepted,
-                            std::int64_t playing) {
+wire::RequestStatus request(std::uint64_t id, core::RequestState state, std::int64_t accepted, std::int64_t playing) {
   wire::RequestStatus s;
   s.id(id);
   s.user("ana");
@@ -131,8 +130,7 @@ TEST(PlantView, MetricsArePrometheusText) {
   EXPECT_NE(text.find("mhm_requests_ended_total{state=\"abandoned\"} 1\n"), std::string::npos);
   EXPECT_NE(text.find("mhm_wait_seconds_bucket{le=\"5\"} 1\n"), std::string::npos);
   EXPECT_NE(text.find("mhm_wait_seconds_count 1\n"), std::string::npos);
-  EXPECT_NE(text.find("# TYPE mhm_agents_in_service gauge\nmhm_agents_in_service 22\n"),
-            std::string::npos);
+  EXPECT_NE(text.find("# TYPE mhm_agents_in_service gauge\nmhm_agents_in_service 22\n"), std::string::npos);
 }
 
 TEST(Token, ComparedWholeAndExactly) {

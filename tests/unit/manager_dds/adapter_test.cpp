@@ -191,8 +191,10 @@ TEST_F(AdapterTest, AnAuditDoesNotCompareAnAgentWhoseStatusIsOlderThanItsReport)
   service_.handle(wire::to_wire(*a, core::ActionReport{a->id, a->agent, true, ""}), t_);
   const std::string behind = core::to_string(a->agent) + ": not compared";
   auto audit = request(RequestKind::Audit, "", -1, -1);
-  EXPECT_NE(ask(audit).text().to_string().find(behind), std::string::npos) << "its status still shows the action in flight";
-  service_.handle(heard(a->agent, wire::status_of(a->agent, initial, wire::AgentActivity{})), t_);  // the status after the report
+  EXPECT_NE(ask(audit).text().to_string().find(behind), std::string::npos)
+      << "its status still shows the action in flight";
+  service_.handle(heard(a->agent, wire::status_of(a->agent, initial, wire::AgentActivity{})),
+                  t_);  // the status after the report
   audit.seq(2);
   EXPECT_EQ(ask(audit).text().to_string().find(behind), std::string::npos);
 }

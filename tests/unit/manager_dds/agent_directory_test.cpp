@@ -9,7 +9,6 @@
 
 #include "mhm/wire/partitions.hpp"
 
-
 namespace mhm::manager_dds {
 namespace {
 using namespace std::chrono_literals;
@@ -28,8 +27,7 @@ const auto kManager = participant(100);
 
 // The manager's side of agent `a`'s links, as participant `p`: its report
 // writer and its command reader in each partition it reads.
-void matched_by_manager(AgentDirectory& d, const core::PlantConfig& cfg, const Participant& p,
-                        core::AgentId a) {
+void matched_by_manager(AgentDirectory& d, const core::PlantConfig& cfg, const Participant& p, core::AgentId a) {
   (void)d.report_writer(p, true);
   for (const auto& w : wire::command_partitions(a, cfg)) {
     core::AgentId partition;
@@ -268,8 +266,8 @@ TEST(AgentDirectory, AnAgentRestartingIsReadyOnlyOnceItsReportsAndItsLivePeersRe
   const auto pg2 = participant(4);
   EXPECT_TRUE(became(bring_up(pg2, gripper, {}), gripper, false)) << "a new participant, its links not matched";
   (void)d.saw_status(pp, player, MatchedBy{{kManager, {1, 1, 0}}, {pg2, {0, 1, 1}}}, kT0);
-  EXPECT_TRUE(became(d.saw_status(pg2, gripper, MatchedBy{{kManager, {2, 1, 0}}, {pp, {0, 1, 1}}}, kT0),
-                     gripper, true));
+  EXPECT_TRUE(
+      became(d.saw_status(pg2, gripper, MatchedBy{{kManager, {2, 1, 0}}, {pp, {0, 1, 1}}}, kT0), gripper, true));
 }
 
 // Column 2's first player and its gripper, each its own participant, with
@@ -300,9 +298,8 @@ TEST(AgentDirectory, AnAgentBackFromOutOfServiceHasItsPeerLinksCheckedAgain) {
   (void)c.d.saw_status(c.pp, c.player, MatchedBy{{kManager, {1, 1, 0}}}, kT0 + 1100ms);
   EXPECT_TRUE(c.d.saw_status(c.pg, c.gripper, linked, kT0 + 1200ms).empty())
       << "not back while the player cannot hear it";
-  EXPECT_TRUE(became(
-      c.d.saw_status(c.pp, c.player, MatchedBy{{kManager, {1, 1, 0}}, {c.pg, {0, 1, 1}}}, kT0 + 1300ms),
-      c.gripper, true));
+  EXPECT_TRUE(became(c.d.saw_status(c.pp, c.player, MatchedBy{{kManager, {1, 1, 0}}, {c.pg, {0, 1, 1}}}, kT0 + 1300ms),
+                     c.gripper, true));
 }
 
 // An agent kept out of service by a link that never comes says which, once
@@ -318,9 +315,10 @@ TEST(AgentDirectory, AnAgentLongOutOfServiceSaysWhichLinkItLacks) {
   // its status does not list the gripper yet.
   const auto told = c.d.overdue(kT0 + 5s, 5s);
   ASSERT_EQ(told.size(), 1u);
-  EXPECT_EQ(told[0],
-            "linear_element/2 is alive but not in service: the reports of player/6 do not reach it: the writer's end is "
-            "not matched yet");
+  EXPECT_EQ(
+      told[0],
+      "linear_element/2 is alive but not in service: the reports of player/6 do not reach it: the writer's end is "
+      "not matched yet");
   EXPECT_TRUE(c.d.overdue(kT0 + 6s, 5s).empty()) << "not again at once";
   EXPECT_EQ(c.d.overdue(kT0 + 10s, 5s).size(), 1u);
 }

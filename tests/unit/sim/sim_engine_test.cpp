@@ -60,7 +60,10 @@ TEST(Engine, StopEndsTheRunAfterTheCurrentEvent) {
   Engine engine;
   AsFastAsPossible pacing;
   int ran = 0;
-  engine.at(1, EventPriority::User, [&] { ++ran; engine.stop(); });
+  engine.at(1, EventPriority::User, [&] {
+    ++ran;
+    engine.stop();
+  });
   engine.at(2, EventPriority::User, [&] { ++ran; });
   engine.run_until(10, pacing);
   EXPECT_EQ(ran, 1);

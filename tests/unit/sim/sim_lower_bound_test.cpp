@@ -71,8 +71,7 @@ TEST(MeanBusy, NeverAboveAnyNonPreemptiveOrder) {
   for (int instance = 0; instance < 200; ++instance) {
     std::vector<BoundJob> jobs;
     for (int j = 0; j < 5; ++j)
-      jobs.push_back(
-          {static_cast<core::TimeUs>(uniform01(rng) * 10 * kS), 0.5 + 5 * uniform01(rng)});
+      jobs.push_back({static_cast<core::TimeUs>(uniform01(rng) * 10 * kS), 0.5 + 5 * uniform01(rng)});
     const double bound = least_total_mean_busy_s(jobs, 1.0);
     std::vector<int> order = {0, 1, 2, 3, 4};
     double best = 1e18;
@@ -109,8 +108,8 @@ TEST(OneMachineFlow, NeverAboveAnyOrderWithReachAndSetup) {
   for (int instance = 0; instance < 300; ++instance) {
     std::vector<SetupJob> jobs;
     for (int j = 0; j < 5; ++j)
-      jobs.push_back({static_cast<core::TimeUs>(uniform01(rng) * 20 * kS), 3 * uniform01(rng),
-                      3 * uniform01(rng), 0.5 + 5 * uniform01(rng)});
+      jobs.push_back({static_cast<core::TimeUs>(uniform01(rng) * 20 * kS), 3 * uniform01(rng), 3 * uniform01(rng),
+                      0.5 + 5 * uniform01(rng)});
     const double bound = one_machine_flow_s(jobs);
     std::vector<int> order = {0, 1, 2, 3, 4};
     double best = 1e18;

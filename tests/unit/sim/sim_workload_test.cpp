@@ -50,7 +50,8 @@ TEST(Workload, RefusalsNameFileKeyAndProblem) {
   struct Case {
     std::string text, key, problem;
   };
-  const std::string base = "name: t\nlistening: {distribution: constant, value_s: 30}\npatience: {distribution: never}\n";
+  const std::string base =
+      "name: t\nlistening: {distribution: constant, value_s: 30}\npatience: {distribution: never}\n";
   const std::vector<Case> cases = {
       {base + "rate_per_min: 6\nbogus: 1\n", "bogus", "unknown key"},
       {base, "rate_per_min", "missing"},
@@ -260,7 +261,8 @@ TEST(Arrivals, StreamGoesOnInTimeOrder) {
 
 TEST(Hints, SectionIsReadAndCheckedLikeTheRest) {
   const std::string base = std::string(kMinimal);
-  const Workload w = parsed(base + "hints: {share: 0.5, lead: {distribution: uniform, min_s: 15, max_s: 25}, accuracy: 0.8}\n");
+  const Workload w =
+      parsed(base + "hints: {share: 0.5, lead: {distribution: uniform, min_s: 15, max_s: 25}, accuracy: 0.8}\n");
   ASSERT_TRUE(w.hints.has_value());
   EXPECT_DOUBLE_EQ(w.hints->share, 0.5);
   EXPECT_DOUBLE_EQ(w.hints->accuracy, 0.8);
@@ -268,11 +270,13 @@ TEST(Hints, SectionIsReadAndCheckedLikeTheRest) {
   EXPECT_FALSE(parsed(kMinimal).hints.has_value());
   const auto share = refused(base + "hints: {share: 1.5, lead: {distribution: constant, value_s: 20}, accuracy: 1}\n");
   EXPECT_EQ(share.key, "hints.share");
-  const auto accuracy = refused(base + "hints: {share: 0.5, lead: {distribution: constant, value_s: 20}, accuracy: 2}\n");
+  const auto accuracy =
+      refused(base + "hints: {share: 0.5, lead: {distribution: constant, value_s: 20}, accuracy: 2}\n");
   EXPECT_EQ(accuracy.key, "hints.accuracy");
   const auto lead = refused(base + "hints: {share: 0.5, accuracy: 1}\n");
   EXPECT_EQ(lead.key, "hints.lead");
-  const auto unknown = refused(base + "hints: {share: 0.5, lead: {distribution: constant, value_s: 20}, accuracy: 1, when: 3}\n");
+  const auto unknown =
+      refused(base + "hints: {share: 0.5, lead: {distribution: constant, value_s: 20}, accuracy: 1, when: 3}\n");
   EXPECT_EQ(unknown.key, "hints.when");
 }
 

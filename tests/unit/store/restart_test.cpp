@@ -113,7 +113,8 @@ TEST_P(KilledFiveTimes, EveryAcceptedRequestEndsProperlyAndNoDiscIsLost) {
   lib.start();
   Workload load(lib, GetParam());
   std::vector<TimeUs> kills;
-  for (int k = 0; k < 5; ++k) kills.push_back(std::uniform_int_distribution<TimeUs>(10, 1200)(load.rng()) * kUsPerSecond);
+  for (int k = 0; k < 5; ++k)
+    kills.push_back(std::uniform_int_distribution<TimeUs>(10, 1200)(load.rng()) * kUsPerSecond);
   std::sort(kills.begin(), kills.end());
 
   std::size_t next_kill = 0;
@@ -123,8 +124,10 @@ TEST_P(KilledFiveTimes, EveryAcceptedRequestEndsProperlyAndNoDiscIsLost) {
     if (next_kill < kills.size() && t >= kills[next_kill]) {
       ++next_kill;
       // Half the kills land inside a Manager call, whose work is then lost.
-      if (next_kill % 2 == 0) lib.kill_during([&](Manager& m) { m.tick(lib.plant().now()); });
-      else lib.kill();
+      if (next_kill % 2 == 0)
+        lib.kill_during([&](Manager& m) { m.tick(lib.plant().now()); });
+      else
+        lib.kill();
       lib.down_for(from_seconds(3));
       lib.start();
     }
@@ -198,10 +201,10 @@ TEST(Restart, ADiscInTheGripperAtTheCrashIsDeliveredFromThere) {
 // connected the post. The restarted manager goes on from where the plant is.
 struct DiedInPlayer {
   const char* name;
-  ActionKind lost;                // its report never came
-  bool connect_hangs;             // the post was never connected
-  PlayerMode mode;                // what the player then shows
-  std::vector<ActionKind> rest;   // all the restarted manager still has to do
+  ActionKind lost;               // its report never came
+  bool connect_hangs;            // the post was never connected
+  PlayerMode mode;               // what the player then shows
+  std::vector<ActionKind> rest;  // all the restarted manager still has to do
 };
 
 std::ostream& operator<<(std::ostream& os, const DiedInPlayer& c) { return os << c.name; }
@@ -216,8 +219,9 @@ class RestartWithTheDiscInItsPlayer : public ::testing::TestWithParam<DiedInPlay
     const DiedInPlayer& c = GetParam();
     lib.plant().lose_next_report(c.lost);
     if (c.connect_hangs) lib.plant().hang_next(switching_matrix());
-    const RequestId id =
-        accepted(lib.call([&](Manager& m) { return m.play({"ann", kPost, kDisc}, lib.plant().now()); }));
+    const RequestId id = accepted(lib.call([&](Manager& m) {
+      return m.play({"ann", kPost, kDisc}, lib.plant().now());
+    }));
     for (int i = 0; i < 600 && lib.plant().reports_lost() == 0; ++i) lib.plant().advance(100'000);
     EXPECT_EQ(lib.plant().reports_lost(), 1);
     EXPECT_EQ(last(lib, id).state, RequestState::Executing) << "the manager has not heard the end";
@@ -261,8 +265,7 @@ TEST_P(RestartWithTheDiscInItsPlayer, GoesOnFromThereAndIsServedOnce) {
   EXPECT_EQ(sent_since(lib, sent_before), std::multiset<ActionKind>(rest.begin(), rest.end()))
       << "only what the plant had not done: the disc is not sent home and fetched again";
   int served = 0;
-  for (const RequestStatus& s : lib.plant().statuses())
-    served += s.id == id && s.state == RequestState::Playing;
+  for (const RequestStatus& s : lib.plant().statuses()) served += s.id == id && s.state == RequestState::Playing;
   EXPECT_EQ(served, 1);
   EXPECT_EQ(lib.manager().snapshot().playing, 1);
 
@@ -301,20 +304,20 @@ const DiedInPlayer kDiedInPlayer[] = {
     {"PlayingToItsPost", ActionKind::Play, false, PlayerMode::Playing, {}},
     {"PlayingToNoPost", ActionKind::Play, true, PlayerMode::Playing, {ActionKind::Connect}},
     {"LoadedAndConnected", ActionKind::Load, false, PlayerMode::Loaded, {ActionKind::Play}},
-    {"LoadedToNoPost", ActionKind::Load, true, PlayerMode::Loaded,
-     {ActionKind::Play, ActionKind::Connect}},
-    {"OnTheTray", ActionKind::Place, false, PlayerMode::Tray,
+    {"LoadedToNoPost", ActionKind::Load, true, PlayerMode::Loaded, {ActionKind::Play, ActionKind::Connect}},
+    {"OnTheTray",
+     ActionKind::Place,
+     false,
+     PlayerMode::Tray,
      {ActionKind::Load, ActionKind::Play, ActionKind::Connect}},
 };
 
 std::string case_name(const ::testing::TestParamInfo<DiedInPlayer>& param) { return param.param.name; }
 
-INSTANTIATE_TEST_SUITE_P(Cases, RestartWithTheDiscInItsPlayer, ::testing::ValuesIn(kDiedInPlayer),
-                         case_name);
+INSTANTIATE_TEST_SUITE_P(Cases, RestartWithTheDiscInItsPlayer, ::testing::ValuesIn(kDiedInPlayer), case_name);
 // Every case but the first, which is playing at once.
 INSTANTIATE_TEST_SUITE_P(Cases, RestartBeforeItPlays,
-                         ::testing::ValuesIn(std::begin(kDiedInPlayer) + 1, std::end(kDiedInPlayer)),
-                         case_name);
+                         ::testing::ValuesIn(std::begin(kDiedInPlayer) + 1, std::end(kDiedInPlayer)), case_name);
 
 TEST(Audit, ListsAndRepairsADiscMovedByHand) {
   TempDir dir;
@@ -393,7 +396,8 @@ TEST(Audit, ListsAnUncertainDiscFoundWhereTheManagerBelievedIt) {
   const AuditReport look = lib.call([&](Manager& m) { return m.audit(truth, false, lib.plant().now()); });
   expect_both(look);
   EXPECT_NE(look.text().find("2 difference(s)\n"), std::string::npos) << look.text();
-  EXPECT_EQ(lib.manager().persisted(lib.plant().now()).uncertain, std::vector<DiscId>{kDisc}) << "a look must not repair";
+  EXPECT_EQ(lib.manager().persisted(lib.plant().now()).uncertain, std::vector<DiscId>{kDisc})
+      << "a look must not repair";
 
   const AuditReport fix = lib.call([&](Manager& m) { return m.audit(truth, true, lib.plant().now()); });
   expect_both(fix);
@@ -424,7 +428,8 @@ TEST(Audit, ListsAndRepairsAPlayerModeDifference) {
   EXPECT_NE(look.text().find("disc 11: in " + to_string(in_player) + ", manager says playing, the player says loaded"),
             std::string::npos)
       << look.text();
-  EXPECT_EQ(lib.manager().current_state().player_mode(in_player.index), PlayerMode::Playing) << "a look must not repair";
+  EXPECT_EQ(lib.manager().current_state().player_mode(in_player.index), PlayerMode::Playing)
+      << "a look must not repair";
   const AuditReport fix = lib.call([&](Manager& m) { return m.audit(truth, true, lib.plant().now()); });
   EXPECT_EQ(fix.differences.size(), 1u) << fix.text();
   EXPECT_EQ(lib.manager().current_state().player_mode(in_player.index), PlayerMode::Loaded);
@@ -443,8 +448,7 @@ TEST(Audit, ADiscNoAgentHasIsListedMissingAndStaysUncertain) {
     ASSERT_EQ(fix.differences.size(), 1u) << fix.text();
     EXPECT_EQ(fix.differences[0].kind, AuditDifference::Kind::Missing);
     const std::string said = round == 0 ? to_string(was) : "nowhere";
-    EXPECT_NE(fix.text().find("disc 7: manager says " + said + ", no agent has it\n"), std::string::npos)
-        << fix.text();
+    EXPECT_NE(fix.text().find("disc 7: manager says " + said + ", no agent has it\n"), std::string::npos) << fix.text();
     EXPECT_EQ(lib.manager().persisted(lib.plant().now()).uncertain, std::vector<DiscId>{7});
   }
   auto again = lib.call([&](Manager& m) { return m.play({"fay", 1, 7}, lib.plant().now()); });
@@ -468,7 +472,9 @@ TEST(AgentDeath, RequestsQueuedWhileTheMatrixIsDeadAreServedWhenItIsBack) {
   });
   std::vector<RequestId> ids;
   for (int u = 0; u < 3; ++u)
-    ids.push_back(accepted(lib.call([&](Manager& m) { return m.play({"w" + std::to_string(u), u, 10 + u}, lib.plant().now()); })));
+    ids.push_back(accepted(lib.call([&](Manager& m) {
+      return m.play({"w" + std::to_string(u), u, 10 + u}, lib.plant().now());
+    })));
   lib.plant().advance(from_seconds(30));
   for (RequestId id : ids) EXPECT_EQ(last(lib, id).state, RequestState::Queued) << last(lib, id).reason;
   lib.call([&](Manager& m) {

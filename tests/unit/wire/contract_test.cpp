@@ -55,7 +55,8 @@ TEST(WireContract, TheReplyTopicIsTransientLocalAsTheContractSays) {
   const QosLimits l;
   EXPECT_EQ(qos::user_reply_writer(l).durability().kind, eprosima::fastdds::dds::TRANSIENT_LOCAL_DURABILITY_QOS);
   EXPECT_EQ(qos::user_reply_reader(l).durability().kind, eprosima::fastdds::dds::TRANSIENT_LOCAL_DURABILITY_QOS);
-  EXPECT_NE(contract().find("| `mhm/user_reply` | `UserReply` | `client`, `seq` | TRANSIENT_LOCAL |"), std::string::npos);
+  EXPECT_NE(contract().find("| `mhm/user_reply` | `UserReply` | `client`, `seq` | TRANSIENT_LOCAL |"),
+            std::string::npos);
 }
 
 }  // namespace

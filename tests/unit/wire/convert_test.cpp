@@ -128,10 +128,14 @@ TEST(Convert, RefusesOutOfRangeIds) {
   };
   EXPECT_NE(refusal(from_wire(with([](Command& c) { c.agent().index(5); }), cfg)).find("agent index 5"),
             std::string::npos);
-  EXPECT_NE(refusal(from_wire(with([](Command& c) { c.agent(to_wire(core::player(15))); }), cfg)).find("agent index 15"),
-            std::string::npos);
-  EXPECT_NE(refusal(from_wire(with([](Command& c) { c.agent(to_wire(core::AgentId{core::AgentKind::Carousel, 1})); }),
-                              cfg)).find("agent index 1"),
+  EXPECT_NE(
+      refusal(from_wire(with([](Command& c) { c.agent(to_wire(core::player(15))); }), cfg)).find("agent index 15"),
+      std::string::npos);
+  EXPECT_NE(refusal(from_wire(with([](Command& c) {
+                                c.agent(to_wire(core::AgentId{core::AgentKind::Carousel, 1}));
+                              }),
+                              cfg))
+                .find("agent index 1"),
             std::string::npos);
   EXPECT_NE(refusal(from_wire(with([](Command& c) { c.disc(480); }), cfg)).find("disc 480"), std::string::npos);
   EXPECT_NE(refusal(from_wire(with([](Command& c) { c.disc(-2); }), cfg)).find("disc -2"), std::string::npos);

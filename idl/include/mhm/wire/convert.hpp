@@ -19,7 +19,9 @@ template <class T>
 using Checked = std::variant<T, std::string>;
 
 template <class T>
-const T* value(const Checked<T>& c) { return std::get_if<T>(&c); }
+const T* value(const Checked<T>& c) {
+  return std::get_if<T>(&c);
+}
 template <class T>
 std::string error(const Checked<T>& c) {
   const auto* e = std::get_if<std::string>(&c);
@@ -43,8 +45,8 @@ Checked<core::Action> from_wire(const Command& c, const core::PlantConfig& cfg);
 // A report echoes its command; reason is cut to the wire's 256 characters.
 Report to_wire(const core::Action& a, const core::ActionReport& r);
 struct ReceivedReport {
-  core::Action action;         // the command it answers
-  core::ActionReport report;   // id and agent taken from the command
+  core::Action action;        // the command it answers
+  core::ActionReport report;  // id and agent taken from the command
 };
 Checked<ReceivedReport> from_wire(const Report& r, const core::PlantConfig& cfg);
 

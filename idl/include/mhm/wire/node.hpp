@@ -45,8 +45,8 @@ inline constexpr int kMaxDomain = 232;
 inline constexpr std::chrono::seconds kParticipantLease{10};
 
 struct NodeOptions {
-  std::string name{"mhm"};              // participant name, for tools and logs
-  int domain{0};                        // 0 .. kMaxDomain
+  std::string name{"mhm"};  // participant name, for tools and logs
+  int domain{0};            // 0 .. kMaxDomain
   Transport transport{Transport::Udp};
   // Unicast discovery (no multicast): IPv4 addresses or host names of the
   // other hosts; the own host's addresses are added by Node (node.cpp).
@@ -125,13 +125,13 @@ class Node {
   // the default partition.
   using Partitions = std::vector<std::string>;
   template <class T>
-  Writer<T> writer(const std::string& topic, const dds::DataWriterQos& qos,
-                   dds::DataWriterListener* listener = nullptr, const Partitions& partitions = {}) {
+  Writer<T> writer(const std::string& topic, const dds::DataWriterQos& qos, dds::DataWriterListener* listener = nullptr,
+                   const Partitions& partitions = {}) {
     return Writer<T>(make_writer(topic_for<T>(topic), qos, listener, partitions));
   }
   template <class T>
-  Reader<T> reader(const std::string& topic, const dds::DataReaderQos& qos,
-                   dds::DataReaderListener* listener = nullptr, const Partitions& partitions = {}) {
+  Reader<T> reader(const std::string& topic, const dds::DataReaderQos& qos, dds::DataReaderListener* listener = nullptr,
+                   const Partitions& partitions = {}) {
     return Reader<T>(make_reader(topic_for<T>(topic), qos, listener, partitions));
   }
 
@@ -172,7 +172,7 @@ class Node {
   LinkWatch watch_;
   std::unique_ptr<DiscoveryListener> discovery_listener_;  // outlives participant_
   dds::DomainParticipant* participant_{nullptr};
-  std::map<Partitions, dds::Publisher*> publishers_;   // {} is the default partition
+  std::map<Partitions, dds::Publisher*> publishers_;  // {} is the default partition
   std::map<Partitions, dds::Subscriber*> subscribers_;
   std::map<std::string, dds::Topic*> topics_;
 };

@@ -11,14 +11,38 @@ namespace mhm::wire {
 
 template <class T>
 struct PubSubOf;
-template <> struct PubSubOf<Command> { using type = CommandPubSubType; };
-template <> struct PubSubOf<Report> { using type = ReportPubSubType; };
-template <> struct PubSubOf<AgentStatus> { using type = AgentStatusPubSubType; };
-template <> struct PubSubOf<UserRequest> { using type = UserRequestPubSubType; };
-template <> struct PubSubOf<Hint> { using type = HintPubSubType; };
-template <> struct PubSubOf<UserReply> { using type = UserReplyPubSubType; };
-template <> struct PubSubOf<RequestStatus> { using type = RequestStatusPubSubType; };
-template <> struct PubSubOf<PlantSnapshot> { using type = PlantSnapshotPubSubType; };
+template <>
+struct PubSubOf<Command> {
+  using type = CommandPubSubType;
+};
+template <>
+struct PubSubOf<Report> {
+  using type = ReportPubSubType;
+};
+template <>
+struct PubSubOf<AgentStatus> {
+  using type = AgentStatusPubSubType;
+};
+template <>
+struct PubSubOf<UserRequest> {
+  using type = UserRequestPubSubType;
+};
+template <>
+struct PubSubOf<Hint> {
+  using type = HintPubSubType;
+};
+template <>
+struct PubSubOf<UserReply> {
+  using type = UserReplyPubSubType;
+};
+template <>
+struct PubSubOf<RequestStatus> {
+  using type = RequestStatusPubSubType;
+};
+template <>
+struct PubSubOf<PlantSnapshot> {
+  using type = PlantSnapshotPubSubType;
+};
 
 // PlantSnapshot.out_of_service_why of an agent the manager has not heard
 // since it began, and of one heard but never yet in service (its links

@@ -53,8 +53,8 @@ struct AgentSignals {
 class Agent {
  public:
   // Takes the node: it is destroyed first, so no listener outlives the agent.
-  Agent(core::AgentId id, const core::PlantConfig& cfg, AgentOptions options,
-        std::unique_ptr<Device> device, std::unique_ptr<wire::Node> node);
+  Agent(core::AgentId id, const core::PlantConfig& cfg, AgentOptions options, std::unique_ptr<Device> device,
+        std::unique_ptr<wire::Node> node);
   ~Agent();
   Agent(const Agent&) = delete;
   Agent& operator=(const Agent&) = delete;

@@ -63,16 +63,14 @@ class AgentLoop {
  public:
   // Any device: a board's driver or a simulated one. Fault injection
   // (FaultyDevice) is put around it here.
-  AgentLoop(core::AgentId id, const core::PlantConfig& cfg, LoopOptions options,
-            std::unique_ptr<Device> device);
+  AgentLoop(core::AgentId id, const core::PlantConfig& cfg, LoopOptions options, std::unique_ptr<Device> device);
 
   // --- events
   void command(const core::Action& a, Clock::time_point now);         // addressed to us
   void malformed(const wire::Command& c, const std::string& reason);  // addressed to us, unreadable
   void peer_command(const core::Action& a,
                     Clock::time_point now);  // a peer's: may hold an interlock
-  void peer_report(const core::Action& a, bool ok, const std::string& reason,
-                   Clock::time_point now);
+  void peer_report(const core::Action& a, bool ok, const std::string& reason, Clock::time_point now);
   void peer_status(const wire::AgentStatus& s, Clock::time_point now);
   void arm(Fault f);
   // The device's action due ends; a hold past its bound is refused.

@@ -33,8 +33,7 @@ struct PhysicalPlant {
   core::PlantState truth;
   // Grippers currently engaged with the carousel (a pick or place at its port):
   // the carousel refuses to rotate while any is.
-  std::vector<bool> engaged_with_carousel =
-      std::vector<bool>(static_cast<std::size_t>(config.columns), false);
+  std::vector<bool> engaged_with_carousel = std::vector<bool>(static_cast<std::size_t>(config.columns), false);
   // The carousel is turning: no gripper may pick from or place into a slot.
   bool carousel_rotating{false};
 };

@@ -12,9 +12,9 @@
 namespace mhm::core {
 
 struct ColumnSpec {
-  int shelves{100};                         // at levels 0 .. shelves-1, from the bottom
+  int shelves{100};                               // at levels 0 .. shelves-1, from the bottom
   std::vector<int> player_levels{100, 101, 102};  // one level per player, none on a shelf
-  int carousel_level{-1};                   // where a gripper meets the carousel
+  int carousel_level{-1};                         // where a gripper meets the carousel
 };
 
 struct GripperSpec {
@@ -42,13 +42,13 @@ struct MatrixSpec {
 
 struct PlannerSpec {
   std::string policy{"spt_aging"};  // fifo | spt | spt_aging (docs/RESULTS.md, "The policy that wins")
-  double timeout_factor{3.0};      // an action is missing after factor * estimate + margin
+  double timeout_factor{3.0};       // an action is missing after factor * estimate + margin
   double timeout_margin_s{2.0};
 };
 
 struct UsersSpec {
-  double default_priority{1.0};    // multiplies estimates: lower is served sooner
-  int max_active_requests{2};      // accepted, not yet ended, per user
+  double default_priority{1.0};  // multiplies estimates: lower is served sooner
+  int max_active_requests{2};    // accepted, not yet ended, per user
   int max_requests_per_window{10};
   double window_s{600.0};
   double disqualify_s{900.0};
@@ -56,19 +56,19 @@ struct UsersSpec {
 
 struct HousekeeperSpec {
   bool enabled{true};
-  double half_life_h{6.0};         // request statistics decay
-  double idle_delay_s{5.0};        // a column must be idle this long before housekeeping
-  double hysteresis{0.25};         // relative gain a move must bring
+  double half_life_h{6.0};   // request statistics decay
+  double idle_delay_s{5.0};  // a column must be idle this long before housekeeping
+  double hysteresis{0.25};   // relative gain a move must bring
 };
 
 // Browsing hints (mhm/hint): a user looking at a disc's page. The manager
 // may fetch the disc ahead while the column is idle (manager/core hint_book.hpp).
 struct HintsSpec {
   bool enabled{true};
-  double horizon_s{60.0};          // a hint not followed by a request within this is wrong
-  int max_per_user_per_min{12};    // more is a flood: refused
-  int reserve_players{1};          // free players a column keeps for real requests
-  double max_load{0.5};            // a column's estimated gripper load from which hints are ignored
+  double horizon_s{60.0};        // a hint not followed by a request within this is wrong
+  int max_per_user_per_min{12};  // more is a flood: refused
+  int reserve_players{1};        // free players a column keeps for real requests
+  double max_load{0.5};          // a column's estimated gripper load from which hints are ignored
 };
 
 struct PlantConfig {
@@ -100,7 +100,7 @@ struct PlantConfig {
 
 struct ConfigError {
   std::string file;
-  std::string key;      // dotted path, e.g. "gripper.v_max_m_s"
+  std::string key;  // dotted path, e.g. "gripper.v_max_m_s"
   std::string problem;
   std::string message() const { return file + ": " + key + ": " + problem; }
 };
@@ -109,8 +109,7 @@ struct ConfigError {
 // unknown key, a wrong type, a missing section, a non-positive speed,
 // more discs than shelves, a player level on a shelf, duplicate levels.
 std::variant<PlantConfig, ConfigError> load_plant_config(const std::string& path);
-std::variant<PlantConfig, ConfigError> parse_plant_config(const std::string& yaml_text,
-                                                          const std::string& source_name);
+std::variant<PlantConfig, ConfigError> parse_plant_config(const std::string& yaml_text, const std::string& source_name);
 // Validates a config built in code (tests, simulator); empty key when fine.
 std::variant<PlantConfig, ConfigError> validate(PlantConfig cfg);
 

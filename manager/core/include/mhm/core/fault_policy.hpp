@@ -42,7 +42,7 @@ class FaultPolicy {
  private:
   bool known(DiscId d) const { return d >= 0 && static_cast<std::size_t>(d) < uncertain_.size(); }
   std::vector<bool> uncertain_;
-  std::map<AgentId, int> failures_;     // failed actions since the agent's last success
+  std::map<AgentId, int> failures_;      // failed actions since the agent's last success
   std::map<DiscId, int> disc_failures_;  // failed actions on a disc since its last success
 };
 

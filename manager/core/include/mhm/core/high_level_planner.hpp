@@ -29,11 +29,11 @@ const char* to_string(MacroKind k);
 struct MacroAction {
   MacroId id{0};
   MacroKind kind{MacroKind::Deliver};
-  int column{0};          // the linear element whose list holds it
-  RequestId request{0};   // Deliver: the request served
+  int column{0};         // the linear element whose list holds it
+  RequestId request{0};  // Deliver: the request served
   DiscId disc{kNoDisc};
-  int player{-1};         // Return: the player to empty
-  double priority{1.0};   // the user's priority factor (lower is sooner)
+  int player{-1};        // Return: the player to empty
+  double priority{1.0};  // the user's priority factor (lower is sooner)
   TimeUs created{0};
 };
 
@@ -60,8 +60,8 @@ class HighLevelPlanner {
 
   // An id no macro action has had, for the next one made.
   MacroId new_id() { return next_id_++; }
-  void add(MacroAction m);            // appends to its column's list
-  bool remove(MacroId id);            // cancelled, abandoned, failed
+  void add(MacroAction m);  // appends to its column's list
+  bool remove(MacroId id);  // cancelled, abandoned, failed
   MacroAction* find(MacroId id);
   const std::vector<MacroAction>& pending(int column) const { return lists_[static_cast<std::size_t>(column)]; }
   std::size_t size() const;

@@ -41,13 +41,13 @@ struct Prefetch {
 };
 
 struct HintCounts {
-  std::uint64_t hints{0};              // accepted
+  std::uint64_t hints{0};  // accepted
   std::uint64_t refused{0};
-  std::uint64_t hint_hits{0};          // requests for a disc a live hint named
-  std::uint64_t prefetches{0};         // discs fetched ahead
-  std::uint64_t prefetch_hits{0};      // taken over by a request
-  std::uint64_t prefetches_wasted{0};  // sent home unused
-  std::uint64_t prefetches_yielded{0}; // called off before the disc left its shelf
+  std::uint64_t hint_hits{0};           // requests for a disc a live hint named
+  std::uint64_t prefetches{0};          // discs fetched ahead
+  std::uint64_t prefetch_hits{0};       // taken over by a request
+  std::uint64_t prefetches_wasted{0};   // sent home unused
+  std::uint64_t prefetches_yielded{0};  // called off before the disc left its shelf
 };
 
 class HintBook {

@@ -22,9 +22,8 @@ class Homing {
  public:
   // `hints`: the discs fetched ahead from browsing hints are spoken for
   // (parked for a request) while it holds them.
-  Homing(const PlantConfig& cfg, ManagerOutputs& out, HighLevelPlanner& planner, Plan& plan,
-         LowLevelPlanner& low_level, const RouteEstimator& routes, const FaultPolicy& faults,
-         const HintBook* hints = nullptr);
+  Homing(const PlantConfig& cfg, ManagerOutputs& out, HighLevelPlanner& planner, Plan& plan, LowLevelPlanner& low_level,
+         const RouteEstimator& routes, const FaultPolicy& faults, const HintBook* hints = nullptr);
 
   // Disc `d` plays in player `p` to `post`: disconnect, eject, and a Return.
   void stop_playing(DiscId d, int p, PostId post, TimeUs now);

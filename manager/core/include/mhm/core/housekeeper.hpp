@@ -83,29 +83,23 @@ class Housekeeper {
   // the column: sum over discs on its shelves of p(d) * (move(level, shelf) + pick +
   // move(shelf, nearest player level) + place), p from `popularity` normalised over the column
   // (uniform when the column has no recorded popularity). `popularity` is indexed by disc id.
-  double expected_service_s(int column, int level, const PlantState& s,
-                            const std::vector<double>& popularity) const;
+  double expected_service_s(int column, int level, const PlantState& s, const std::vector<double>& popularity) const;
   // The shelf level minimising expected_service_s (ties: nearer the players).
   int park_level(int column, const PlantState& s, const std::vector<double>& popularity) const;
   // The best single housekeeping task for an idle column (its gripper empty in `s`), or nullopt
   // when nothing is worth doing: first a relocation whose gain passes the hysteresis, else a
   // park if the gripper is not already at (or within one level of) the park level.
-  std::optional<HousekeepingMove> propose(int column, const PlantState& s,
-                                          const std::vector<double>& popularity) const;
+  std::optional<HousekeepingMove> propose(int column, const PlantState& s, const std::vector<double>& popularity) const;
   // A free shelf in `column` (in state s) for a returned disc, fitting its popularity rank: popular
   // discs near the players, unpopular ones far. -1 if the column is full.
-  int return_shelf(int column, DiscId d, const PlantState& s,
-                   const std::vector<double>& popularity) const;
+  int return_shelf(int column, DiscId d, const PlantState& s, const std::vector<double>& popularity) const;
 
   // Time from shelf `level` to the nearest player level of a column, s.
   double delivery_s(int level) const;
   // Requests per second to the discs on the column's shelves, from the decayed counts.
-  double column_rate_per_s(int column, const PlantState& s,
-                           const std::vector<double>& popularity) const;
+  double column_rate_per_s(int column, const PlantState& s, const std::vector<double>& popularity) const;
   // Expected waiting a busy spell of `busy_s` adds to a column receiving `rate_per_s` requests.
-  static double exposure_s(double rate_per_s, double busy_s) {
-    return 0.5 * rate_per_s * busy_s * busy_s;
-  }
+  static double exposure_s(double rate_per_s, double busy_s) { return 0.5 * rate_per_s * busy_s * busy_s; }
 
  private:
   struct ColumnDiscs {
@@ -127,8 +121,7 @@ class Housekeeper {
     std::vector<std::size_t> rank;   // rank[order[k]] == k
   };
   static Ranking ranking(const ColumnDiscs& cd);
-  std::optional<HousekeepingMove> relocation(int column, const PlantState& s,
-                                             const ColumnDiscs& cd) const;
+  std::optional<HousekeepingMove> relocation(int column, const PlantState& s, const ColumnDiscs& cd) const;
   // A relocation candidate.
   struct Offer {
     std::size_t disc;  // index in ColumnDiscs
@@ -150,10 +143,8 @@ class Housekeeper {
   // `level` is worth a move.
   std::optional<Offer> owner(const ColumnDiscs& cd, const Ranking& r, int level,
                              std::size_t above_rank = SIZE_MAX) const;
-  std::optional<Offer> promotion(const ColumnDiscs& cd, const Ranking& r,
-                                 const std::vector<int>& free) const;
-  std::optional<Offer> eviction(const ColumnDiscs& cd, const Ranking& r,
-                                const std::vector<int>& free) const;
+  std::optional<Offer> promotion(const ColumnDiscs& cd, const Ranking& r, const std::vector<int>& free) const;
+  std::optional<Offer> eviction(const ColumnDiscs& cd, const Ranking& r, const std::vector<int>& free) const;
 
   TimingModel timing_;
   int shelves_;

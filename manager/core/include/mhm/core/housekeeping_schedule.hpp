@@ -22,8 +22,8 @@ class HousekeepingSchedule {
  public:
   // `popularity` gives each disc's popularity at a time.
   HousekeepingSchedule(const PlantConfig& cfg, const Housekeeper& housekeeper, const HighLevelPlanner& planner,
-                       Plan& plan, const Executor& executor, const AgentService& service,
-                       LowLevelPlanner& low_level, std::function<const std::vector<double>&(TimeUs)> popularity);
+                       Plan& plan, const Executor& executor, const AgentService& service, LowLevelPlanner& low_level,
+                       std::function<const std::vector<double>&(TimeUs)> popularity);
 
   // Disc `d` was requested: popularity is weighed within a column, and decay
   // scales every disc alike, so only its column may want another arrangement.
@@ -39,7 +39,6 @@ class HousekeepingSchedule {
   bool column_idle(int c) const;
 
  private:
-
   const PlantConfig& cfg_;
   const Housekeeper& housekeeper_;
   const HighLevelPlanner& planner_;

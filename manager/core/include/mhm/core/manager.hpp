@@ -22,8 +22,8 @@ namespace mhm::core {
 class ManagerOutputs {
  public:
   virtual ~ManagerOutputs() = default;
-  virtual void send(const Action& command) = 0;             // to the action's agent
-  virtual void publish(const RequestStatus& status) = 0;    // every status change
+  virtual void send(const Action& command) = 0;           // to the action's agent
+  virtual void publish(const RequestStatus& status) = 0;  // every status change
   // Informational events (fault noticed, agent out of service...), for logs.
   // Implementations must not call back into the Manager from these calls:
   // schedule the consequence (a report, a refusal) as a later event.
@@ -39,11 +39,11 @@ struct PersistedState {
   PlantState plant;                     // disc locations as last stored
   std::vector<RequestStatus> requests;  // accepted and not final
   std::vector<UserRecord> users;
-  std::vector<double> statistics;       // RequestStatistics::raw()
+  std::vector<double> statistics;  // RequestStatistics::raw()
   TimeUs statistics_reference{0};
   RequestId next_request{1};
-  std::uint64_t next_action{1};         // the procedural net's next action id
-  std::vector<DiscId> uncertain;        // discs whose whereabouts are not known
+  std::uint64_t next_action{1};   // the procedural net's next action id
+  std::vector<DiscId> uncertain;  // discs whose whereabouts are not known
 };
 
 // One disc whose record the audit changes (or, without repair, would change).
@@ -66,13 +66,13 @@ struct AuditDifference {
 
 struct AuditReport {
   std::vector<AuditDifference> differences;  // every kind: its size is the total
-  std::vector<DiscId> skipped;   // in the hands of an action in flight: not compared
+  std::vector<DiscId> skipped;               // in the hands of an action in flight: not compared
   bool repaired{false};
-  std::string text() const;      // one line per difference, for operators
+  std::string text() const;  // one line per difference, for operators
 };
 
 struct ManagerSnapshot {
-  int queued{0};       // accepted, not yet playing
+  int queued{0};  // accepted, not yet playing
   int playing{0};
   std::uint64_t served{0};  // reached playing at least once
   std::uint64_t ended{0};
@@ -101,9 +101,9 @@ class Manager {
 
   // --- requests (DESIGN.md section 4)
   Result<RequestId> play(const PlayRequest& r, TimeUs now);
-  Result<RequestId> stop(const UserId& user, TimeUs now);       // the request stopped
+  Result<RequestId> stop(const UserId& user, TimeUs now);  // the request stopped
   Result<RequestId> cancel(RequestId id, TimeUs now);
-  Result<RequestId> abandon(RequestId id, TimeUs now);          // the user gave up waiting
+  Result<RequestId> abandon(RequestId id, TimeUs now);  // the user gave up waiting
   Result<double> set_priority(const UserId& user, double factor, TimeUs now);
   // A browsing hint (DESIGN.md section 9): refused with the reason like a
   // request, or accepted; the text says what the manager does with it (the
@@ -134,7 +134,7 @@ class Manager {
   PlantState virtual_state() const;
   const PlantState& predicted_state() const;
   const RequestStatus* request(RequestId id) const;
-  std::vector<RequestStatus> requests() const;   // not yet final, by id
+  std::vector<RequestStatus> requests() const;  // not yet final, by id
   ManagerSnapshot snapshot() const;
   // Popularity of each disc (decayed request count) at `now`.
   std::vector<double> popularity(TimeUs now) const;

@@ -37,9 +37,9 @@ class Prefetcher {
  public:
   // What the prefetcher needs of the manager's planning, as questions.
   struct Planning {
-    std::function<bool(int column)> column_idle;        // nothing real waits for its gripper
-    std::function<bool(int column)> deliveries_waiting; // a real request waits for its gripper
-    std::function<bool(DiscId d)> disc_free;            // no request or other work has the disc
+    std::function<bool(int column)> column_idle;         // nothing real waits for its gripper
+    std::function<bool(int column)> deliveries_waiting;  // a real request waits for its gripper
+    std::function<bool(DiscId d)> disc_free;             // no request or other work has the disc
     // Discs the book no longer holds go home: the manager's recovery gives
     // each the work that brings it home (eject, return; a stow from a gripper).
     std::function<void(TimeUs now)> send_home;
@@ -84,8 +84,8 @@ class Prefetcher {
   const AgentService& service_;
   Planning planning_;
   HintBook book_;
-  double work_per_request_s_;         // a delivery and a return from mid-column, s
-  std::vector<double> recent_;        // per column: requests, decayed with kLoadWindow
+  double work_per_request_s_;   // a delivery and a return from mid-column, s
+  std::vector<double> recent_;  // per column: requests, decayed with kLoadWindow
   std::vector<TimeUs> recent_at_;
 };
 

@@ -29,7 +29,7 @@ struct NetNode {
   Action action;
   TaskId task{0};
   NodeState state{NodeState::Waiting};
-  std::vector<NodeId> parents;   // unfinished ones only
+  std::vector<NodeId> parents;       // unfinished ones only
   std::vector<NodeId> foreign_done;  // parents of other agents reported done
   std::vector<NodeId> children;
   // Agents whose chains this node is on: its own agent (unless unchained)

@@ -24,18 +24,18 @@ bool is_final(RequestState s);
 
 enum class RejectReason : std::uint8_t {
   UnknownDisc,
-  DiscBusy,        // already playing or in transit for someone else
-  DiscUnavailable, // its whereabouts are uncertain, or its column is out of service
+  DiscBusy,         // already playing or in transit for someone else
+  DiscUnavailable,  // its whereabouts are uncertain, or its column is out of service
   UnknownPost,
   PostBusy,
-  UserListening,   // a second play from a user who already has one
+  UserListening,  // a second play from a user who already has one
   UserDisqualified,
   TooManyRequests,
   UnknownRequest,
   NotCancellable,
   NothingToStop,
   BadPriority,
-  Overloaded,      // the manager sheds load
+  Overloaded,  // the manager sheds load
   Malformed,
 };
 const char* to_string(RejectReason r);
@@ -57,8 +57,8 @@ struct RequestStatus {
   PostId post{-1};
   DiscId disc{kNoDisc};
   RequestState state{RequestState::Queued};
-  std::string reason;   // why it ended, or what it waits for
-  int player{-1};       // chosen player, -1 before assignment
+  std::string reason;  // why it ended, or what it waits for
+  int player{-1};      // chosen player, -1 before assignment
   TimeUs accepted_at{0};
   TimeUs playing_at{-1};  // -1 until it plays; waiting = playing_at - accepted_at
   TimeUs changed_at{0};

@@ -38,7 +38,7 @@ class RequestStatistics {
 
   double half_life_s_;
   TimeUs reference_{0};
-  std::vector<double> raw_;   // weights at reference_
+  std::vector<double> raw_;  // weights at reference_
   double raw_total_{0.0};
 };
 

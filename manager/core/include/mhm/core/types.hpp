@@ -17,9 +17,7 @@ inline constexpr TimeUs kNever = INT64_MAX;
 constexpr TimeUs from_seconds(double s) {
   return static_cast<TimeUs>(s * static_cast<double>(kUsPerSecond) + (s >= 0 ? 0.5 : -0.5));
 }
-constexpr double to_seconds(TimeUs t) {
-  return static_cast<double>(t) / static_cast<double>(kUsPerSecond);
-}
+constexpr double to_seconds(TimeUs t) { return static_cast<double>(t) / static_cast<double>(kUsPerSecond); }
 
 using DiscId = std::int32_t;
 inline constexpr DiscId kNoDisc = -1;

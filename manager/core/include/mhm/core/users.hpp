@@ -25,10 +25,10 @@ struct UserAdmission {
 struct UserRecord {
   UserId user;
   int active{0};
-  std::optional<double> priority;     // set by an operator; default_priority when empty
-  TimeUs disqualified_until{0};       // 0 when not disqualified
-  std::string disqualified_because;   // the limit that was crossed
-  std::vector<TimeUs> attempts;       // play attempts still inside the window
+  std::optional<double> priority;    // set by an operator; default_priority when empty
+  TimeUs disqualified_until{0};      // 0 when not disqualified
+  std::string disqualified_because;  // the limit that was crossed
+  std::vector<TimeUs> attempts;      // play attempts still inside the window
 };
 
 class UserRegistry {
@@ -44,7 +44,7 @@ class UserRegistry {
   void on_accepted(const UserId& u, TimeUs now);  // counts an active request
   void on_ended(const UserId& u);                 // an active request ended (any final state)
   int active(const UserId& u) const;
-  double priority(const UserId& u) const;         // default_priority when never set
+  double priority(const UserId& u) const;                       // default_priority when never set
   Result<double> set_priority(const UserId& u, double factor);  // refuses <= 0, NaN, > 100
   bool disqualified(const UserId& u, TimeUs now) const;
   TimeUs disqualified_until(const UserId& u) const;  // 0 when not

@@ -70,8 +70,7 @@ class AgentDirectory {
 
   // Facts, each returning the agents whose readiness changed. `at`: when
   // the service loop handled the status.
-  std::vector<Readiness> saw_status(const Participant& p, core::AgentId agent, MatchedBy matched,
-                                    Clock::time_point at);
+  std::vector<Readiness> saw_status(const Participant& p, core::AgentId agent, MatchedBy matched, Clock::time_point at);
   // Only what it matched of the manager, for tests.
   std::vector<Readiness> saw_status(const Participant& p, core::AgentId agent, wire::Matched heard,
                                     Clock::time_point at);
@@ -126,7 +125,7 @@ class AgentDirectory {
   std::map<Participant, core::AgentId> agent_of_;
   std::map<core::AgentId, Participant> participant_of_;
   std::map<core::AgentId, Heard> heard_;
-  std::map<core::AgentId, MatchedBy> matched_;  // the agent's side, from its latest status
+  std::map<core::AgentId, MatchedBy> matched_;                     // the agent's side, from its latest status
   std::set<std::pair<Participant, std::string>> command_readers_;  // reader's participant, writer's partition
   std::set<Participant> report_writers_;
   // The agents in service, each with the participant it is ready as: its

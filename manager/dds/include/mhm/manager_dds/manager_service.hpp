@@ -57,8 +57,8 @@ struct ReportWriterMatch {
 };
 struct Shutdown {};
 
-using ManagerEvent = std::variant<wire::UserRequest, wire::Hint, wire::Report, StatusHeard, StatusLost, CommandReaderMatch,
-                                  ReportWriterMatch, Shutdown>;
+using ManagerEvent = std::variant<wire::UserRequest, wire::Hint, wire::Report, StatusHeard, StatusLost,
+                                  CommandReaderMatch, ReportWriterMatch, Shutdown>;
 
 // Everything the manager writes. Calls come from the manager thread only.
 class WireSink {
@@ -82,15 +82,14 @@ struct ServiceOptions {
   // sides of its matches with the manager seen (AgentDirectory): a command
   // sent before would be lost.
   bool agents_start_unknown{true};
-  TimeUs restart_wait_us{3'000'000};         // a restart waits this long at most for every agent's status
-  Participant self{};                        // the manager's own participant (AgentDirectory)
-  std::chrono::milliseconds lease{1000};     // an agent status's lease (QosLimits::liveliness_lease)
+  TimeUs restart_wait_us{3'000'000};      // a restart waits this long at most for every agent's status
+  Participant self{};                     // the manager's own participant (AgentDirectory)
+  std::chrono::milliseconds lease{1000};  // an agent status's lease (QosLimits::liveliness_lease)
 };
 
 class ManagerService : private core::ManagerOutputs {
  public:
-  ManagerService(const core::PlantConfig& cfg, WireSink& sink, ServiceOptions options = {},
-                 StoreStart store = {});
+  ManagerService(const core::PlantConfig& cfg, WireSink& sink, ServiceOptions options = {}, StoreStart store = {});
   ~ManagerService() override;
 
   using Clock = std::chrono::steady_clock;
@@ -180,13 +179,13 @@ class ManagerService : private core::ManagerOutputs {
   std::unique_ptr<store::StoreOutputs> store_outputs_;
   AgentTruth truth_;
   AgentDirectory agents_;
-  bool host_stalled_{false};             // many agents silent together, as last told
-  Clock::time_point stall_told_{};       // when that was last told
-  bool quiet_{false};                    // the core's notes of agents never seen are not news
+  bool host_stalled_{false};        // many agents silent together, as last told
+  Clock::time_point stall_told_{};  // when that was last told
+  bool quiet_{false};               // the core's notes of agents never seen are not news
   // Agents that were in service once: an agent's first entry is the plant
   // starting, logged as one line once every agent is in (each at debug).
   std::set<core::AgentId> entered_;
-  std::deque<ManagerEvent> deferred_;    // arrived while restarting
+  std::deque<ManagerEvent> deferred_;          // arrived while restarting
   std::vector<Readiness> deferred_readiness_;  // changed while restarting
   std::unique_ptr<core::Manager> manager_;
   std::deque<Finished> finished_;

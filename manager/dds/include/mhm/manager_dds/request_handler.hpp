@@ -16,8 +16,7 @@ namespace mhm::manager_dds {
 // Why `request` cannot be given to the core, or nullopt when it can.
 std::optional<std::string> malformed(const wire::UserRequest& request, const core::PlantConfig& cfg);
 
-wire::UserReply handle_request(core::Manager& manager, const wire::UserRequest& request,
-                               core::TimeUs now);
+wire::UserReply handle_request(core::Manager& manager, const wire::UserRequest& request, core::TimeUs now);
 // A hint: the core admits it (or refuses it with the reason); the reply's
 // text says what the manager does with it.
 wire::UserReply handle_hint(core::Manager& manager, const wire::Hint& hint, core::TimeUs now);

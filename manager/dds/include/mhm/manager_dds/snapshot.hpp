@@ -19,8 +19,7 @@ std::vector<core::AgentId> all_agents(const core::PlantConfig& cfg);
 // `starting` gives a reason (wire::kNotYetSeen, wire::kNotYetInService) is
 // out of service for it: the core takes an agent not yet heard for gone, but
 // nothing was lost.
-wire::PlantSnapshot make_snapshot(
-    const core::Manager& manager, core::TimeUs now,
-    const std::function<std::optional<std::string>(core::AgentId)>& starting = {});
+wire::PlantSnapshot make_snapshot(const core::Manager& manager, core::TimeUs now,
+                                  const std::function<std::optional<std::string>(core::AgentId)>& starting = {});
 
 }  // namespace mhm::manager_dds

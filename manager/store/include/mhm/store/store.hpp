@@ -69,7 +69,7 @@ class Store {
 
   // --- for operators and tests
   std::optional<core::RequestStatus> request(core::RequestId id);  // final ones too, while in history
-  std::vector<core::Place> disc_locations();                        // by disc id
+  std::vector<core::Place> disc_locations();                       // by disc id
   std::uint64_t commits() const { return commits_; }
   const std::string& path() const { return path_; }
 

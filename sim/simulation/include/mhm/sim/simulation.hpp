@@ -53,8 +53,8 @@ struct SimResult {
   std::uint64_t served{0};  // reached playing
   std::uint64_t abandoned{0};
   double abandoned_wait_s{0.0};  // time lost by the users who gave up: acceptance to giving up, summed
-  std::uint64_t rejected{0};  // refused by the manager
-  std::uint64_t no_post{0};   // found every listening post taken
+  std::uint64_t rejected{0};     // refused by the manager
+  std::uint64_t no_post{0};      // found every listening post taken
   std::uint64_t failed{0};
   std::uint64_t unfinished{0};                      // still waiting when the run ended
   std::map<std::string, std::uint64_t> rejections;  // by reason code
@@ -65,8 +65,8 @@ struct SimResult {
   std::uint64_t actions{0};
   std::uint64_t device_refusals{0};           // physically impossible commands: planner bugs
   std::vector<std::string> refusal_examples;  // the first few, with agent, time and reason
-  std::uint64_t faults{0};                  // faults the manager noticed (timeouts, failed reports)
-  std::vector<std::string> fault_examples;  // the first few of the manager's notes on them
+  std::uint64_t faults{0};                    // faults the manager noticed (timeouts, failed reports)
+  std::vector<std::string> fault_examples;    // the first few of the manager's notes on them
   // Discs not back on a shelf once every user has gone and the plant has had
   // time to come to rest: a disc stranded in a gripper or on a tray.
   std::uint64_t discs_out_of_place{0};
@@ -107,8 +107,7 @@ class Simulation final : private core::ManagerOutputs {
   void browse(const Arrival& a, DiscId disc);
   DiscId choose_disc(const Arrival& a);
   UserId user_for(const Arrival& a);
-  std::pair<core::Result<core::RequestId>, int> play_at_a_free_post(const UserId& user, DiscId disc,
-                                                                    TimeUs now);
+  std::pair<core::Result<core::RequestId>, int> play_at_a_free_post(const UserId& user, DiscId disc, TimeUs now);
   BoundRequest bound_inputs(DiscId disc) const;
   double reach_s(int column, int level) const;
   void give_up(core::RequestId id);
@@ -156,7 +155,7 @@ class Simulation final : private core::ManagerOutputs {
 // Applies the workload's overrides to the plant, sets the policy and checks
 // everything; the error text names the file, the key and the problem.
 std::variant<SimSetup, std::string> make_setup(const core::PlantConfig& plant, const Workload& w,
-                                               const std::string& policy, double rate_per_min,
-                                               double hours, std::uint64_t seed);
+                                               const std::string& policy, double rate_per_min, double hours,
+                                               std::uint64_t seed);
 
 }  // namespace mhm::sim

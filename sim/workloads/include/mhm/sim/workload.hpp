@@ -51,7 +51,7 @@ struct PriorityClass {
 // request for the hinted disc; a wrong hint names another disc, drawn from
 // the same popularity.
 struct HintModel {
-  double share{0.0};     // of the requests, preceded by a hint
+  double share{0.0};                                      // of the requests, preceded by a hint
   Distribution lead{Distribution::Kind::Constant, 20.0};  // hint to request
   double accuracy{1.0};
 };
@@ -60,10 +60,10 @@ struct Workload {
   std::string source{"<code>"};
   std::string name;
   std::string description;
-  double rate_per_min{1.0};      // Poisson arrivals, overridable by --rate
-  double zipf_exponent{0.8};     // popularity of the rank-r disc ~ 1 / r^exponent
-  double drift_period_h{0.0};    // every period the favourites change (0: never)
-  int drift_ranks{0};            // ... by rotating the ranking this many places
+  double rate_per_min{1.0};    // Poisson arrivals, overridable by --rate
+  double zipf_exponent{0.8};   // popularity of the rank-r disc ~ 1 / r^exponent
+  double drift_period_h{0.0};  // every period the favourites change (0: never)
+  int drift_ranks{0};          // ... by rotating the ranking this many places
   Distribution listening{Distribution::Kind::Constant, 60.0};
   Distribution patience{Distribution::Kind::Never};
   std::vector<PriorityClass> priorities{PriorityClass{}};
@@ -88,8 +88,7 @@ struct WorkloadError {
 };
 
 std::variant<Workload, WorkloadError> load_workload(const std::string& path);
-std::variant<Workload, WorkloadError> parse_workload(const std::string& yaml_text,
-                                                     const std::string& source_name);
+std::variant<Workload, WorkloadError> parse_workload(const std::string& yaml_text, const std::string& source_name);
 // Checks a workload built in code; the same rules as the loader.
 std::optional<WorkloadError> validate(const Workload& w);
 
@@ -145,8 +144,8 @@ class ArrivalStream {
   // Separate generators, so changing one model (say patience) does not move
   // the arrival times or discs of the others.
   Rng times_, choices_, durations_;
-  double t_s_{0.0};          // the last arrival, seconds: gaps summed in double, as always
-  std::uint64_t fresh_{0};   // new users so far (u0, u1, ...)
+  double t_s_{0.0};         // the last arrival, seconds: gaps summed in double, as always
+  std::uint64_t fresh_{0};  // new users so far (u0, u1, ...)
 };
 
 // A hint an arrival's user sends before the request (the user and post are
@@ -176,8 +175,8 @@ class HintedArrivalStream {
   HintedArrivalStream(Workload w, Popularity popularity, double rate_per_min, std::uint64_t seed);
   struct Item {
     bool hint{false};
-    Arrival arrival;  // the request, or the one the hint precedes
-    TimeUs at{0};     // the request's time, or the hint's
+    Arrival arrival;             // the request, or the one the hint precedes
+    TimeUs at{0};                // the request's time, or the hint's
     DiscId disc{core::kNoDisc};  // the request's disc, or the hinted one
   };
   TimeUs next_at();
@@ -197,7 +196,7 @@ class HintedArrivalStream {
 
 // The arrivals of [0, horizon): the prefix of the ArrivalStream of the same
 // arguments.
-std::vector<Arrival> generate_arrivals(const Workload& w, const Popularity& popularity,
-                                       double rate_per_min, TimeUs horizon, std::uint64_t seed);
+std::vector<Arrival> generate_arrivals(const Workload& w, const Popularity& popularity, double rate_per_min,
+                                       TimeUs horizon, std::uint64_t seed);
 
 }  // namespace mhm::sim
