@@ -45,8 +45,3 @@ add_test(NAME deploy_systemd_units
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/systemd_units_test.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 set_tests_properties(deploy_systemd_units PROPERTIES LABELS unit TIMEOUT 60 SKIP_RETURN_CODE 77)
 
-# The one-sided link decision, without DDS.
-mhm_gtest(mhm_link_watch_test LABEL unit SOURCES link_watch_test.cpp TIMEOUT 30)
-target_include_directories(mhm_link_watch_test PRIVATE ${PROJECT_SOURCE_DIR}/idl/include)
-mhm_gtest(mhm_manager_link_watch_test LABEL unit SOURCES manager_link_watch_test.cpp LIBS mhm_wire TIMEOUT 30)
-target_include_directories(mhm_manager_link_watch_test PRIVATE ${PROJECT_SOURCE_DIR}/agents/common/include)

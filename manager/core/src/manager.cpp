@@ -52,7 +52,7 @@ struct Manager::Impl {
         reconciler(current, plan, faults, out),
         prefetcher(cfg, plan, low_level, service,
                    {.column_idle = [this](int col) { return schedule.column_idle(col); },
-                    .deliveries_waiting = [this](int col) { return deliveries_waiting(col); },
+                    .deliveries_waiting = [this](int col) { return planner.has_pending(col, MacroKind::Deliver); },
                     .disc_free = [this](DiscId d) { return !faults.uncertain(d) && !homing.has_work(d, book); },
                     .send_home = [this](TimeUs at) { homing.recover(book, at); }}),
         homing(cfg, out, planner, plan, low_level, routes, faults, &prefetcher.book()),
@@ -80,19 +80,8 @@ struct Manager::Impl {
   RequestBook book;
   FaultResponse response;
   HousekeepingSchedule schedule;
-  TimeUs popularity_at{-1};
-  std::vector<double> popularity_cache;
-
-  // Popularity at a time, computed once per instant (the planner asks for
-  // every return it weighs) and again after a request.
   std::function<const std::vector<double>&(TimeUs)> popularity_of() {
-    return [this](TimeUs now) -> const std::vector<double>& {
-      if (now != popularity_at) {
-        popularity_cache = stats.weights(now);
-        popularity_at = now;
-      }
-      return popularity_cache;
-    };
+    return [this](TimeUs now) -> const std::vector<double>& { return stats.weights_at(now); };
   }
 
   // A request call refused changes nothing; one accepted is a change.
@@ -136,12 +125,6 @@ struct Manager::Impl {
         progress = true;
       }
     }
-  }
-
-  bool deliveries_waiting(int c) const {
-    const auto& pending = planner.pending(c);
-    return std::any_of(pending.begin(), pending.end(),
-                       [](const MacroAction& m) { return m.kind == MacroKind::Deliver; });
   }
 
   void commit(const MacroAction& m, const Route& r, TimeUs now) {
@@ -231,7 +214,6 @@ Result<RequestId> Manager::play(const PlayRequest& r, TimeUs now) {
     int fetched_to = -1;
     if (const auto t = impl_->prefetcher.take_over(r.disc, std::get<RequestId>(id), r.post, fetched_to, now))
       impl_->book.ride(std::get<RequestId>(id), *t, fetched_to, now);
-    impl_->popularity_at = -1;
     impl_->schedule.requested(r.disc);
     impl_->after_change(now);
   }

@@ -31,7 +31,16 @@ void RequestStatistics::rebase(TimeUs now) {
   reference_ = now;
 }
 
+const std::vector<double>& RequestStatistics::weights_at(TimeUs now) {
+  if (now != cached_at_) {
+    cached_ = weights(now);
+    cached_at_ = now;
+  }
+  return cached_;
+}
+
 void RequestStatistics::record(DiscId d, TimeUs now) {
+  cached_at_ = -1;
   if (d < 0 || d >= discs()) throw std::out_of_range("RequestStatistics::record: unknown disc " + std::to_string(d));
   if (std::abs(to_seconds(now - reference_)) > kRebaseHalfLives * half_life_s_) rebase(now);
   const double g = growth(now);
@@ -54,6 +63,7 @@ std::vector<double> RequestStatistics::weights(TimeUs now) const {
 double RequestStatistics::total(TimeUs now) const { return raw_total_ / growth(now); }
 
 void RequestStatistics::restore(std::vector<double> raw, TimeUs reference) {
+  cached_at_ = -1;
   if (raw.size() != raw_.size())
     throw std::invalid_argument("RequestStatistics::restore: " + std::to_string(raw.size()) + " weights for " +
                                 std::to_string(raw_.size()) + " discs");

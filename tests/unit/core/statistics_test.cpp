@@ -41,6 +41,17 @@ TEST(RequestStatistics, WeightsAndTotalAgree) {
 // The paper's example: the library's taste moves from Mahler to Sinatra. With
 // steady request rates the decayed weights cross exactly one half-life after
 // the switch, so the ranking flips within a few half-lives.
+// The planner's cached weights are the weights of that instant, and a
+// request at the same instant is counted in them at once.
+TEST(RequestStatistics, CachedWeightsFollowEveryRecord) {
+  RequestStatistics stats(5, kHalfLifeS);
+  stats.record(1, 0);
+  EXPECT_EQ(stats.weights_at(1'000'000), stats.weights(1'000'000));
+  stats.record(3, 1'000'000);
+  EXPECT_EQ(stats.weights_at(1'000'000), stats.weights(1'000'000));
+  EXPECT_GT(stats.weights_at(1'000'000)[3], 0.0);
+}
+
 TEST(RequestStatistics, MahlerToSinatraRankingFlips) {
   constexpr DiscId kMahler = 0, kSinatra = 1;
   RequestStatistics stats(2, kHalfLifeS);

@@ -6,6 +6,7 @@
 // the net, so there is no plan to throw away when a request arrives
 // (interleaving planning and execution, Georgeff & Lansky 1990).
 
+#include <algorithm>
 #include <functional>
 #include <memory>
 #include <optional>
@@ -64,6 +65,11 @@ class HighLevelPlanner {
   bool remove(MacroId id);  // cancelled, abandoned, failed
   MacroAction* find(MacroId id);
   const std::vector<MacroAction>& pending(int column) const { return lists_[static_cast<std::size_t>(column)]; }
+  // A macro action of this kind waits in the column's list.
+  bool has_pending(int column, MacroKind kind) const {
+    const auto& list = pending(column);
+    return std::any_of(list.begin(), list.end(), [kind](const MacroAction& m) { return m.kind == kind; });
+  }
   std::size_t size() const;
   const Policy& policy() const { return *policy_; }
 

@@ -20,6 +20,9 @@ class RequestStatistics {
   // 0 for an unknown disc (never requested).
   double weight(DiscId d, TimeUs now) const;
   std::vector<double> weights(TimeUs now) const;
+  // weights(now), computed once per instant (the planner asks for every
+  // return it weighs) and again after a record or a restore.
+  const std::vector<double>& weights_at(TimeUs now);
   double total(TimeUs now) const;
 
   int discs() const { return static_cast<int>(raw_.size()); }
@@ -40,6 +43,8 @@ class RequestStatistics {
   TimeUs reference_{0};
   std::vector<double> raw_;  // weights at reference_
   double raw_total_{0.0};
+  TimeUs cached_at_{-1};
+  std::vector<double> cached_;
 };
 
 }  // namespace mhm::core
