@@ -201,6 +201,16 @@ TEST(AgentStalled, PastTheParticipantLeaseItJoinsAgainAndComesBack) {
     std::cout << "[ figures  ] " << v.agent << " back in service "
               << std::chrono::duration<double>(SysClock::now() - resumed).count() << " s after it resumed\n";
   }
+  // A peer that had dropped a victim's old participant and hears it again
+  // joins again itself (wire::LinkWatch: it cannot tell that stall from a
+  // link lost one way), and is out of service for that moment.
+  EXPECT_TRUE(eventually(
+      [&] {
+        const auto s = plant.fresh_snapshot();
+        return s && s->out_of_service().empty();
+      },
+      20s))
+      << "not every agent back in service; see " << manager_log;
   EXPECT_TRUE(plays_from_column(plant, "thawed", 4, 2));
 }
 
