@@ -65,49 +65,57 @@ std::vector<Readiness> AgentDirectory::report_writer(const Participant& p, bool 
 // Fast DDS puts its host id (a hash of the host's IPv4 addresses) in bytes
 // 2-3 of every participant's GUID prefix, after the vendor id, and itself
 // takes equal first four bytes for "on the same host" (GUID_t::is_on_same_host_as).
-bool AgentDirectory::same_host(const Participant& a, const Participant& b) {
-  return std::equal(a.begin(), a.begin() + 4, b.begin());
-}
-
 // A board whose every agent fell silent, while the manager still hears
 // others, is cut off (its link or its power): nothing starves a whole host
-// but its own state. The manager's own host cannot be cut off from it.
-bool AgentDirectory::host_cut_off(core::AgentId agent) const {
-  const Participant& host = participant_of_.at(agent);
-  if (same_host(host, self_)) return false;
-  bool others_heard = false;
-  for (const auto& [other, h] : heard_) {
+// but its own state. The manager's own host cannot be cut off from it. One
+// pass over the agents: it is asked at every deadline of the service loop.
+AgentDirectory::Verdicts AgentDirectory::verdicts() const {
+  std::map<Host, bool> host_heard;  // a host of agents: is one of them alive?
+  bool any_heard = false;
+  for (const auto& [agent, h] : heard_) {
     if (h.life == Life::Gone) continue;
-    const bool on_host = same_host(participant_of_.at(other), host);
-    if (on_host && h.life == Life::Alive) return false;
-    others_heard = others_heard || (!on_host && h.life == Life::Alive);
+    const bool alive = h.life == Life::Alive;
+    host_heard[host_of(participant_of_.at(agent))] |= alive;
+    any_heard = any_heard || alive;
   }
-  return others_heard;
+  Verdicts v;
+  for (const auto& [host, heard] : host_heard)
+    if (!heard && any_heard && host != host_of(self_)) v.cut_off.insert(host);
+  const auto suspects = std::count_if(heard_.begin(), heard_.end(), [&](const auto& e) {
+    return e.second.life == Life::Suspect && v.cut_off.count(host_of(participant_of_.at(e.first))) == 0;
+  });
+  // Three agents are not killed within the same half lease by chance: that
+  // many silent together, their hosts not cut off, is the host or the
+  // network stalling.
+  v.stalled = suspects >= 3;
+  return v;
 }
 
-std::size_t AgentDirectory::suspects() const {
-  return static_cast<std::size_t>(std::count_if(heard_.begin(), heard_.end(), [&](const auto& e) {
-    return e.second.life == Life::Suspect && !host_cut_off(e.first);
-  }));
+AgentDirectory::Host AgentDirectory::host_of(const Participant& p) {
+  Host h;
+  std::copy(p.begin(), p.begin() + h.size(), h.begin());
+  return h;
 }
 
-// Three agents are not killed within the same half lease by chance: that
-// many silent together, their hosts not cut off, is the host or the network
-// stalling.
-bool AgentDirectory::host_suspected() const { return suspects() >= 3; }
+bool AgentDirectory::host_cut_off(core::AgentId agent) const {
+  return verdicts().cut_off.count(host_of(participant_of_.at(agent))) > 0;
+}
 
-AgentDirectory::Clock::duration AgentDirectory::verdict_after(core::AgentId agent, bool stalled) const {
-  return stalled && !host_cut_off(agent) ? kHostStallLeases * lease_ : lease_;
+bool AgentDirectory::host_suspected() const { return verdicts().stalled; }
+
+AgentDirectory::Clock::duration AgentDirectory::verdict_after(core::AgentId agent, const Verdicts& v) const {
+  const bool cut_off = v.cut_off.count(host_of(participant_of_.at(agent))) > 0;
+  return v.stalled && !cut_off ? kHostStallLeases * lease_ : lease_;
 }
 
 AgentDirectory::Clock::time_point AgentDirectory::next_deadline() const {
-  const bool stalled = host_suspected();
+  const Verdicts v = verdicts();
   auto due = Clock::time_point::max();
   for (const auto& [agent, h] : heard_) {
     if (h.life == Life::Alive)
       due = std::min(due, h.at + lease_ / 2);
     else if (h.life == Life::Suspect)
-      due = std::min(due, h.at + verdict_after(agent, stalled));
+      due = std::min(due, h.at + verdict_after(agent, v));
   }
   return due;
 }
@@ -124,10 +132,10 @@ std::vector<Readiness> AgentDirectory::judge(Clock::time_point now) {
   }
   for (auto& [agent, h] : heard_)
     if (h.life == Life::Alive && now - h.at >= lease_ / 2) h.life = Life::Suspect;
-  const bool stalled = host_suspected();
+  const Verdicts v = verdicts();
   std::vector<core::AgentId> gone;  // judged against the same picture
   for (const auto& [agent, h] : heard_)
-    if (h.life == Life::Suspect && now - h.at >= verdict_after(agent, stalled)) gone.push_back(agent);
+    if (h.life == Life::Suspect && now - h.at >= verdict_after(agent, v)) gone.push_back(agent);
   for (const core::AgentId agent : gone) heard_[agent].life = Life::Gone;
   return changes();
 }

@@ -39,6 +39,16 @@ constexpr wire::Matched kHearsOne{1, 1};  // the agent matched one command write
 constexpr std::chrono::milliseconds kLease{1000};
 const AgentDirectory::Clock::time_point kT0{};
 
+// Agents `board` on host 7 (not the manager's), each heard once at kT0 as
+// participant 1, 2, ... of that host.
+void board_heard(AgentDirectory& d, const core::PlantConfig& cfg, const std::vector<core::AgentId>& board) {
+  for (std::size_t i = 0; i < board.size(); ++i) {
+    const auto p = participant(static_cast<std::uint8_t>(i + 1), 7);
+    matched_by_manager(d, cfg, p, board[i]);
+    (void)d.saw_status(p, board[i], kHearsOne, kT0);
+  }
+}
+
 TEST(AgentDirectory, AnAgentIsReadyOnlyOnceItHearsEveryPartitionItReadsCommandsIn) {
   AgentDirectory d{core::PlantConfig{}, kManager, kLease};
   const auto le = core::linear_element(2);
@@ -179,11 +189,7 @@ TEST(AgentDirectory, ABoardFallenSilentWholeIsCutOffAndGoneAtTheLease) {
   AgentDirectory d{cfg, kManager, kLease};
   const std::vector<core::AgentId> board{core::player(1), core::player(2), core::player(3), core::player(4)};
   const core::AgentId local = core::player(5);
-  for (std::size_t i = 0; i < board.size(); ++i) {
-    const auto p = participant(static_cast<std::uint8_t>(i + 1), 7);
-    matched_by_manager(d, cfg, p, board[i]);
-    (void)d.saw_status(p, board[i], kHearsOne, kT0);
-  }
+  board_heard(d, cfg, board);
   matched_by_manager(d, cfg, participant(9), local);
   (void)d.saw_status(participant(9), local, kHearsOne, kT0);
   for (auto t = kT0 + 200ms; t <= kT0 + 800ms; t += 200ms) {
@@ -205,11 +211,7 @@ TEST(AgentDirectory, ABoardWithOneAgentStillHeardIsNotCutOff) {
   core::PlantConfig cfg;
   AgentDirectory d{cfg, kManager, kLease};
   const std::vector<core::AgentId> board{core::player(1), core::player(2), core::player(3), core::player(4)};
-  for (std::size_t i = 0; i < board.size(); ++i) {
-    const auto p = participant(static_cast<std::uint8_t>(i + 1), 7);
-    matched_by_manager(d, cfg, p, board[i]);
-    (void)d.saw_status(p, board[i], kHearsOne, kT0);
-  }
+  board_heard(d, cfg, board);
   for (auto t = kT0 + 200ms; t <= kT0 + 1600ms; t += 200ms) {
     (void)d.saw_status(participant(4, 7), board[3], kHearsOne, t);
     while (d.next_deadline() <= t) EXPECT_TRUE(d.judge(d.next_deadline()).empty());

@@ -99,7 +99,6 @@ class AgentDirectory {
   // Every agent of `agent`'s host silent while others are heard: that board
   // is cut off, and its agents' verdict does not wait.
   bool host_cut_off(core::AgentId agent) const;
-  static bool same_host(const Participant& a, const Participant& b);
 
  private:
   enum class Life { Alive, Suspect, Gone };
@@ -113,9 +112,16 @@ class AgentDirectory {
   wire::Matched matched_of(core::AgentId agent, const Participant& remote) const;
   bool alive(core::AgentId agent) const;
   std::optional<std::string> unready_because(core::AgentId agent) const;
-  std::size_t suspects() const;
+  // Fast DDS's vendor and host id: the first four bytes of a participant.
+  using Host = std::array<std::uint8_t, 4>;
+  static Host host_of(const Participant& p);
+  struct Verdicts {
+    std::set<Host> cut_off;  // hosts whose every agent fell silent while others are heard
+    bool stalled{false};     // many silent together on hosts not cut off
+  };
+  Verdicts verdicts() const;
   // The verdict on a suspect comes this long after its latest status.
-  Clock::duration verdict_after(core::AgentId agent, bool stalled) const;
+  Clock::duration verdict_after(core::AgentId agent, const Verdicts& v) const;
 
   Participant self_;
   Clock::duration lease_;
