@@ -74,6 +74,7 @@ finish_load() {
   wait "$load_pid" || fail "the load generator of $1 ended with $?"
   summary=$(grep -a '^{' "$logs/load-$1.log" | tail -1)
   say "$1: load $summary"
+  echo "$1 $summary" >>"$logs/summaries"
   echo "$summary" | python3 -c '
 import json, sys
 s = json.load(sys.stdin)

@@ -20,6 +20,8 @@
 #           hearing nobody, for 15 s (past the 10 s participant lease) under
 #           load: every agent back in service after the link's return, without
 #           a restart (the time printed, bounded at $MHM_BED_BACK_MS)
+#   lossless  no request of the loads so far ended failed (a request on a
+#           column cut off waits for it, or is refused while it is out)
 #   audit   the audit clean: the manager's disc database equals the agents'
 #           truth (listed last, after the phases it judges)
 # Exit 77 (skipped) when not root.
@@ -142,6 +144,17 @@ for phase in "${phases[@]}"; do
       ;;
     oneway-out) one_way out ;;
     oneway-in) one_way in ;;
+    lossless)
+      python3 -c '
+import json, sys
+failed = []
+for line in open(sys.argv[1]):
+    name, summary = line.split(" ", 1)
+    if json.loads(summary)["failed"]:
+        failed.append((name, json.loads(summary)["failed"]))
+sys.exit("requests failed: %s" % failed if failed else 0)' "$logs/summaries" || fail "requests lost: $(cat "$logs/summaries")"
+      say "nothing lost: no request failed"
+      ;;
     audit)
       audit=$(CTL_TIMEOUT=30 ctl audit) || fail "audit: $audit"
       echo "$audit" | grep -q "no differences" || fail "audit not clean: $audit"

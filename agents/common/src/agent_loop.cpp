@@ -48,6 +48,7 @@ void AgentLoop::malformed(const wire::Command& c, const std::string& reason) {
   r.action(c);
   r.ok(false);
   r.reason(reason.substr(0, 256));
+  activity_.last_report = r;
   out_.reports.push_back(std::move(r));
   out_.status_changed = true;
 }
@@ -56,6 +57,11 @@ void AgentLoop::peer_command(const core::Action& a, Clock::time_point now) {
   // Commands and reports come from different writers: a report heard before
   // its command ended the interlock the command would start.
   if (a.agent == id_ || heard_.contains(a.id)) return;
+  if (unreported_.insert(a.id).second) unreported_order_.push_back(a.id);
+  while (unreported_order_.size() > kHeardKept) {
+    unreported_.erase(unreported_order_.front());
+    unreported_order_.pop_front();
+  }
   interlock(a, true);
   if (!current_) start_next(now);
 }
@@ -63,8 +69,11 @@ void AgentLoop::peer_command(const core::Action& a, Clock::time_point now) {
 void AgentLoop::peer_report(const core::Action& a, bool ok, const std::string& reason, Clock::time_point now) {
   if (a.agent == id_) return;
   interlock(a, false);
+  // Heard twice (from its report and from the peer's status): applied once.
+  const bool first = !heard_.contains(a.id);
   heard(a.id, ok, reason);
-  if (ok) {
+  unreported_.erase(a.id);
+  if (ok && first) {
     // We hear only our peers (mhm/wire/partitions.hpp): the report is the
     // truth even where our picture of the rest of the plant is stale.
     plant_.truth.mirror(a);
@@ -79,7 +88,9 @@ void AgentLoop::peer_status(const wire::AgentStatus& s, Clock::time_point now) {
   ref.index(s.index());
   const auto checked = wire::from_wire(ref, plant_.config);
   const core::AgentId* peer = wire::value(checked);
-  if (peer == nullptr || *peer == id_ || synced_peers_.count(*peer)) return;
+  if (peer == nullptr || *peer == id_) return;
+  learn_missed_report(*peer, s, now);
+  if (synced_peers_.count(*peer)) return;
   synced_peers_.insert(*peer);
   // A late starter learns its peers' parts; our own part stays our own truth.
   const wire::AgentStatus mine = wire::status_of(id_, plant_.truth, activity_);
@@ -187,6 +198,7 @@ void AgentLoop::refuse(const core::Action& a, const std::string& reason) {
 
 void AgentLoop::report(const core::Action& a, bool ok, const std::string& reason) {
   out_.reports.push_back(wire::to_wire(a, core::ActionReport{a.id, a.agent, ok, reason}));
+  activity_.last_report = out_.reports.back();
   out_.status_changed = true;
 }
 
@@ -204,6 +216,24 @@ void AgentLoop::heard(core::ActionId id, bool ok, const std::string& reason) {
     heard_.erase(heard_order_.front());
     heard_order_.pop_front();
   }
+}
+
+// A peer's report written while our link was cut past the participant lease
+// never reaches us, but its latest status does, and carries its latest end
+// of action: a hand-off onto our tray or into our slot is learnt from it. Only
+// an action this process heard commanded: a process started since never
+// replays a peer's old end onto a record that has moved on.
+void AgentLoop::learn_missed_report(const core::AgentId& peer, const wire::AgentStatus& s, Clock::time_point now) {
+  const wire::Report& last = s.last_report();
+  const core::ActionId id = last.action().action_id();
+  if (id == 0 || !unreported_.contains(id) || heard_.contains(id)) return;
+  const auto converted = wire::from_wire(last.action(), plant_.config);
+  const core::Action* a = wire::value(converted);
+  if (a == nullptr || a->agent != peer) return;
+  if (options_.verbose)
+    log("learnt the end of " + core::to_string(peer) + "'s action " + std::to_string(id) +
+        " from its status (its report not heard)");
+  peer_report(*a, last.ok(), last.reason().to_string(), now);
 }
 
 std::optional<std::string> AgentLoop::failed_cause(const core::Action& a) const {

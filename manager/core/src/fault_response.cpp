@@ -30,9 +30,7 @@ void FaultResponse::fault(const NetNode& n, const std::string& reason, bool time
       book_.fail_waiting_for_uncertain(now);
     }
   }
-  const Task task = plan_.task_copy(n.task);
-  plan_.drop(n.action.id);
-  withdraw_task(n.task, task, what, now);
+  drop_with_dependents(n, what, now, true);
   homing_.recover(book_, now);
 }
 
@@ -40,20 +38,69 @@ void FaultResponse::time_out(TimeUs now) {
   for (const NetNode& n : executor_.overdue(now)) {
     if (plan_.net().find(n.action.id) == nullptr) continue;  // an earlier fault withdrew it
     executor_.release(n.action.agent);
-    fault(n, "timed out", true, now);
+    const auto silent = silent_.find(n.action.id);
+    if (silent == silent_.end()) {
+      fault(n, "timed out", true, now);
+      continue;
+    }
+    const bool heard_again = silent->second.heard_again;
+    silent_.erase(silent);
+    if (!heard_again) {
+      fault(n, "its agent was not heard again within " + std::to_string(kSilenceBound / 1'000'000) + " s", true, now);
+      continue;
+    }
+    // Nothing happened: its task and those after it are planned again.
+    const std::string why = to_string(n.action.agent) + " never received action " + std::to_string(n.action.id);
+    out_.note(now, why + ": planned again");
+    drop_with_dependents(n, why, now, false);
+    homing_.recover(book_, now);
   }
 }
 
 void FaultResponse::agent_lost(AgentId a, TimeUs now) {
-  // First its action in flight: a fault of unknown outcome that makes its
-  // disc uncertain (so its request fails with the reason rather than being
-  // planned again for a disc nobody can promise); then the rest of its work
-  // goes back to the planner.
+  // A process gone and a link cut look the same from here, and a device
+  // whose link is cut goes on: its action's end is its to tell once heard
+  // again (agent_back). Meanwhile its disc stays promised to its request,
+  // and the rest of its work goes back to the planner.
   for (const NetNode& n : executor_.in_flight_on(a)) {
-    executor_.release(a);
-    fault(n, "agent died during the action", true, now);
+    silent_[n.action.id] = Silent{a};
+    plan_.set_deadline(n.action.id, now + kSilenceBound);
+    out_.note(now, "action " + std::to_string(n.action.id) + " of " + to_string(a) + " waits for " + to_string(a) +
+                       " to be heard again");
   }
   take_out(a, OutOfService::Dead, "its process is gone (liveliness lost)", now);
+}
+
+std::optional<ActionReport> FaultResponse::agent_back(AgentId a, const AgentReturn& back, TimeUs now) {
+  std::optional<ActionReport> ended;
+  for (auto it = silent_.begin(); it != silent_.end();) {
+    const NodeId id = it->first;
+    const NetNode* n = plan_.net().find(id);
+    if (it->second.agent != a || n == nullptr || n->state != NodeState::Sent) {
+      it = it->second.agent == a ? silent_.erase(it) : std::next(it);
+      continue;
+    }
+    if (back.restarted) {
+      // The old process may have done it or not: unknown, as a timeout.
+      const NetNode lost = *n;
+      it = silent_.erase(it);
+      executor_.release(a);
+      fault(lost, "its agent started again during the action", true, now);
+    } else if (back.last && back.last->id == id) {
+      out_.note(now, to_string(a) + "'s status says how action " + std::to_string(id) + " ended");
+      ended = back.last;
+      it = silent_.erase(it);
+    } else if (back.current == id) {
+      // Under way: its report comes on the link now up, as for any action.
+      plan_.set_deadline(id, now + (n->deadline - n->sent_at));
+      it = silent_.erase(it);
+    } else {
+      it->second.heard_again = true;
+      plan_.set_deadline(id, now + kNeverReachedAfter);
+      ++it;
+    }
+  }
+  return ended;
 }
 
 void FaultResponse::take_out(AgentId a, OutOfService reason, const std::string& why, TimeUs now) {
@@ -66,7 +113,7 @@ void FaultResponse::take_out(AgentId a, OutOfService reason, const std::string& 
     if (n.action.agent == a || std::find(n.chains.begin(), n.chains.end(), a) != n.chains.end())
       affected.insert(n.task);
   }
-  for (TaskId t : affected) withdraw_task(t, plan_.task_copy(t), to_string(a) + " out of service: " + why, now);
+  for (TaskId t : affected) withdraw_task(t, plan_.task_copy(t), to_string(a) + " out of service: " + why, now, false);
   homing_.recover(book_, now);
   book_.explain_waits(now);
 }
@@ -81,9 +128,27 @@ void FaultResponse::bring_in(AgentId a, OutOfService reason, TimeUs now) {
   }
 }
 
-void FaultResponse::withdraw_task(TaskId t, const Task& task, const std::string& why, TimeUs now) {
+void FaultResponse::withdraw_task(TaskId t, const Task& task, const std::string& why, TimeUs now, bool counts) {
   plan_.withdraw(t);
-  book_.task_withdrawn(task, why, now);
+  book_.task_withdrawn(task, why, now, counts);
+}
+
+void FaultResponse::drop_with_dependents(const NetNode& n, const std::string& why, TimeUs now, bool counts) {
+  std::set<TaskId> after;
+  std::vector<NodeId> todo(n.children.begin(), n.children.end());
+  std::set<NodeId> seen;
+  while (!todo.empty()) {
+    const NodeId id = todo.back();
+    todo.pop_back();
+    const NetNode* child = plan_.net().find(id);
+    if (child == nullptr || !seen.insert(id).second) continue;
+    if (child->task != n.task) after.insert(child->task);
+    todo.insert(todo.end(), child->children.begin(), child->children.end());
+  }
+  const Task task = plan_.task_copy(n.task);
+  plan_.drop(n.action.id);
+  withdraw_task(n.task, task, why, now, counts);
+  for (TaskId t : after) withdraw_task(t, plan_.task_copy(t), "an action before it did not happen: " + why, now, false);
 }
 
 }  // namespace mhm::core

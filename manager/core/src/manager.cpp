@@ -242,10 +242,13 @@ Result<double> Manager::set_priority(const UserId& u, double f, TimeUs now) {
 
 void Manager::on_report(const ActionReport& r, TimeUs now) { impl_->on_report(r, now); }
 
-void Manager::on_agent_alive(AgentId a, bool alive, TimeUs now) {
-  if (alive)
+void Manager::on_agent_alive(AgentId a, bool alive, TimeUs now, const AgentReturn& back) {
+  if (alive) {
+    // Its word on its action first, while it is still out of service: the
+    // plan goes on from what it did before new work reaches it.
+    if (const auto ended = impl_->response.agent_back(a, back, now)) impl_->on_report(*ended, now);
     impl_->response.bring_in(a, OutOfService::Dead, now);
-  else
+  } else
     impl_->response.agent_lost(a, now);
   impl_->after_change(now);
 }

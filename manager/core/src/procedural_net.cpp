@@ -53,6 +53,8 @@ void ProceduralNet::mark_sent(NodeId id, TimeUs now, TimeUs deadline) {
   ready_.erase(id);
 }
 
+void ProceduralNet::set_deadline(NodeId id, TimeUs deadline) { nodes_.at(id).deadline = deadline; }
+
 void ProceduralNet::set_estimate(NodeId id, TimeUs estimate) { nodes_.at(id).action.estimate = estimate; }
 
 void ProceduralNet::complete(NodeId id) {

@@ -178,7 +178,7 @@ void RequestBook::reached_playing(const Task& task, TimeUs now) {
   now_playing(rec, "player " + std::to_string(task.player), now);
 }
 
-void RequestBook::task_withdrawn(const Task& task, const std::string& why, TimeUs now) {
+void RequestBook::task_withdrawn(const Task& task, const std::string& why, TimeUs now, bool counts) {
   if (task.kind != TaskKind::Deliver || task.to_play <= 0) return;
   auto it = records_.find(task.request);
   if (it == records_.end()) return;
@@ -189,7 +189,8 @@ void RequestBook::task_withdrawn(const Task& task, const std::string& why, TimeU
     finish_record(it);
     return;
   }
-  if (++rec.attempts < FaultPolicy::kMaxAttempts && !faults_.uncertain(rec.status.disc)) {
+  if (counts) ++rec.attempts;
+  if (rec.attempts < FaultPolicy::kMaxAttempts && !faults_.uncertain(rec.status.disc)) {
     queue_deliver(rec);
     publish(rec, RequestState::Queued, "replanned after a fault: " + why, now);
   } else {

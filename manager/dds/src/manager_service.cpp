@@ -150,7 +150,8 @@ void ManagerService::on_readiness(const std::vector<Readiness>& changes, TimeUs 
     else
       spdlog::info("{} is {}", core::to_string(r.agent), r.ready ? "alive" : "gone");
     quiet_ = first_entry;
-    call(now, [&] { manager_->on_agent_alive(r.agent, r.ready, now); });
+    const core::AgentReturn back = r.ready ? truth_.take_return(r.agent) : core::AgentReturn{};
+    call(now, [&] { manager_->on_agent_alive(r.agent, r.ready, now, back); });
     quiet_ = false;
     if (first_entry && entered_.size() == agents)
       spdlog::info("{} every agent in service ({})", since_started(now), agents);

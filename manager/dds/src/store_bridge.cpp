@@ -30,7 +30,24 @@ std::optional<std::string> AgentTruth::saw(const wire::AgentStatus& status) {
   core::PlantState probe = core::PlantState::empty(cfg_);
   if (auto why = wire::adopt_status(status, cfg_, probe)) return why;
   latest_[*id] = status;
+  const std::uint64_t ends = status.actions_done() + status.actions_failed();
+  auto [counted, first] = ends_counted_.try_emplace(*id, ends);
+  if (!first && ends < counted->second) restarted_.insert(*id);
+  counted->second = ends;
   return std::nullopt;
+}
+
+core::AgentReturn AgentTruth::take_return(core::AgentId agent) {
+  core::AgentReturn back;
+  back.restarted = restarted_.erase(agent) > 0;
+  const auto it = latest_.find(agent);
+  if (it == latest_.end()) return back;
+  back.current = it->second.current_action();
+  if (it->second.last_report().action().action_id() != 0) {
+    const auto converted = wire::from_wire(it->second.last_report(), cfg_);
+    if (const auto* r = wire::value(converted)) back.last = r->report;
+  }
+  return back;
 }
 
 bool AgentTruth::settled() const {

@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include "mhm/sim/devices.hpp"
+#include "mhm/wire/agent_status.hpp"
 #include "mhm/wire/partitions.hpp"
 
 namespace mhm::agents {
@@ -105,6 +106,33 @@ TEST_F(AgentLoopTest, APeersReportIsMirrored) {
   place.place = core::player_place(0, 1);
   other.peer_report(place, false, "place failed (injected fault)", t0);
   EXPECT_EQ(other.plant().truth.player_mode(1), core::PlayerMode::Empty);
+}
+
+// A link cut past the participant lease loses the reports written meanwhile;
+// the peer's latest status, transient-local, still comes and carries its
+// latest end of action.
+TEST_F(AgentLoopTest, AHandOffWhoseReportWasLostIsLearntFromThePeersStatus) {
+  const core::Action place = place_on_tray();
+  core::PlantState gripper_truth = core::PlantState::initial(cfg);
+  gripper_truth.put(0, core::player_place(0, 0));
+  wire::AgentActivity activity;
+  activity.last_report = wire::to_wire(place, core::ActionReport{place.id, place.agent, true, ""});
+  const wire::AgentStatus status = wire::status_of(place.agent, gripper_truth, activity);
+
+  AgentLoop player = make(core::player(0));
+  player.peer_command(place, t0);  // heard begin, before the cut
+  player.peer_status(status, t0 + milliseconds(500));
+  EXPECT_EQ(player.plant().truth.player_disc(0), 0);
+  EXPECT_EQ(player.plant().truth.player_mode(0), core::PlayerMode::Tray);
+  // Its report, resent after all, is not applied twice.
+  player.peer_report(place, true, "", t0 + milliseconds(600));
+  EXPECT_EQ(player.plant().truth.player_mode(0), core::PlayerMode::Tray);
+
+  // A process started since never heard the place begin: an old end in a
+  // peer's status is not replayed onto its own record.
+  AgentLoop restarted = make(core::player(0));
+  restarted.peer_status(status, t0);
+  EXPECT_EQ(restarted.plant().truth.player_mode(0), core::PlayerMode::Empty);
 }
 
 TEST_F(AgentLoopTest, TheCarouselRefusesToRotateWhileAGripperIsEngaged) {

@@ -37,6 +37,7 @@ class FakePlant : public ManagerOutputs {
   // ManagerOutputs
   void send(const Action& a) override {
     sent_.push_back(a);
+    if (cut_.contains(a.agent) && cut_[a.agent].lose_commands) return;  // never reaches it
     if (busy_.contains(a.agent)) violation("two actions at once on " + to_string(a.agent));
     if (a.agent.kind == AgentKind::Carousel && !engaged_.empty())
       violation("rotate while a gripper is engaged with the carousel");
@@ -98,8 +99,23 @@ class FakePlant : public ManagerOutputs {
   // lost, as when the manager dies just before hearing it.
   void lose_next_report(ActionKind kind) { lose_.insert(kind); }
   int reports_lost() const { return reports_lost_; }
+  // `agent`'s link is cut: it goes on with what it has, its reports held up
+  // (and, with `lose_commands`, what is sent to it lost) until heal().
+  void cut(AgentId agent, bool lose_commands = false) { cut_[agent] = Cut{lose_commands, {}}; }
+  // The link is back: the reports held up, for the test to deliver (a short
+  // cut: they are resent) or not (past the participant lease: lost).
+  std::vector<ActionReport> heal(AgentId agent) {
+    auto held = std::move(cut_[agent].held);
+    cut_.erase(agent);
+    return held;
+  }
+  bool busy(AgentId agent) const { return busy_.contains(agent); }
 
  private:
+  struct Cut {
+    bool lose_commands{false};
+    std::vector<ActionReport> held;
+  };
   struct Event {
     TimeUs at;
     std::uint64_t seq;
@@ -126,6 +142,7 @@ class FakePlant : public ManagerOutputs {
       ++reports_lost_;
       return;
     }
+    if (auto c = cut_.find(a.agent); c != cut_.end()) return c->second.held.push_back(r);
     if (manager_) call([&] { manager_->on_report(r, now_); });
   }
 
@@ -150,6 +167,7 @@ class FakePlant : public ManagerOutputs {
   DiscId refused_disc_{kNoDisc};
   std::set<AgentId> hang_;
   std::set<ActionKind> lose_;
+  std::map<AgentId, Cut> cut_;
   int reports_lost_{0};
   std::vector<std::string> violations_;
   std::vector<Action> sent_;

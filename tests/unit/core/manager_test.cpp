@@ -6,6 +6,7 @@
 #include <random>
 
 #include "fake_plant.hpp"
+#include "mhm/core/fault_response.hpp"
 
 namespace mhm::testing {
 namespace {
@@ -410,6 +411,92 @@ TEST(Manager, RequestsSayWhatTheyWaitForAndGoOnWhenItIsBack) {
       cleared = true;
   }
   EXPECT_TRUE(cleared);
+}
+
+}  // namespace
+}  // namespace mhm::testing
+
+namespace mhm::testing {
+namespace {
+
+// A gripper's link cut while it works (a board cut off): the manager hears
+// nothing of it for a while, and its action in flight waits for its word.
+struct Silence {
+  Rig r;
+  AgentId gripper = linear_element(2);
+  DiscId disc = disc_in(2, 6);
+  RequestId id{0};
+  // The link is cut as the gripper's pick of the disc goes out (its report
+  // held up), or, with `lose_commands`, before its first command, which is lost.
+  explicit Silence(bool lose_commands = false) {
+    if (lose_commands) r.plant.cut(gripper, true);
+    id = r.play("ana", 3, disc);
+    for (int i = 0; i < 10000 && !sent_to_gripper(lose_commands); ++i) r.plant.advance(from_seconds(0.01));
+    EXPECT_TRUE(sent_to_gripper(lose_commands));
+    if (!lose_commands) r.plant.cut(gripper);
+    r.manager.on_agent_alive(gripper, false, r.plant.now());
+    r.plant.advance(from_seconds(20));  // the device ends its action meanwhile
+  }
+  bool sent_to_gripper(bool any) const {
+    for (const Action& a : r.plant.sent())
+      if (a.agent == gripper && (any || (a.kind == ActionKind::Pick && a.disc == disc))) return true;
+    return false;
+  }
+  void back(const AgentReturn& status) { r.manager.on_agent_alive(gripper, true, r.plant.now(), status); }
+};
+
+TEST(AgentSilence, AnActionEndedUnheardIsLearntFromTheStatusAndTheRequestPlays) {
+  Silence s;
+  EXPECT_EQ(s.r.state(s.id), RequestState::Queued);
+  const std::vector<ActionReport> lost = s.r.plant.heal(s.gripper);  // past the lease: never delivered
+  ASSERT_EQ(lost.size(), 1u);
+  s.back(AgentReturn{.current = 0, .last = lost.back(), .restarted = false});
+  s.r.plant.run_all();
+  EXPECT_EQ(s.r.state(s.id), RequestState::Playing) << s.r.manager.request(s.id)->reason;
+  EXPECT_TRUE(s.r.plant.violations().empty()) << s.r.plant.violations().front();
+}
+
+TEST(AgentSilence, AReportHeldUpByAShortCutEndsTheActionWhenItArrives) {
+  Silence s;
+  const std::vector<ActionReport> held = s.r.plant.heal(s.gripper);
+  ASSERT_EQ(held.size(), 1u);
+  s.back(AgentReturn{
+      .current = held.back().id, .last = std::nullopt, .restarted = false});  // its status written before its end
+  for (const ActionReport& rep : held) s.r.manager.on_report(rep, s.r.plant.now());  // resent
+  s.r.plant.run_all();
+  EXPECT_EQ(s.r.state(s.id), RequestState::Playing) << s.r.manager.request(s.id)->reason;
+  EXPECT_TRUE(s.r.plant.violations().empty()) << s.r.plant.violations().front();
+}
+
+TEST(AgentSilence, ACommandThatNeverReachedItsAgentIsPlannedAgainAfterItsReturn) {
+  Silence s(/*lose_commands=*/true);
+  EXPECT_TRUE(s.r.plant.heal(s.gripper).empty());
+  s.back(AgentReturn{});  // idle, and its latest end is older
+  s.r.plant.run_all();
+  EXPECT_EQ(s.r.state(s.id), RequestState::Playing) << s.r.manager.request(s.id)->reason;
+  EXPECT_TRUE(s.r.plant.violations().empty()) << s.r.plant.violations().front();
+  bool told = false;
+  for (const std::string& n : s.r.plant.notes()) told = told || n.find("never received action") != std::string::npos;
+  EXPECT_TRUE(told);
+}
+
+TEST(AgentSilence, AnAgentNeverHeardAgainLeavesItsDiscUncertainAndTheRequestFails) {
+  Silence s;
+  s.r.plant.advance(FaultResponse::kSilenceBound);
+  EXPECT_EQ(s.r.state(s.id), RequestState::Failed);
+  const auto again = s.r.manager.play({"bob", 4, s.disc}, s.r.plant.now());
+  ASSERT_TRUE(std::holds_alternative<Rejection>(again));
+  EXPECT_EQ(std::get<Rejection>(again).code, RejectReason::DiscUnavailable);
+}
+
+TEST(AgentSilence, AnAgentStartedAgainMeanwhileLeavesItsDiscUncertain) {
+  Silence s;
+  (void)s.r.plant.heal(s.gripper);
+  s.back(AgentReturn{.current = 0, .last = std::nullopt, .restarted = true});
+  s.r.plant.run_all();
+  EXPECT_EQ(s.r.state(s.id), RequestState::Failed);
+  EXPECT_NE(s.r.manager.request(s.id)->reason.find("uncertain"), std::string::npos)
+      << s.r.manager.request(s.id)->reason;
 }
 
 }  // namespace

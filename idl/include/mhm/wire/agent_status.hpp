@@ -33,6 +33,7 @@ struct AgentActivity {
   core::ActionId current_action{0};
   std::uint64_t actions_done{0};
   std::uint64_t actions_failed{0};
+  Report last_report;  // action_id 0: none yet
   // By participant: managers (command writers) first in a status, then peers.
   MatchedBy matched;
 };

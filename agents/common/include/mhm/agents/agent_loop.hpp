@@ -111,6 +111,7 @@ class AgentLoop {
   void report(const core::Action& a, bool ok, const std::string& reason);
   void interlock(const core::Action& peer_action, bool on);
   void heard(core::ActionId id, bool ok, const std::string& reason);
+  void learn_missed_report(const core::AgentId& peer, const wire::AgentStatus& s, Clock::time_point now);
   std::optional<std::string> failed_cause(const core::Action& a) const;
   std::vector<core::ActionId> unheard_causes(const core::Action& a) const;
   Clock::duration scaled(core::TimeUs duration) const;
@@ -133,6 +134,10 @@ class AgentLoop {
   };
   std::map<core::ActionId, Heard> heard_;
   std::deque<core::ActionId> heard_order_;
+  // Peers' commands heard whose reports are not (kHeardKept, oldest first):
+  // only an end this process saw begin can be learnt from a status later.
+  std::set<core::ActionId> unreported_;
+  std::deque<core::ActionId> unreported_order_;
   Outbox out_;
 };
 

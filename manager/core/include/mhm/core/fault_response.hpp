@@ -6,6 +6,8 @@
 // concerned are planned again or end with the reason, and the discs left
 // behind are brought home.
 
+#include <map>
+#include <optional>
 #include <string>
 
 #include "mhm/core/agent_service.hpp"
@@ -26,15 +28,36 @@ class FaultResponse {
   void fault(const NetNode& n, const std::string& reason, bool timed_out, TimeUs now);
   // The actions whose report is overdue at `now` are faults of unknown outcome.
   void time_out(TimeUs now);
-  // `a`'s process is gone: its action in flight will never be reported.
+  // A silent agent's action in flight waits this long for its word (a board
+  // cut off for 30 s comes back within it); past it, its outcome is unknown.
+  static constexpr TimeUs kSilenceBound = 60'000'000;
+  // Heard again, neither under way nor ended there: the command never reached
+  // it, which this long after its return is sure (resends come every 100 ms,
+  // a held command is refused within its cause bound).
+  static constexpr TimeUs kNeverReachedAfter = 3'000'000;
+
+  // `a` fell silent (its process gone, its link cut): out of service; its
+  // action in flight waits for its word rather than being taken as lost.
   void agent_lost(AgentId a, TimeUs now);
+  // `a` is heard again: how its waiting action ended, if its status says
+  // (the caller applies it as the report), else it waits a little longer.
+  std::optional<ActionReport> agent_back(AgentId a, const AgentReturn& back, TimeUs now);
   void take_out(AgentId a, OutOfService reason, const std::string& why, TimeUs now);
   void bring_in(AgentId a, OutOfService reason, TimeUs now);
 
  private:
   // The task's actions not yet started leave the net (they would act on a
   // plan that no longer holds); `task` is the task as it was before the fault.
-  void withdraw_task(TaskId t, const Task& task, const std::string& why, TimeUs now);
+  void withdraw_task(TaskId t, const Task& task, const std::string& why, TimeUs now, bool counts = true);
+  // `n` leaves the net, and with it the tasks of every action after it,
+  // which would act on its effect; `counts`: for `n`'s own task, a fault.
+  void drop_with_dependents(const NetNode& n, const std::string& why, TimeUs now, bool counts);
+  // An action waiting for its silent agent's word, by node.
+  struct Silent {
+    AgentId agent;
+    bool heard_again{false};
+  };
+  std::map<NodeId, Silent> silent_;
 
   ManagerOutputs& out_;
   FaultPolicy& faults_;

@@ -113,7 +113,9 @@ class Manager {
 
   // --- agents
   void on_report(const ActionReport& report, TimeUs now);
-  void on_agent_alive(AgentId agent, bool alive, TimeUs now);
+  // `back` (with alive): what the agent's latest status says of its action
+  // in flight, which waited for its word while it was silent.
+  void on_agent_alive(AgentId agent, bool alive, TimeUs now, const AgentReturn& back = {});
   void set_in_service(AgentId agent, bool in_service, TimeUs now);
 
   // Compares the current state with the agents' truth (like a tape

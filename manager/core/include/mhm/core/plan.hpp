@@ -63,6 +63,8 @@ class Plan {
   // Sends a node: it is in flight until its report or deadline; its task has started.
   void mark_sent(NodeId id, TimeUs now, TimeUs deadline);
   void set_estimate(NodeId id, TimeUs estimate) { net_.set_estimate(id, estimate); }
+  // A node in flight waits for its report until `deadline` (its agent fell silent).
+  void set_deadline(NodeId id, TimeUs deadline) { net_.set_deadline(id, deadline); }
   // A node reported done. Returns the delivery whose last Play or Connect it
   // was: its disc now plays to its post.
   std::optional<Task> complete(NodeId id);

@@ -49,6 +49,7 @@ class ProceduralNet {
   // Nodes waiting whose parents are all done, in the order they were added.
   const std::set<NodeId>& ready() const { return ready_; }
   void mark_sent(NodeId id, TimeUs now, TimeUs deadline);
+  void set_deadline(NodeId id, TimeUs deadline);
   void set_estimate(NodeId id, TimeUs estimate);
   // Removes a node reported done; its children lose a parent.
   void complete(NodeId id);

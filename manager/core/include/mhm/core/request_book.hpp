@@ -74,7 +74,9 @@ class RequestBook {
   void reached_playing(const Task& task, TimeUs now);
   // A fault withdrew the task (`task` as it was): its request goes back to a
   // list once, or fails with `why`.
-  void task_withdrawn(const Task& task, const std::string& why, TimeUs now);
+  // `counts`: a fault of the request's own action (tried once more); an
+  // agent leaving service, or an action before it failing, is not.
+  void task_withdrawn(const Task& task, const std::string& why, TimeUs now, bool counts = true);
   // A request still waiting in a list for a disc nobody can now promise ends
   // with the reason instead of waiting for ever (an audit can find the disc).
   void fail_waiting_for_uncertain(TimeUs now);

@@ -5,6 +5,7 @@
 
 #include <compare>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -102,6 +103,16 @@ struct ActionReport {
   AgentId agent{};
   bool ok{true};
   std::string reason;  // why it failed; empty on success
+};
+
+// What an agent heard again after a silence (its latest status) says of the
+// action it had in flight: under way, ended (its report may never arrive: a
+// link cut past the participant lease loses it), or neither.
+struct AgentReturn {
+  ActionId current{0};               // under way now (0: idle)
+  std::optional<ActionReport> last;  // its latest end of action
+  // A new process: what the old one did is in its record, not in its word.
+  bool restarted{false};
 };
 
 }  // namespace mhm::core

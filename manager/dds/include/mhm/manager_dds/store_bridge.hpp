@@ -37,6 +37,9 @@ class AgentTruth {
   // report, then its status, on two topics: a status still showing that
   // action in flight was written before the report, so it is behind.
   void ended(core::AgentId agent, core::ActionId id);
+  // What `agent`'s latest status says of its action in flight, as it comes
+  // back after a silence; whether it started again since is told once.
+  core::AgentReturn take_return(core::AgentId agent);
   // Agents whose latest status is behind their latest reports.
   std::set<core::AgentId> behind() const;
   // `base` with every agent's own part written over it, but those of `skip`.
@@ -53,6 +56,9 @@ class AgentTruth {
   core::PlantConfig cfg_;
   std::map<core::AgentId, wire::AgentStatus> latest_;
   std::map<core::AgentId, std::deque<core::ActionId>> ended_;  // the latest few per agent
+  // A process's count of ended actions only grows: one that shrinks is a new process.
+  std::map<core::AgentId, std::uint64_t> ends_counted_;
+  std::set<core::AgentId> restarted_;
 };
 
 }  // namespace mhm::manager_dds
