@@ -60,7 +60,7 @@ void FaultResponse::time_out(TimeUs now) {
 void FaultResponse::agent_lost(AgentId a, TimeUs now) {
   // A process gone and a link cut look the same from here, and a device
   // whose link is cut goes on: its action's end is its to tell once heard
-  // again (agent_back). Meanwhile its disc stays promised to its request,
+  // again (heard_from). Meanwhile its disc stays promised to its request,
   // and the rest of its work goes back to the planner.
   for (const NetNode& n : executor_.in_flight_on(a)) {
     silent_[n.action.id] = Silent{a};
@@ -71,7 +71,11 @@ void FaultResponse::agent_lost(AgentId a, TimeUs now) {
   take_out(a, OutOfService::Dead, "its process is gone (liveliness lost)", now);
 }
 
-std::optional<ActionReport> FaultResponse::agent_back(AgentId a, const AgentReturn& back, TimeUs now) {
+bool FaultResponse::awaits_word(AgentId a) const {
+  return std::any_of(silent_.begin(), silent_.end(), [&](const auto& s) { return s.second.agent == a; });
+}
+
+std::optional<ActionReport> FaultResponse::heard_from(AgentId a, const AgentReturn& back, TimeUs now) {
   std::optional<ActionReport> ended;
   for (auto it = silent_.begin(); it != silent_.end();) {
     const NodeId id = it->first;
@@ -95,8 +99,9 @@ std::optional<ActionReport> FaultResponse::agent_back(AgentId a, const AgentRetu
       plan_.set_deadline(id, now + (n->deadline - n->sent_at));
       it = silent_.erase(it);
     } else {
+      // Counted from the first status heard again, not from each one.
+      if (!it->second.heard_again) plan_.set_deadline(id, now + kNeverReachedAfter);
       it->second.heard_again = true;
-      plan_.set_deadline(id, now + kNeverReachedAfter);
       ++it;
     }
   }

@@ -246,12 +246,20 @@ void Manager::on_agent_alive(AgentId a, bool alive, TimeUs now, const AgentRetur
   if (alive) {
     // Its word on its action first, while it is still out of service: the
     // plan goes on from what it did before new work reaches it.
-    if (const auto ended = impl_->response.agent_back(a, back, now)) impl_->on_report(*ended, now);
+    if (const auto ended = impl_->response.heard_from(a, back, now)) impl_->on_report(*ended, now);
     impl_->response.bring_in(a, OutOfService::Dead, now);
   } else
     impl_->response.agent_lost(a, now);
   impl_->after_change(now);
 }
+
+void Manager::on_agent_status(AgentId a, const AgentReturn& status, TimeUs now) {
+  if (!impl_->response.awaits_word(a)) return;
+  if (const auto ended = impl_->response.heard_from(a, status, now)) impl_->on_report(*ended, now);
+  impl_->after_change(now);
+}
+
+bool Manager::awaits_word(AgentId a) const { return impl_->response.awaits_word(a); }
 
 void Manager::set_in_service(AgentId a, bool in, TimeUs now) {
   if (in)

@@ -123,6 +123,11 @@ void ManagerService::on_fact(const ManagerEvent& event, Clock::time_point steady
     const bool first = agents_.never_seen(heard->agent);
     changes = agents_.saw_status(heard->participant, heard->agent, heard->matched, steady_now);
     if (first) spdlog::debug("{} seen for the first time", core::to_string(heard->agent));
+    // Its word on an action that waited while it was silent.
+    if (!restarting() && manager_->awaits_word(heard->agent)) {
+      const core::AgentReturn word = truth_.take_return(heard->agent);
+      call(core_time(now_wall_), [&] { manager_->on_agent_status(heard->agent, word, core_time(now_wall_)); });
+    }
   } else if (const auto* lost = std::get_if<StatusLost>(&event)) {
     changes = agents_.status_lost(lost->participant);
   } else if (const auto* command = std::get_if<CommandReaderMatch>(&event)) {

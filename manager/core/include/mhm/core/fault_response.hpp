@@ -39,9 +39,12 @@ class FaultResponse {
   // `a` fell silent (its process gone, its link cut): out of service; its
   // action in flight waits for its word rather than being taken as lost.
   void agent_lost(AgentId a, TimeUs now);
-  // `a` is heard again: how its waiting action ended, if its status says
-  // (the caller applies it as the report), else it waits a little longer.
-  std::optional<ActionReport> agent_back(AgentId a, const AgentReturn& back, TimeUs now);
+  // `a` is heard again (each status of it, until its waiting action is
+  // settled): how that action ended, if its status says (the caller applies
+  // it as the report); else it is under way or, a little later, known never
+  // to have reached `a`.
+  std::optional<ActionReport> heard_from(AgentId a, const AgentReturn& back, TimeUs now);
+  bool awaits_word(AgentId a) const;
   void take_out(AgentId a, OutOfService reason, const std::string& why, TimeUs now);
   void bring_in(AgentId a, OutOfService reason, TimeUs now);
 

@@ -116,6 +116,9 @@ class Manager {
   // `back` (with alive): what the agent's latest status says of its action
   // in flight, which waited for its word while it was silent.
   void on_agent_alive(AgentId agent, bool alive, TimeUs now, const AgentReturn& back = {});
+  // Each status of an agent whose action in flight waits for its word.
+  void on_agent_status(AgentId agent, const AgentReturn& status, TimeUs now);
+  bool awaits_word(AgentId agent) const;
   void set_in_service(AgentId agent, bool in_service, TimeUs now);
 
   // Compares the current state with the agents' truth (like a tape
