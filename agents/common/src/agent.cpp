@@ -64,10 +64,13 @@ Agent::Agent(core::AgentId id, const core::PlantConfig& cfg, AgentOptions option
       node_(std::move(node)) {
   if (!options_.state_file.empty()) {
     bool loaded = false;
-    if (auto why = load_state(options_.state_file, id_, cfg, loop_.plant().truth, loaded))
+    wire::Report last;
+    if (auto why = load_state(options_.state_file, id_, cfg, loop_.plant().truth, last, loaded)) {
       log("state file ignored: " + *why);
-    else if (loaded)
+    } else if (loaded) {
+      loop_.resume(last);
       log("resumed from " + options_.state_file);
+    }
   }
   open_endpoints();
 }
@@ -262,23 +265,33 @@ void Agent::arm_from(AgentSignals& signals) {
 void Agent::flush() {
   Outbox out = loop_.take();
   for (const auto& line : out.log) log(line);
+  // The record before the reports: what the manager hears done is on disk
+  // for a restart to read back.
+  if (out.status_changed && !out.reports.empty()) save_record(current_status());
   for (const auto& r : out.reports)
     if (!report_writer_.write(r))
       log("report of action " + std::to_string(r.action().action_id()) + " could not be written");
   if (out.status_changed) publish_status();
 }
 
-void Agent::publish_status(bool force) {
+wire::AgentStatus Agent::current_status() const {
   wire::AgentActivity act = loop_.activity();
   act.matched = matched_;
-  const wire::AgentStatus s = wire::status_of(id_, loop_.plant().truth, act);
+  return wire::status_of(id_, loop_.plant().truth, act);
+}
+
+void Agent::save_record(const wire::AgentStatus& s) {
+  if (options_.state_file.empty() || (last_saved_ && same_record(s, *last_saved_))) return;
+  if (save_state(options_.state_file, s))
+    last_saved_ = s;
+  else
+    log("state file " + options_.state_file + " could not be written");
+}
+
+void Agent::publish_status(bool force) {
+  const wire::AgentStatus s = current_status();
   if (!force && last_status_ && s == *last_status_) return;
-  if (!options_.state_file.empty() && !(last_saved_ && same_record(s, *last_saved_))) {
-    if (save_state(options_.state_file, s))
-      last_saved_ = s;
-    else
-      log("state file " + options_.state_file + " could not be written");
-  }
+  save_record(s);
   if (!status_writer_.write(s)) log("status could not be written");
   last_status_ = s;
   status_written_ = Clock::now();

@@ -37,14 +37,23 @@ void FaultResponse::fault(const NetNode& n, const std::string& reason, bool time
 void FaultResponse::time_out(TimeUs now) {
   for (const NetNode& n : executor_.overdue(now)) {
     if (plan_.net().find(n.action.id) == nullptr) continue;  // an earlier fault withdrew it
-    executor_.release(n.action.agent);
     const auto silent = silent_.find(n.action.id);
     if (silent == silent_.end()) {
+      // Its agent's next status says how it stands (heard_from).
+      silent_[n.action.id] = Silent{.agent = n.action.agent, .heard_again = false, .overdue = true};
+      plan_.set_deadline(n.action.id, now + kSilenceBound);
+      out_.note(now, "action " + std::to_string(n.action.id) + " of " + to_string(n.action.agent) +
+                         " is overdue: waiting for its status");
+      continue;
+    }
+    executor_.release(n.action.agent);
+    const bool heard_again = silent->second.heard_again;
+    const bool overdue = silent->second.overdue;
+    silent_.erase(silent);
+    if (overdue && !heard_again) {
       fault(n, "timed out", true, now);
       continue;
     }
-    const bool heard_again = silent->second.heard_again;
-    silent_.erase(silent);
     if (!heard_again) {
       fault(n, "its agent was not heard again within " + std::to_string(kSilenceBound / 1'000'000) + " s", true, now);
       continue;
@@ -63,7 +72,7 @@ void FaultResponse::agent_lost(AgentId a, TimeUs now) {
   // again (heard_from). Meanwhile its disc stays promised to its request,
   // and the rest of its work goes back to the planner.
   for (const NetNode& n : executor_.in_flight_on(a)) {
-    silent_[n.action.id] = Silent{a};
+    silent_[n.action.id] = Silent{.agent = a, .heard_again = false, .overdue = false};
     plan_.set_deadline(n.action.id, now + kSilenceBound);
     out_.note(now, "action " + std::to_string(n.action.id) + " of " + to_string(a) + " waits for " + to_string(a) +
                        " to be heard again");
@@ -84,20 +93,31 @@ std::optional<ActionReport> FaultResponse::heard_from(AgentId a, const AgentRetu
       it = it->second.agent == a ? silent_.erase(it) : std::next(it);
       continue;
     }
-    if (back.restarted) {
-      // The old process may have done it or not: unknown, as a timeout.
-      const NetNode lost = *n;
-      it = silent_.erase(it);
-      executor_.release(a);
-      fault(lost, "its agent started again during the action", true, now);
-    } else if (back.last && back.last->id == id) {
+    if (back.last && back.last->id == id) {
       out_.note(now, to_string(a) + "'s status says how action " + std::to_string(id) + " ended");
       ended = back.last;
       it = silent_.erase(it);
+    } else if (back.current == id && it->second.overdue) {
+      // Still at it past its deadline: the device hangs.
+      const NetNode hung = *n;
+      it = silent_.erase(it);
+      executor_.release(a);
+      fault(hung, "timed out", true, now);
     } else if (back.current == id) {
       // Under way: its report comes on the link now up, as for any action.
       plan_.set_deadline(id, now + (n->deadline - n->sent_at));
       it = silent_.erase(it);
+    } else if (back.restarted) {
+      // A new process, whose record (written before each report leaves)
+      // does not hold this action's end: the old one died before ending it,
+      // and the device stands where the record says, as before the action.
+      const NetNode lost = *n;
+      it = silent_.erase(it);
+      executor_.release(a);
+      const std::string why = to_string(a) + " started again before it ended action " + std::to_string(id);
+      out_.note(now, why + ": planned again");
+      drop_with_dependents(lost, why, now, false);
+      homing_.recover(book_, now);
     } else {
       // Counted from the first status heard again, not from each one.
       if (!it->second.heard_again) plan_.set_deadline(id, now + kNeverReachedAfter);

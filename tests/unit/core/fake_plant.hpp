@@ -110,6 +110,9 @@ class FakePlant : public ManagerOutputs {
     return held;
   }
   bool busy(AgentId agent) const { return busy_.contains(agent); }
+  // The truth as before `agent`'s latest end (its process died before it
+  // wrote its record: the device stands as the record says).
+  void undo_last(AgentId agent) { truth_ = before_.at(agent); }
 
  private:
   struct Cut {
@@ -133,7 +136,7 @@ class FakePlant : public ManagerOutputs {
     if (fail_.erase(a.agent) > 0 || (a.disc == refused_disc_ && a.disc != kNoDisc)) {
       r.ok = false;
       r.reason = "injected failure";
-    } else if (auto err = truth_.apply(a)) {
+    } else if (before_.insert_or_assign(a.agent, truth_); auto err = truth_.apply(a)) {
       violation(to_string(a.agent) + " " + to_string(a.kind) + ": " + *err);
       r.ok = false;
       r.reason = *err;
@@ -168,6 +171,7 @@ class FakePlant : public ManagerOutputs {
   std::set<AgentId> hang_;
   std::set<ActionKind> lose_;
   std::map<AgentId, Cut> cut_;
+  std::map<AgentId, PlantState> before_;
   int reports_lost_{0};
   std::vector<std::string> violations_;
   std::vector<Action> sent_;

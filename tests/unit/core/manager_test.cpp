@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <random>
 
 #include "fake_plant.hpp"
@@ -489,14 +490,46 @@ TEST(AgentSilence, AnAgentNeverHeardAgainLeavesItsDiscUncertainAndTheRequestFail
   EXPECT_EQ(std::get<Rejection>(again).code, RejectReason::DiscUnavailable);
 }
 
-TEST(AgentSilence, AnAgentStartedAgainMeanwhileLeavesItsDiscUncertain) {
+TEST(AgentSilence, AReportLostWhileItsAgentIsHeardIsTakenFromItsNextStatus) {
+  Rig r;
+  const AgentId gripper = linear_element(2);
+  r.plant.lose_next_report(ActionKind::Pick);
+  const RequestId id = r.play("ana", 3, disc_in(2, 6));
+  for (int i = 0; i < 10000 && !r.manager.awaits_word(gripper); ++i) r.plant.advance(from_seconds(0.01));
+  ASSERT_TRUE(r.manager.awaits_word(gripper)) << "the pick's report is overdue";
+  ASSERT_EQ(r.plant.reports_lost(), 1);
+  const auto pick = std::find_if(r.plant.sent().rbegin(), r.plant.sent().rend(),
+                                 [&](const Action& a) { return a.agent == gripper && a.kind == ActionKind::Pick; });
+  ASSERT_NE(pick, r.plant.sent().rend());
+  r.manager.on_agent_status(
+      gripper, AgentReturn{.current = 0, .last = ActionReport{pick->id, gripper, true, ""}, .restarted = false},
+      r.plant.now());
+  EXPECT_FALSE(r.manager.awaits_word(gripper));
+  r.plant.run_all();
+  EXPECT_EQ(r.state(id), RequestState::Playing) << r.manager.request(id)->reason;
+  EXPECT_TRUE(r.manager.agent_in_service(gripper));
+}
+
+TEST(AgentSilence, AnAgentStartedAgainBeforeItsEndIsPlannedAgainFromItsRecord) {
   Silence s;
   (void)s.r.plant.heal(s.gripper);
+  // The fake device ended the pick, but the new process's record does not
+  // hold that end (killed before it): here the device is put back as the
+  // record says, as before the pick.
+  s.r.plant.undo_last(s.gripper);
   s.back(AgentReturn{.current = 0, .last = std::nullopt, .restarted = true});
   s.r.plant.run_all();
-  EXPECT_EQ(s.r.state(s.id), RequestState::Failed);
-  EXPECT_NE(s.r.manager.request(s.id)->reason.find("uncertain"), std::string::npos)
-      << s.r.manager.request(s.id)->reason;
+  EXPECT_EQ(s.r.state(s.id), RequestState::Playing) << s.r.manager.request(s.id)->reason;
+  EXPECT_TRUE(s.r.plant.violations().empty()) << s.r.plant.violations().front();
+}
+
+TEST(AgentSilence, AnAgentStartedAgainWhoseRecordHoldsTheEndGoesOnFromIt) {
+  Silence s;
+  const std::vector<ActionReport> lost = s.r.plant.heal(s.gripper);
+  ASSERT_EQ(lost.size(), 1u);
+  s.back(AgentReturn{.current = 0, .last = lost.back(), .restarted = true});
+  s.r.plant.run_all();
+  EXPECT_EQ(s.r.state(s.id), RequestState::Playing) << s.r.manager.request(s.id)->reason;
 }
 
 }  // namespace

@@ -52,6 +52,12 @@ TEST_F(PartsTest, AFailedActionPlansItsRequestAgain) {
 TEST_F(PartsTest, AMissingReportTakesTheAgentOutOfServiceAndPlansTheRequestAgain) {
   const NetNode n = deliver_and_send();  // the gripper's move to the shelf: no disc in hand
   response.time_out(executor.next_deadline());
+  // Its report may be lost: the agent's next status says how it stands.
+  EXPECT_TRUE(service.in_service(n.action.agent));
+  EXPECT_TRUE(response.awaits_word(n.action.agent));
+  // Still at it past its deadline: it hangs.
+  EXPECT_FALSE(response.heard_from(n.action.agent,
+                                   AgentReturn{.current = n.action.id, .last = std::nullopt, .restarted = false}, 0));
   EXPECT_FALSE(service.in_service(n.action.agent));
   EXPECT_FALSE(faults.uncertain(5));
   EXPECT_EQ(out.statuses.back().state, RequestState::Queued);

@@ -79,6 +79,8 @@ class AgentLoop {
   // to us, so their parts are learnt again from their statuses, as at a
   // start, and no interlock from before is held.
   void forget_peers();
+  // A restart read its latest end of action back from its record.
+  void resume(const wire::Report& last_report) { activity_.last_report = last_report; }
 
   // --- what to do
   // When tick() is next due; none: only on an event.

@@ -2,7 +2,9 @@
 // The simulated hardware's own record: real hardware knows what
 // its gripper holds and where it stands after a power cycle; a simulated
 // agent killed with SIGKILL would not. With --state-file the agent writes its
-// own part of the plant after every change and reads it back at start.
+// own part of the plant after every change and reads it back at start,
+// with its latest end of action; the record is written before the report
+// leaves, so a restart never reads a record behind what the manager heard.
 
 #include <optional>
 #include <string>
@@ -21,9 +23,11 @@ bool save_state(const std::string& path, const wire::AgentStatus& status);
 // a status that changed only in its activity or matches needs no new file.
 bool same_record(const wire::AgentStatus& a, const wire::AgentStatus& b);
 
-// Reads the file back into `truth`. nullopt when there is no file (a first
-// start); an error text when it cannot be used (then `truth` is unchanged).
+// Reads the file back into `truth`, and the latest end of action the agent
+// reported into `last_report` (so a restarted agent still tells how its last
+// action ended). nullopt when there is no file (a first start); an error
+// text when it cannot be used (then nothing is changed).
 std::optional<std::string> load_state(const std::string& path, core::AgentId agent, const core::PlantConfig& cfg,
-                                      core::PlantState& truth, bool& loaded);
+                                      core::PlantState& truth, wire::Report& last_report, bool& loaded);
 
 }  // namespace mhm::agents

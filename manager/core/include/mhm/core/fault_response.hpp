@@ -26,7 +26,10 @@ class FaultResponse {
 
   // Node `n` failed with `reason`, or (`timed_out`) its outcome is unknown.
   void fault(const NetNode& n, const std::string& reason, bool timed_out, TimeUs now);
-  // The actions whose report is overdue at `now` are faults of unknown outcome.
+  // An action whose report is overdue at `now` waits for its agent's next
+  // status (its report may be lost: a link cut past the participant lease
+  // loses it); one overdue again, or hung by that status, is a fault of
+  // unknown outcome.
   void time_out(TimeUs now);
   // A silent agent's action in flight waits this long for its word (a board
   // cut off for 30 s comes back within it); past it, its outcome is unknown.
@@ -59,6 +62,8 @@ class FaultResponse {
   struct Silent {
     AgentId agent;
     bool heard_again{false};
+    // Past its deadline while its agent was heard: lost report or hung device.
+    bool overdue{false};
   };
   std::map<NodeId, Silent> silent_;
 

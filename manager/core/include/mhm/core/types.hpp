@@ -111,7 +111,8 @@ struct ActionReport {
 struct AgentReturn {
   ActionId current{0};               // under way now (0: idle)
   std::optional<ActionReport> last;  // its latest end of action
-  // A new process: what the old one did is in its record, not in its word.
+  // A new process: `last` is from its record (written before each report
+  // leaves), and an action not ended there was never ended.
   bool restarted{false};
 };
 

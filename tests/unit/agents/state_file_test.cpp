@@ -1,0 +1,88 @@
+// The simulated device's record (--state-file): read back as written, its
+// latest end of action with it, so a restarted agent still tells how it ended.
+#include "mhm/agents/state_file.hpp"
+
+#include <unistd.h>
+
+#include <cstdio>
+#include <fstream>
+
+#include <gtest/gtest.h>
+
+#include "mhm/wire/agent_status.hpp"
+
+namespace mhm::agents {
+namespace {
+
+struct TempFile {
+  std::string path = "/tmp/mhm-state-test-" + std::to_string(::getpid()) + ".txt";
+  ~TempFile() { std::remove(path.c_str()); }
+};
+
+TEST(StateFile, TheRecordAndItsLatestEndOfActionAreReadBackAsWritten) {
+  const core::PlantConfig cfg;
+  const core::AgentId gripper = core::linear_element(1);
+  core::PlantState truth = core::PlantState::initial(cfg);
+  truth.put(6, core::gripper_place(1));
+  truth.set_gripper_level(1, 1);
+  core::Action pick;
+  pick.id = 4711;
+  pick.agent = gripper;
+  pick.kind = core::ActionKind::Pick;
+  pick.level = 1;
+  pick.place = core::shelf_place(1, 1);
+  pick.disc = 6;
+  pick.causes = {4700, 4702};
+  wire::AgentActivity activity;
+  activity.last_report = wire::to_wire(pick, core::ActionReport{pick.id, gripper, false, "pick: shelf jammed"});
+  const wire::AgentStatus saved = wire::status_of(gripper, truth, activity);
+  TempFile f;
+  ASSERT_TRUE(save_state(f.path, saved));
+
+  core::PlantState read = core::PlantState::initial(cfg);
+  wire::Report last;
+  bool loaded = false;
+  ASSERT_EQ(load_state(f.path, gripper, cfg, read, last, loaded), std::nullopt);
+  EXPECT_TRUE(loaded);
+  EXPECT_EQ(read.gripper(1), 6);
+  EXPECT_EQ(last, saved.last_report());
+  EXPECT_TRUE(same_record(saved, wire::status_of(gripper, read, [&] {
+    wire::AgentActivity a;
+    a.last_report = last;
+    return a;
+  }())));
+}
+
+TEST(StateFile, ARecordWithoutAnEndOfActionIsStillRead) {
+  const core::PlantConfig cfg;
+  TempFile f;
+  {
+    std::ofstream out(f.path);
+    out << "mhm-agent-state-1\n0 -1 0\n2 -1 0\n";
+  }
+  core::PlantState truth = core::PlantState::initial(cfg);
+  wire::Report last;
+  bool loaded = false;
+  EXPECT_EQ(load_state(f.path, core::player(2), cfg, truth, last, loaded), std::nullopt) << "a player's record";
+  EXPECT_TRUE(loaded);
+  EXPECT_EQ(last.action().action_id(), 0u);
+}
+
+TEST(StateFile, ATruncatedEndOfActionIsNamed) {
+  const core::PlantConfig cfg;
+  TempFile f;
+  {
+    std::ofstream out(f.path);
+    out << "mhm-agent-state-2\n0 -1 0\n2 -1 0\n17 2\n";
+  }
+  core::PlantState truth = core::PlantState::initial(cfg);
+  wire::Report last;
+  bool loaded = false;
+  const auto why = load_state(f.path, core::player(2), cfg, truth, last, loaded);
+  ASSERT_TRUE(why.has_value());
+  EXPECT_NE(why->find("latest end of action"), std::string::npos) << *why;
+  EXPECT_FALSE(loaded);
+}
+
+}  // namespace
+}  // namespace mhm::agents
