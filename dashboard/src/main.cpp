@@ -345,7 +345,7 @@ int run(const Options& o, const core::PlantConfig& cfg) {
 }  // namespace
 }  // namespace mhm::dashboard
 
-int main(int argc, char** argv) {
+static int dashboard_main(int argc, char** argv) {
   using namespace mhm;
   CLI::App app("mhm_dashboard: the plant live in a browser, its metrics, and the operator's actions");
   dashboard::Options o;
@@ -364,4 +364,10 @@ int main(int argc, char** argv) {
     return 2;
   }
   return dashboard::run(o, std::get<core::PlantConfig>(cfg));
+}
+
+// The client's participant is not deleted (mhm/wire/node.hpp, exit_process).
+int main(int argc, char** argv) {
+  mhm::wire::keep_participants_to_exit();
+  mhm::wire::exit_process(dashboard_main(argc, argv));
 }

@@ -5,9 +5,13 @@
 #include <netinet/in.h>
 #include <arpa/inet.h>
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <cctype>
+#include <cstdio>
 #include <iostream>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 
@@ -117,13 +121,20 @@ std::vector<std::string> own_addresses() {
 }
 
 // Discovery events of other participants into the LinkWatch (a Fast DDS
-// thread: it only records).
+// thread: it only records). A participant left to the end of the process
+// outlives its Node: detach() makes its events no one's.
 class Node::DiscoveryListener : public dds::DomainParticipantListener {
  public:
   explicit DiscoveryListener(Node& node) : node_(node) {}
+  void detach() {
+    std::lock_guard<std::mutex> lock(detach_mutex_);
+    detached_ = true;
+  }
   void on_participant_discovery(dds::DomainParticipant*,
                                 eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override {
     using Status = eprosima::fastrtps::rtps::ParticipantDiscoveryInfo::DISCOVERY_STATUS;
+    std::lock_guard<std::mutex> detach_lock(detach_mutex_);
+    if (detached_) return;
     std::ostringstream guid;
     guid << info.info.m_guid.guidPrefix;
     std::lock_guard<std::mutex> lock(node_.watch_mutex_);
@@ -144,6 +155,8 @@ class Node::DiscoveryListener : public dds::DomainParticipantListener {
 
  private:
   Node& node_;
+  std::mutex detach_mutex_;
+  bool detached_{false};
 };
 
 std::variant<std::unique_ptr<Node>, NodeError> Node::create(const NodeOptions& options) {
@@ -238,12 +251,105 @@ std::optional<NodeError> Node::choose_discovery(dds::DomainParticipantQos& qos) 
   return std::nullopt;
 }
 
-Node::Node(NodeOptions options) : options_(std::move(options)) {}
+// Ending a process. Fast DDS 2.9 can abort a process on an assertion
+// (PDP.cpp:1140, `GUID_t::unknown() != remote_participant->m_guid`) when a
+// peer's participant is removed on a receive thread, the one that takes the
+// peer's goodbye (the unregister that delete_participant sends), while the
+// event thread runs that peer's lease check: remove_remote_participant
+// cancels the timer and clears the record, but a check already triggered
+// still runs, on the cleared record. A plant that stops sent a goodbye from
+// each of its participants to every other (docs/RESULTS.md, "How the plant
+// stops"). Upstream has not fixed it, and Debian's build keeps assertions.
+// No goodbye, no race: a process ends without deleting its participant.
+// Its writers and readers are deleted first (close()), after their last
+// samples are acknowledged, so peers unmatch them at once and a process
+// started next with the same participant id is matched afresh; the
+// participant itself is dropped by each peer's lease 10 s later, on that
+// peer's event thread, where no check can race it. The process then ends
+// with _exit (static destructors would delete the participant): the kernel
+// takes back the sockets; with shared memory (--transport shm or default),
+// the segments stay in /dev/shm until `fastdds shm clean`, and a port
+// whose owner is gone is taken over by the next start (Fast DDS checks its
+// lock). A participant replaced while the process runs (Agent::rejoin) is
+// still deleted: its announcements would go on otherwise.
+namespace {
 
-Node::~Node() {
-  if (!participant_) return;
+struct LiveNodes {
+  std::mutex mutex;
+  std::set<Node*> nodes;
+  bool keep_participants{false};
+};
+
+LiveNodes& live_nodes() {
+  static auto* live = new LiveNodes;  // never destroyed: still used at exit
+  return *live;
+}
+
+}  // namespace
+
+void keep_participants_to_exit() {
+  auto& live = live_nodes();
+  std::lock_guard<std::mutex> lock(live.mutex);
+  live.keep_participants = true;
+}
+
+void exit_process(int code) {
+  {
+    auto& live = live_nodes();
+    std::lock_guard<std::mutex> lock(live.mutex);
+    live.keep_participants = true;
+    for (Node* node : live.nodes) node->close();
+  }
+  std::cout.flush();
+  std::clog.flush();
+  std::cerr.flush();
+  std::fflush(nullptr);
+  ::_exit(code);
+}
+
+Node::Node(NodeOptions options) : options_(std::move(options)) {
+  auto& live = live_nodes();
+  std::lock_guard<std::mutex> lock(live.mutex);
+  live.nodes.insert(this);
+}
+
+void Node::close() {
+  if (closed_ || !participant_) return;
+  closed_ = true;
+  const auto deadline = std::chrono::steady_clock::now() + kLastSamplesWait;
+  for (const auto& [partitions, publisher] : publishers_) {
+    std::vector<dds::DataWriter*> writers;
+    publisher->get_datawriters(writers);
+    for (dds::DataWriter* w : writers) {
+      const auto left =
+          std::chrono::duration_cast<std::chrono::nanoseconds>(deadline - std::chrono::steady_clock::now());
+      if (left.count() <= 0) break;
+      w->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(static_cast<std::int32_t>(left.count() / 1'000'000'000),
+                                                                 static_cast<std::uint32_t>(left.count() % 1'000'000'000)));
+    }
+  }
   // Readers first, so no listener runs while the rest goes.
   participant_->delete_contained_entities();
+  publishers_.clear();
+  subscribers_.clear();
+  topics_.clear();
+}
+
+Node::~Node() {
+  bool keep = false;
+  {
+    auto& live = live_nodes();
+    std::lock_guard<std::mutex> lock(live.mutex);
+    live.nodes.erase(this);
+    keep = live.keep_participants;
+  }
+  if (!participant_) return;
+  close();
+  if (keep) {
+    discovery_listener_->detach();
+    discovery_listener_.release();  // the participant's until the process ends
+    return;
+  }
   dds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
 }
 

@@ -356,5 +356,8 @@ int main(int argc, char** argv) {
   launcher.options = options;
   launcher.cfg = std::get<core::PlantConfig>(loaded);
   launcher.startup = std::chrono::milliseconds(static_cast<long>(startup_s * 1000));
-  return launcher.run(signal_fd, wire::node_options(common, "mhm_launch"));
+  // Its summary reader's participant is not deleted (mhm/wire/node.hpp,
+  // exit_process): its goodbye would reach every process still running.
+  wire::keep_participants_to_exit();
+  wire::exit_process(launcher.run(signal_fd, wire::node_options(common, "mhm_launch")));
 }

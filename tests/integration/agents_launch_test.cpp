@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <mutex>
 #include <optional>
 #include <regex>
 #include <set>
@@ -19,6 +20,8 @@
 #include <thread>
 #include <vector>
 
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <gtest/gtest.h>
 
 #include "eventually.hpp"
@@ -53,16 +56,41 @@ int processes_on_domain(int domain) {
   return count;
 }
 
+// The launcher's notes of processes that did not end with exit code 0
+// ("player/0 stopped (killed by signal 6 (Aborted))"), one a line.
+std::string unclean_ends(const std::string& log_text) {
+  static const std::regex note(R"(^mhm_launch +\| (\S+ (stopped|ended) \(.*\))$)");
+  std::string out;
+  std::istringstream in(log_text);
+  for (std::string line; std::getline(in, line);) {
+    std::smatch m;
+    if (std::regex_match(line, m, note)) out += m[1].str() + "\n";
+  }
+  return out;
+}
+
 // mhm_launch in a process group of its own (tests/support); its output goes
-// to `log`.
+// to `log`. A launch stopped by SIGTERM or SIGINT must stop every process
+// it started with exit code 0 (the launcher names any other end): the test
+// fails otherwise.
 class Launch {
  public:
   Launch(const std::vector<std::string>& args, const std::string& log)
-      : group_(fs::path(log).parent_path().string()), name_(fs::path(log).stem().string()) {
+      : group_(fs::path(log).parent_path().string()), name_(fs::path(log).stem().string()), log_(log) {
     fs::remove(log);  // this run's log only
     group_.start(name_, MHM_LAUNCH_BIN, args);
   }
-  void signal(int sig) { group_.signal(name_, sig); }
+  ~Launch() {
+    if (!stopped_ || !wait_exit(std::chrono::seconds(30))) return;  // a launcher left running fails in ProcessGroup
+    const std::string unclean = unclean_ends(read_text(log_));
+    EXPECT_EQ(unclean, "") << "processes of the launch did not end cleanly when stopped (" << log_ << ")";
+  }
+  Launch(const Launch&) = delete;
+  Launch& operator=(const Launch&) = delete;
+  void signal(int sig) {
+    if (sig == SIGTERM || sig == SIGINT) stopped_ = true;
+    group_.signal(name_, sig);
+  }
   // The exit code (128 + the signal when killed by one), if it ended within `within`.
   std::optional<int> wait_exit(std::chrono::milliseconds within) {
     const auto e = group_.wait_exit(name_, within);
@@ -73,6 +101,8 @@ class Launch {
  private:
   testing::ProcessGroup group_;
   std::string name_;
+  std::string log_;
+  bool stopped_{false};
 };
 
 std::vector<std::string> plant_args(int domain) {
@@ -216,9 +246,8 @@ TEST(Launch, WithAStateDirTheNextLaunchResumesTheLibraryAsItWas) {
     launch.signal(SIGTERM);  // stopped while the disc plays
     ASSERT_EQ(launch.wait_exit(30s), 0) << read_text("/tmp/mhm_launch_test_210a.log");
     // The manager with its store takes the signal on its own thread (not by
-    // the default action). Its exit status is not checked: Fast DDS 2.9 may
-    // abort a process on an assertion while it deletes its participant
-    // (docs/RESULTS.md, "Faults"), whatever the process does.
+    // the default action), and ends with exit code 0 like every process
+    // (checked when `launch` goes).
     const std::string text = read_text("/tmp/mhm_launch_test_210a.log");
     EXPECT_NE(text.find("signal 15: stopping"), std::string::npos) << text;
   }
@@ -318,6 +347,63 @@ TEST(Launch, TheConsoleShowsStateChangesNotTraffic) {
       start_lines, start_s, rate, stop_lines, in_90_s);
   EXPECT_LT(in_90_s, 100.0) << read_text(log);
   EXPECT_EQ(processes_on_domain(domain), 0);
+}
+
+// The participants of another process that appear and say goodbye
+// (REMOVED_PARTICIPANT: a participant deleted), as Fast DDS reports them.
+class Goodbyes : public wire::dds::DomainParticipantListener {
+ public:
+  void on_participant_discovery(wire::dds::DomainParticipant*,
+                                eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override {
+    using Status = eprosima::fastrtps::rtps::ParticipantDiscoveryInfo::DISCOVERY_STATUS;
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (info.status == Status::DISCOVERED_PARTICIPANT) ++discovered_;
+    if (info.status == Status::REMOVED_PARTICIPANT) said_goodbye_.push_back(info.info.m_participantName.to_string());
+  }
+  int discovered() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return discovered_;
+  }
+  std::vector<std::string> said_goodbye() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return said_goodbye_;
+  }
+
+ private:
+  std::mutex mutex_;
+  int discovered_{0};
+  std::vector<std::string> said_goodbye_;
+};
+
+// A plant's stop says no goodbye, so no process takes one: taking one
+// (removing the peer on a receive thread) races that peer's lease check and
+// can abort the process in Fast DDS 2.9 (mhm/wire/node.hpp, exit_process).
+// The peers are dropped by their leases instead, on each process's event
+// thread, and every process ends with exit code 0 (checked by Launch).
+TEST(Launch, AStopSaysNoGoodbyeThatCouldRaceALeaseCheck) {
+  const int domain = 229;
+  Goodbyes goodbyes;
+  auto* factory = wire::dds::DomainParticipantFactory::get_instance();
+  wire::dds::DomainParticipant* observer =
+      factory->create_participant(domain, wire::dds::PARTICIPANT_QOS_DEFAULT, &goodbyes, wire::dds::StatusMask::none());
+  ASSERT_NE(observer, nullptr);
+  {
+    Launch launch({MHM_PLANT_YAML, "--domain", std::to_string(domain), "--time-scale", "50"},
+                  "/tmp/mhm_launch_test_229.log");
+    core::PlantConfig cfg = std::get<core::PlantConfig>(core::load_plant_config(MHM_PLANT_YAML));
+    const int processes = wire::agent_count(cfg) + 2;  // the manager and the launcher's summary reader
+    ASSERT_TRUE(eventually([&] { return goodbyes.discovered() >= processes; }, 30s))
+        << goodbyes.discovered() << " of " << processes << " participants discovered";
+    // A client comes and goes while the plant runs: it says no goodbye either.
+    EXPECT_EQ(mhmctl(domain, {"status"}).code, 0);
+    launch.signal(SIGTERM);
+    ASSERT_EQ(launch.wait_exit(30s), 0) << read_text("/tmp/mhm_launch_test_229.log");
+  }
+  std::this_thread::sleep_for(1s);  // a late goodbye would be in by now
+  std::string names;
+  for (const auto& n : goodbyes.said_goodbye()) names += " " + n;
+  EXPECT_EQ(names, "") << "these participants were deleted (a goodbye each, to every process still running)";
+  factory->delete_participant(observer);  // nobody left to hear its goodbye
 }
 
 }  // namespace

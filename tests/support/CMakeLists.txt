@@ -3,6 +3,8 @@
 # end, and a domain of each test's own. Tests of real processes link it.
 add_library(mhm_test_support STATIC process_group.cpp logs.cpp)
 target_include_directories(mhm_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+# A process that does not end cleanly when stopped fails the running test.
+target_link_libraries(mhm_test_support PRIVATE GTest::gtest)
 if(TARGET mhmctl)
   target_compile_definitions(mhm_test_support PRIVATE MHM_MHMCTL_BIN="$<TARGET_FILE:mhmctl>")
 endif()

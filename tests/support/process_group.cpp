@@ -6,9 +6,13 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cstring>
 #include <functional>
 #include <stdexcept>
+#include <string>
 #include <thread>
+
+#include <gtest/gtest.h>
 
 namespace mhm::testing {
 namespace {
@@ -44,6 +48,17 @@ pid_t spawn(pid_t group, const std::string& out_path, const std::string& err_pat
   return pid;
 }
 
+// The last lines of a log, for a failure message.
+std::string tail_of(const std::string& text, std::size_t lines = 15) {
+  std::size_t at = text.size();
+  for (std::size_t n = 0; n <= lines && at > 0; ++n) {
+    const auto nl = text.rfind('\n', at - 1);
+    if (nl == std::string::npos) return text;
+    at = nl;
+  }
+  return text.substr(at + 1);
+}
+
 }  // namespace
 
 pid_t ProcessGroup::start(const std::string& name, const std::string& binary, const std::vector<std::string>& args) {
@@ -67,6 +82,14 @@ bool ProcessGroup::reap(Child& c, bool block) {
   if (::waitpid(c.pid, &status, block ? 0 : WNOHANG) != c.pid) return false;
   c.reaped = true;
   c.exit = WIFEXITED(status) ? ChildExit{WEXITSTATUS(status), 0} : ChildExit{-1, WTERMSIG(status)};
+  if (c.stopped && !c.test_kill && c.exit.code != 0) {
+    ADD_FAILURE() << c.name << " (pid " << c.pid << ") did not end cleanly when stopped: "
+                  << (c.exit.signal != 0 ? std::string("killed by signal ") + std::to_string(c.exit.signal) + " (" +
+                                               ::strsignal(c.exit.signal) + ")"
+                                         : "exit code " + std::to_string(c.exit.code))
+                  << "; its log: " << log_path(c.name) << "\n"
+                  << tail_of(read_text(log_path(c.name)));
+  }
   return true;
 }
 
@@ -87,12 +110,20 @@ bool ProcessGroup::running(const std::string& name) {
 }
 
 void ProcessGroup::signal(const std::string& name, int sig) {
-  if (Child* c = find(name); c != nullptr && !c->reaped) ::kill(c->pid, sig);
+  Child* c = find(name);
+  if (c == nullptr || c->reaped) return;
+  if (sig == SIGTERM || sig == SIGINT) c->stopped = true;
+  if (sig == SIGKILL || sig == SIGQUIT || sig == SIGABRT || sig == SIGSEGV) c->test_kill = true;
+  ::kill(c->pid, sig);
 }
 
 void ProcessGroup::stop_all(std::chrono::milliseconds grace) {
   if (group_ == 0) return;
+  // Who ended before the stop is not judged here.
+  for (auto& c : children_)
+    if (!reap(c, false)) c.stopped = true;
   ::kill(-group_, SIGTERM);
+  ::kill(-group_, SIGCONT);
   const auto deadline = Clock::now() + grace;
   const auto all_reaped = [&] {
     bool all = true;
@@ -100,6 +131,13 @@ void ProcessGroup::stop_all(std::chrono::milliseconds grace) {
     return all;
   };
   while (!all_reaped() && Clock::now() < deadline) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  for (auto& c : children_) {
+    if (!c.reaped && !c.test_kill)
+      ADD_FAILURE() << c.name << " (pid " << c.pid << ") did not end within " << grace.count()
+                    << " ms of SIGTERM (killed); its log: " << log_path(c.name) << "\n"
+                    << tail_of(read_text(log_path(c.name)));
+    c.test_kill = true;  // the SIGKILL below is ours, said once above
+  }
   ::kill(-group_, SIGKILL);
   for (auto& c : children_) reap(c, true);
   group_ = 0;

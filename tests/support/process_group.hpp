@@ -3,6 +3,11 @@
 // test process (PR_SET_PDEATHSIG), all share one process group, and the
 // group is stopped (SIGTERM, then SIGKILL) and reaped when the object goes,
 // whatever the test's outcome.
+// A process stopped by SIGTERM or SIGINT (stop_all, or signal()) must end
+// with exit code 0: any other end fails the running test, naming the
+// process, how it ended and its log. A process the test killed (SIGKILL,
+// SIGQUIT, SIGABRT, SIGSEGV) or that ended before it was stopped is the
+// test's to judge.
 
 #include <sys/types.h>
 
@@ -35,8 +40,9 @@ class ProcessGroup {
   void signal(const std::string& name, int sig);
   // How the named process ended, once it has, within `within`.
   std::optional<ChildExit> wait_exit(const std::string& name, std::chrono::milliseconds within);
-  // SIGTERM to the group, SIGKILL to what is left after `grace`, reap all.
-  void stop_all(std::chrono::milliseconds grace = std::chrono::milliseconds(2000));
+  // SIGTERM to the group (and SIGCONT, for a process the test froze),
+  // SIGKILL to what is left after `grace` (which fails the test), reap all.
+  void stop_all(std::chrono::milliseconds grace = std::chrono::milliseconds(5000));
 
   std::string log_path(const std::string& name) const { return log_dir_ + "/" + name + ".log"; }
   const std::string& log_dir() const { return log_dir_; }
@@ -46,7 +52,9 @@ class ProcessGroup {
     std::string name;
     pid_t pid{-1};
     bool reaped{false};
-    ChildExit exit{};  // once reaped
+    ChildExit exit{};       // once reaped
+    bool stopped{false};    // sent SIGTERM or SIGINT: must end with exit code 0
+    bool test_kill{false};  // killed by the test: its end is the test's to judge
   };
   Child* find(const std::string& name);
   bool reap(Child& c, bool block);

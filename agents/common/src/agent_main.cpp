@@ -102,7 +102,9 @@ int agent_main(int argc, char** argv, core::AgentKind kind) {
   AgentSignals signals;
   install_handlers(signals);
   Agent agent(id, plant, options, sim::make_device(id, plant), std::move(std::get<std::unique_ptr<wire::Node>>(node)));
-  return agent.run(signals);
+  // Every change is in the state file already: the process ends without
+  // deleting its participant (mhm/wire/node.hpp, exit_process).
+  wire::exit_process(agent.run(signals));
 }
 
 }  // namespace mhm::agents

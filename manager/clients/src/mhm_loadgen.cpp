@@ -430,7 +430,7 @@ std::optional<sim::Workload> workload_of(const Options& o) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+static int loadgen_main(int argc, char** argv) {
   CLI::App app{"mhm_loadgen: simulated users over DDS"};
   Options o;
   wire::add_common_options(app, o.common, wire::kAllFlags, false);
@@ -481,4 +481,10 @@ int main(int argc, char** argv) {
     print_text(s);
   }
   return 0;
+}
+
+// The client's participant is not deleted (mhm/wire/node.hpp, exit_process).
+int main(int argc, char** argv) {
+  mhm::wire::keep_participants_to_exit();
+  mhm::wire::exit_process(loadgen_main(argc, argv));
 }

@@ -253,7 +253,7 @@ int run_where(ManagerClient& client, const Options& o) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+static int mhmctl_main(int argc, char** argv) {
   CLI::App app{"mhmctl: requests and questions to mhm_manager"};
   app.require_subcommand(1);
   Options o;
@@ -301,4 +301,10 @@ int main(int argc, char** argv) {
   if (*audit) return run_simple(client, mhm::clients::audit_request(), o);
   if (*hint) return run_simple(client, mhm::clients::hint_of(o.user, o.post, o.disc), o);
   return run_where(client, o);
+}
+
+// The client's participant is not deleted (mhm/wire/node.hpp, exit_process).
+int main(int argc, char** argv) {
+  mhm::wire::keep_participants_to_exit();
+  mhm::wire::exit_process(mhmctl_main(argc, argv));
 }

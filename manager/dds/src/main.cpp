@@ -56,20 +56,24 @@ int main(int argc, char** argv) {
   options.restart_wait_us = 3 * mhm::wire::limits_for(cfg).liveliness_lease.count() * 1000;
   options.self = node.self();
   options.lease = mhm::wire::limits_for(cfg).liveliness_lease;
-  mhm::manager_dds::ManagerService service(cfg, node, options, std::move(store));
-  node.listen([&service](mhm::manager_dds::ManagerEvent e) { service.post(std::move(e)); });
+  auto service = std::make_unique<mhm::manager_dds::ManagerService>(cfg, node, options, std::move(store));
+  node.listen([&service](mhm::manager_dds::ManagerEvent e) { service->post(std::move(e)); });
 
   signals.on_signal([&service](int sig) {
     spdlog::info("signal {}: stopping", sig);
-    service.post(mhm::manager_dds::Shutdown{});
+    service->post(mhm::manager_dds::Shutdown{});
   });
   spdlog::info("mhm_manager: {} columns, {} discs, domain {}, transport {}, time scale {}", cfg.columns, cfg.discs,
                common.domain, common.transport, common.time_scale);
-  service.run();
+  service->run();
   signals.stop_waiting();  // before the service it posts to goes
   // The same for the DDS listeners: a late sample (an agent stopping with
   // us) would otherwise be posted to a service already destroyed, which
-  // aborted one manager after "signal 15: stopping" (docs/RESULTS.md).
-  std::get<std::unique_ptr<mhm::manager_dds::ManagerNode>>(made).reset();
-  return 0;
+  // aborted one manager after "signal 15: stopping" (docs/RESULTS.md). The
+  // last replies are acknowledged first (Node::close).
+  node.node().close();
+  service.reset();  // the store is closed
+  spdlog::shutdown();
+  // Without deleting the participant (mhm/wire/node.hpp, exit_process).
+  mhm::wire::exit_process(0);
 }

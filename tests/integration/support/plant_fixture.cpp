@@ -120,9 +120,12 @@ Plant::Plant(const std::string& test_name, PlantOptions options)
       processes_(dir_) {}
 
 Plant::~Plant() {
+  // The processes first: each must end with exit code 0 (ProcessGroup), and
+  // the goodbye of the test's own participants, deleted while the plant ran,
+  // could make one abort (mhm/wire/node.hpp, exit_process).
+  processes_.stop_all();
   client_.reset();
   truth_.reset();
-  processes_.stop_all();
   if (!std::getenv("MHM_KEEP_LOGS")) fs::remove_all(dir_);
 }
 

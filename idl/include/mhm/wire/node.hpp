@@ -44,6 +44,10 @@ inline constexpr int kMaxDomain = 232;
 // says why it is long); an agent stalled about this long joins again.
 inline constexpr std::chrono::seconds kParticipantLease{10};
 
+// How long Node::close() waits in all for the writers' last samples to be
+// acknowledged (a reader of a peer that stops with us never acknowledges).
+inline constexpr std::chrono::milliseconds kLastSamplesWait{500};
+
 struct NodeOptions {
   std::string name{"mhm"};  // participant name, for tools and logs
   int domain{0};            // 0 .. kMaxDomain
@@ -111,9 +115,21 @@ class Reader {
   dds::DataReader* reader_{nullptr};
 };
 
+// How a process of the plant ends (node.cpp, "Ending a process", says why):
+// from keep_participants_to_exit() on, a Node destroyed deletes its writers
+// and readers but leaves its participant to the end of the process, and
+// exit_process() closes every Node still there, flushes the standard
+// streams and ends the process with `code`, no participant deleted. A
+// process that replaces its participant while it runs (Agent::rejoin) does
+// so before either call: that old participant is deleted.
+void keep_participants_to_exit();
+[[noreturn]] void exit_process(int code);
+
 class Node {
  public:
   static std::variant<std::unique_ptr<Node>, NodeError> create(const NodeOptions& options);
+  // close(), then the participant is deleted (or, after
+  // keep_participants_to_exit(), left to the end of the process).
   ~Node();
   Node(const Node&) = delete;
   Node& operator=(const Node&) = delete;
@@ -134,6 +150,12 @@ class Node {
                    const Partitions& partitions = {}) {
     return Reader<T>(make_reader(topic_for<T>(topic), qos, listener, partitions));
   }
+
+  // Deletes every writer and reader, their listeners called no more, once
+  // each writer's samples are acknowledged by its matched readers or after
+  // kLastSamplesWait in all: peers unmatch them at once. Creating endpoints
+  // afterwards is misuse. Called again, it does nothing.
+  void close();
 
   const NodeOptions& options() const { return options_; }
   // How this participant discovers the others, for its log: "multicast",
@@ -167,6 +189,7 @@ class Node {
   class DiscoveryListener;
 
   NodeOptions options_;
+  bool closed_{false};
   std::string discovery_{"multicast"};
   std::mutex watch_mutex_;  // the discovery thread feeds watch_
   LinkWatch watch_;
