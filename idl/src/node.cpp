@@ -324,8 +324,9 @@ void Node::close() {
       const auto left =
           std::chrono::duration_cast<std::chrono::nanoseconds>(deadline - std::chrono::steady_clock::now());
       if (left.count() <= 0) break;
-      w->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(static_cast<std::int32_t>(left.count() / 1'000'000'000),
-                                                                 static_cast<std::uint32_t>(left.count() % 1'000'000'000)));
+      w->wait_for_acknowledgments(
+          eprosima::fastrtps::Duration_t(static_cast<std::int32_t>(left.count() / 1'000'000'000),
+                                         static_cast<std::uint32_t>(left.count() % 1'000'000'000)));
     }
   }
   // Readers first, so no listener runs while the rest goes.
