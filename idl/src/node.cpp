@@ -262,10 +262,10 @@ std::optional<NodeError> Node::choose_discovery(dds::DomainParticipantQos& qos) 
 // stops"). Upstream has not fixed it, and Debian's build keeps assertions.
 // No goodbye, no race: a process ends without deleting its participant.
 // Its writers and readers are deleted first (close()), after their last
-// samples are acknowledged, so peers unmatch them at once and a process
-// started next with the same participant id is matched afresh; the
-// participant itself is dropped by each peer's lease 10 s later, on that
-// peer's event thread, where no check can race it. The process then ends
+// samples are acknowledged, so peers unmatch them at once (the manager sees
+// an agent's orderly stop as before); the participant itself is dropped by
+// each peer's lease 10 s later, on that peer's event thread, where no check
+// can race it. The process then ends
 // with _exit (static destructors would delete the participant): the kernel
 // takes back the sockets; with shared memory (--transport shm or default),
 // the segments stay in /dev/shm until `fastdds shm clean`, and a port
