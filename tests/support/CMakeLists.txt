@@ -9,3 +9,5 @@ if(TARGET mhmctl)
   target_compile_definitions(mhm_test_support PRIVATE MHM_MHMCTL_BIN="$<TARGET_FILE:mhmctl>")
 endif()
 mhm_target(mhm_test_support)
+# Its own test: how it judges the ends of what it stops (shell children, no DDS).
+mhm_gtest(process_group_test LABEL unit SOURCES process_group_test.cpp LIBS mhm_test_support)

@@ -51,7 +51,8 @@ pid_t spawn(pid_t group, const std::string& out_path, const std::string& err_pat
 // The last lines of a log, for a failure message.
 std::string tail_of(const std::string& text, std::size_t lines = 15) {
   std::size_t at = text.size();
-  for (std::size_t n = 0; n <= lines && at > 0; ++n) {
+  for (std::size_t n = 0; n <= lines; ++n) {
+    if (at == 0) return text;
     const auto nl = text.rfind('\n', at - 1);
     if (nl == std::string::npos) return text;
     at = nl;
