@@ -214,7 +214,9 @@ std::vector<Section> sections_of(PlantConfig& c) {
        false,
        {{"policy", &c.planner.policy},
         {"timeout_factor", &c.planner.timeout_factor},
-        {"timeout_margin_s", &c.planner.timeout_margin_s}}},
+        {"timeout_margin_s", &c.planner.timeout_margin_s},
+        {"silence_bound_s", &c.planner.silence_bound_s},
+        {"never_reached_after_s", &c.planner.never_reached_after_s}}},
       {"users",
        false,
        {{"default_priority", &c.users.default_priority},
@@ -388,7 +390,9 @@ Failure Validator::check_planner() const {
     return fail("planner.policy", "unknown policy '" + policy + "' (known: " + known + ")");
   }
   if (auto f = at_least("planner.timeout_factor", cfg_.planner.timeout_factor, 1.0)) return f;
-  return at_least("planner.timeout_margin_s", cfg_.planner.timeout_margin_s, 0.0);
+  if (auto f = at_least("planner.timeout_margin_s", cfg_.planner.timeout_margin_s, 0.0)) return f;
+  if (auto f = at_least("planner.silence_bound_s", cfg_.planner.silence_bound_s, 1.0)) return f;
+  return at_least("planner.never_reached_after_s", cfg_.planner.never_reached_after_s, 0.5);
 }
 
 Failure Validator::check_users() const {

@@ -7,9 +7,17 @@
 
 namespace mhm::core {
 
-FaultResponse::FaultResponse(ManagerOutputs& out, FaultPolicy& faults, AgentService& service, Plan& plan,
-                             Executor& executor, RequestBook& book, Homing& homing)
-    : out_(out), faults_(faults), service_(service), plan_(plan), executor_(executor), book_(book), homing_(homing) {}
+FaultResponse::FaultResponse(const PlannerSpec& spec, ManagerOutputs& out, FaultPolicy& faults, AgentService& service,
+                             Plan& plan, Executor& executor, RequestBook& book, Homing& homing)
+    : silence_bound_(from_seconds(spec.silence_bound_s)),
+      never_reached_after_(from_seconds(spec.never_reached_after_s)),
+      out_(out),
+      faults_(faults),
+      service_(service),
+      plan_(plan),
+      executor_(executor),
+      book_(book),
+      homing_(homing) {}
 
 void FaultResponse::fault(const NetNode& n, const std::string& reason, bool timed_out, TimeUs now) {
   const AgentId agent = n.action.agent;
@@ -41,7 +49,7 @@ void FaultResponse::time_out(TimeUs now) {
     if (silent == silent_.end()) {
       // Its agent's next status says how it stands (heard_from).
       silent_[n.action.id] = Silent{.agent = n.action.agent, .heard_again = false, .overdue = true};
-      plan_.set_deadline(n.action.id, now + kSilenceBound);
+      plan_.set_deadline(n.action.id, now + silence_bound_);
       out_.note(now, "action " + std::to_string(n.action.id) + " of " + to_string(n.action.agent) +
                          " is overdue: waiting for its status");
       continue;
@@ -55,7 +63,7 @@ void FaultResponse::time_out(TimeUs now) {
       continue;
     }
     if (!heard_again) {
-      fault(n, "its agent was not heard again within " + std::to_string(kSilenceBound / 1'000'000) + " s", true, now);
+      fault(n, "its agent was not heard again within planner.silence_bound_s", true, now);
       continue;
     }
     // Nothing happened: its task and those after it are planned again.
@@ -73,7 +81,7 @@ void FaultResponse::agent_lost(AgentId a, TimeUs now) {
   // and the rest of its work goes back to the planner.
   for (const NetNode& n : executor_.in_flight_on(a)) {
     silent_[n.action.id] = Silent{.agent = a, .heard_again = false, .overdue = false};
-    plan_.set_deadline(n.action.id, now + kSilenceBound);
+    plan_.set_deadline(n.action.id, now + silence_bound_);
     out_.note(now, "action " + std::to_string(n.action.id) + " of " + to_string(a) + " waits for " + to_string(a) +
                        " to be heard again");
   }
@@ -120,7 +128,7 @@ std::optional<ActionReport> FaultResponse::heard_from(AgentId a, const AgentRetu
       homing_.recover(book_, now);
     } else {
       // Counted from the first status heard again, not from each one.
-      if (!it->second.heard_again) plan_.set_deadline(id, now + kNeverReachedAfter);
+      if (!it->second.heard_again) plan_.set_deadline(id, now + never_reached_after_);
       it->second.heard_again = true;
       ++it;
     }

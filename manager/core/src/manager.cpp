@@ -57,7 +57,7 @@ struct Manager::Impl {
                     .send_home = [this](TimeUs at) { homing.recover(book, at); }}),
         homing(cfg, out, planner, plan, low_level, routes, faults, &prefetcher.book()),
         book(cfg, out, users, stats, planner, plan, low_level, routes, faults, service, homing),
-        response(out, faults, service, plan, executor, book, homing),
+        response(cfg.planner, out, faults, service, plan, executor, book, homing),
         schedule(cfg, housekeeper, planner, plan, executor, service, low_level, popularity_of()) {}
 
   const PlantConfig cfg;

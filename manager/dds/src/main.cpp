@@ -29,6 +29,8 @@ int main(int argc, char** argv) {
   // The timeout margin absorbs transport and scheduling delays, which happen
   // in wall time: with a scaled plant it must stay that long in wall time.
   cfg.planner.timeout_margin_s *= common.time_scale;
+  cfg.planner.silence_bound_s *= common.time_scale;
+  cfg.planner.never_reached_after_s *= common.time_scale;
   mhm::manager_dds::StoreStart store;
   // Blocked in every thread (Fast DDS's and the store's included: so before
   // any is made) and taken on a thread of their own, so a Ctrl-C becomes an

@@ -47,10 +47,10 @@ TEST(StateFile, TheRecordAndItsLatestEndOfActionAreReadBackAsWritten) {
   EXPECT_EQ(read.gripper(1), 6);
   EXPECT_EQ(last, saved.last_report());
   EXPECT_TRUE(same_record(saved, wire::status_of(gripper, read, [&] {
-    wire::AgentActivity a;
-    a.last_report = last;
-    return a;
-  }())));
+                            wire::AgentActivity a;
+                            a.last_report = last;
+                            return a;
+                          }())));
 }
 
 TEST(StateFile, ARecordWithoutAnEndOfActionIsStillRead) {

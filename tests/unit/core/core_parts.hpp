@@ -46,7 +46,7 @@ struct CoreParts {
   RouteEstimator routes{cfg, timing, plan, service, faults, housekeeper, popular};
   Homing homing{cfg, out, planner, plan, low_level, routes, faults};
   RequestBook book{cfg, out, users, stats, planner, plan, low_level, routes, faults, service, homing};
-  FaultResponse response{out, faults, service, plan, executor, book, homing};
+  FaultResponse response{cfg.planner, out, faults, service, plan, executor, book, homing};
   HousekeepingSchedule schedule{cfg, housekeeper, planner, plan, executor, service, low_level, popular};
 
   // Commits the first pending macro action of disc `d`'s column as the

@@ -483,7 +483,7 @@ TEST(AgentSilence, ACommandThatNeverReachedItsAgentIsPlannedAgainAfterItsReturn)
 
 TEST(AgentSilence, AnAgentNeverHeardAgainLeavesItsDiscUncertainAndTheRequestFails) {
   Silence s;
-  s.r.plant.advance(FaultResponse::kSilenceBound);
+  s.r.plant.advance(from_seconds(s.r.cfg.planner.silence_bound_s));
   EXPECT_EQ(s.r.state(s.id), RequestState::Failed);
   const auto again = s.r.manager.play({"bob", 4, s.disc}, s.r.plant.now());
   ASSERT_TRUE(std::holds_alternative<Rejection>(again));

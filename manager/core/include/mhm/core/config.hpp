@@ -44,6 +44,13 @@ struct PlannerSpec {
   std::string policy{"spt_aging"};  // fifo | spt | spt_aging (docs/RESULTS.md, "The policy that wins")
   double timeout_factor{3.0};       // an action is missing after factor * estimate + margin
   double timeout_margin_s{2.0};
+  // A silent agent's action in flight waits this long for its word (a board
+  // cut off for 30 s comes back within it); past it, its outcome is unknown.
+  double silence_bound_s{60.0};
+  // Heard again, neither under way nor ended there: the command never reached
+  // it, which this long after its return is sure (resends come every 100 ms,
+  // a held command is refused within its cause bound).
+  double never_reached_after_s{3.0};
 };
 
 struct UsersSpec {

@@ -21,8 +21,9 @@ namespace mhm::core {
 
 class FaultResponse {
  public:
-  FaultResponse(ManagerOutputs& out, FaultPolicy& faults, AgentService& service, Plan& plan, Executor& executor,
-                RequestBook& book, Homing& homing);
+  // `spec`: the bounds of waiting for a silent agent's word.
+  FaultResponse(const PlannerSpec& spec, ManagerOutputs& out, FaultPolicy& faults, AgentService& service, Plan& plan,
+                Executor& executor, RequestBook& book, Homing& homing);
 
   // Node `n` failed with `reason`, or (`timed_out`) its outcome is unknown.
   void fault(const NetNode& n, const std::string& reason, bool timed_out, TimeUs now);
@@ -31,14 +32,6 @@ class FaultResponse {
   // loses it); one overdue again, or hung by that status, is a fault of
   // unknown outcome.
   void time_out(TimeUs now);
-  // A silent agent's action in flight waits this long for its word (a board
-  // cut off for 30 s comes back within it); past it, its outcome is unknown.
-  static constexpr TimeUs kSilenceBound = 60'000'000;
-  // Heard again, neither under way nor ended there: the command never reached
-  // it, which this long after its return is sure (resends come every 100 ms,
-  // a held command is refused within its cause bound).
-  static constexpr TimeUs kNeverReachedAfter = 3'000'000;
-
   // `a` fell silent (its process gone, its link cut): out of service; its
   // action in flight waits for its word rather than being taken as lost.
   void agent_lost(AgentId a, TimeUs now);
@@ -67,6 +60,8 @@ class FaultResponse {
   };
   std::map<NodeId, Silent> silent_;
 
+  TimeUs silence_bound_;
+  TimeUs never_reached_after_;
   ManagerOutputs& out_;
   FaultPolicy& faults_;
   AgentService& service_;
