@@ -38,6 +38,8 @@ class Agent::Listener : public dds::DataReaderListener, public dds::DataWriterLi
       agent_.on_reports(wire::Reader<wire::Report>(reader).take());
     else if (topic == wire::topics::kAgentStatus)
       agent_.on_statuses(wire::Reader<wire::AgentStatus>(reader).take());
+    else if (topic == wire::topics::kPlantState)
+      agent_.on_snapshots(wire::Reader<wire::PlantSnapshot>(reader).take());
   }
   void on_subscription_matched(dds::DataReader* reader, const dds::SubscriptionMatchedStatus& s) override {
     const auto& topic = reader->get_topicdescription()->get_name();
@@ -97,6 +99,9 @@ void Agent::open_endpoints() {
     status_reader_ = node_->reader<wire::AgentStatus>(wire::topics::kAgentStatus,
                                                       wire::qos::agent_status_reader(limits), listener_.get(), peers);
   }
+  // Whether the manager hears us, which our own matches cannot tell.
+  snapshot_reader_ =
+      node_->reader<wire::PlantSnapshot>(wire::topics::kPlantState, wire::qos::snapshot_reader(), listener_.get());
 }
 
 // After a stall longer than about the participant lease, the others may have
@@ -112,6 +117,7 @@ void Agent::rejoin(const AgentSignals& signals, const std::string& why) {
   command_reader_ = {};
   report_reader_ = {};
   status_reader_ = {};
+  snapshot_reader_ = {};
   node_.reset();  // no callback of its listeners after this
   {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -166,6 +172,12 @@ void Agent::on_statuses(std::vector<wire::AgentStatus> statuses) {
     if (s.kind() == static_cast<uint8_t>(id_.kind) && s.index() == id_.index) continue;
     enqueue(PeerStatus{std::move(s)});
   }
+}
+
+void Agent::on_snapshots(const std::vector<wire::PlantSnapshot>& snapshots) {
+  const wire::AgentRef me = wire::to_wire(id_);
+  for (const auto& s : snapshots)
+    enqueue(ManagerSaid{std::find(s.lost().begin(), s.lost().end(), me) != s.lost().end()});
 }
 
 void Agent::on_match(const dds::InstanceHandle_t& remote, Link link, int change) {
@@ -237,6 +249,8 @@ void Agent::handle(const Event& e, Clock::time_point now) {
     loop_.peer_report(r->action, r->ok, r->reason, now);
   else if (const auto* s = std::get_if<PeerStatus>(&e))
     loop_.peer_status(s->status, now);
+  else if (const auto* said = std::get_if<ManagerSaid>(&e))
+    manager_link_.snapshot(said->lists_us_lost, now);
   else
     handle(std::get<Match>(e));
   flush();

@@ -66,6 +66,7 @@ class Agent {
   void on_commands(std::vector<wire::Command> commands);
   void on_reports(std::vector<wire::Report> reports);
   void on_statuses(std::vector<wire::AgentStatus> statuses);
+  void on_snapshots(const std::vector<wire::PlantSnapshot>& snapshots);
   // Which of our endpoints matched (or lost) one of a remote participant's.
   enum class Link {
     CommandWriter,  // our command reader, its command writer
@@ -93,13 +94,17 @@ class Agent {
   struct PeerStatus {
     wire::AgentStatus status;
   };
+  // The manager's plant snapshot: does it list us as lost (ManagerLinkWatch)?
+  struct ManagerSaid {
+    bool lists_us_lost;
+  };
   // One of our endpoints matched (+1) or lost (-1) one of a participant's.
   struct Match {
     wire::Participant participant;
     Link link;
     int change;
   };
-  using Event = std::variant<Malformed, OwnCommand, PeerCommand, PeerReport, PeerStatus, Match>;
+  using Event = std::variant<Malformed, OwnCommand, PeerCommand, PeerReport, PeerStatus, ManagerSaid, Match>;
 
   class Listener;
 
@@ -132,7 +137,7 @@ class Agent {
   Clock::time_point status_written_{};           // refreshed every status_refresh()
   std::optional<wire::AgentStatus> last_saved_;  // what the --state-file holds
 
-  ManagerLinkWatch manager_link_{std::chrono::seconds(3)};  // a manager that reads us but no longer writes
+  ManagerLinkWatch manager_link_{std::chrono::seconds(3)};  // a manager that no longer writes, or hears, us
 
   std::unique_ptr<Listener> listener_;
   wire::Writer<wire::Report> report_writer_;
@@ -140,6 +145,7 @@ class Agent {
   wire::Reader<wire::Command> command_reader_;
   wire::Reader<wire::Report> report_reader_;
   wire::Reader<wire::AgentStatus> status_reader_;
+  wire::Reader<wire::PlantSnapshot> snapshot_reader_;
   std::unique_ptr<wire::Node> node_;  // last: destroyed first
 };
 
