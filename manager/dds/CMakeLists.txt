@@ -9,7 +9,7 @@ target_link_libraries(mhm_manager_protocol INTERFACE mhm_wire)
 
 add_library(mhm_manager_dds STATIC
   src/agent_directory.cpp src/request_handler.cpp src/manager_service.cpp src/snapshot.cpp src/manager_node.cpp
-  src/store_bridge.cpp src/service_store.cpp src/latency.cpp)
+  src/store_bridge.cpp src/service_store.cpp src/latency.cpp src/reply_book.cpp)
 target_include_directories(mhm_manager_dds PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(mhm_manager_dds PUBLIC mhm_manager_protocol mhm_core mhm_store mhm_wire spdlog::spdlog Threads::Threads)
 mhm_target(mhm_manager_dds)

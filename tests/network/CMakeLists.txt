@@ -40,6 +40,18 @@ mhm_bed_test(network_loss 63 peer 180 loss)
 mhm_bed_test(network_one_way 64 peer 240 oneway-out oneway-in audit)
 set_tests_properties(network_one_way PROPERTIES DISABLED TRUE)
 
+# mhm_chaos: random agent kills, manager kills and board link cuts under
+# load for a bounded time; fails when a request is lost (unanswered or
+# failed) or the audit is not clean. A short run here, a long one under soak.
+function(mhm_chaos_test name label domain seed duration timeout)
+  add_test(NAME ${name} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mhm_chaos.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR}
+    --duration ${duration} --seed ${seed} --domain ${domain})
+  set_tests_properties(${name} PROPERTIES LABELS ${label} TIMEOUT ${timeout} SKIP_RETURN_CODE 77
+    RESOURCE_LOCK mhm_whole_plant)
+endfunction()
+mhm_chaos_test(network_chaos network 67 7 45 420)
+mhm_chaos_test(network_chaos_soak soak 68 11 900 1500)
+
 # The boards' systemd units (deploy/) pass systemd-analyze verify.
 add_test(NAME deploy_systemd_units
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/systemd_units_test.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR})

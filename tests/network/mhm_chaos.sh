@@ -15,7 +15,7 @@ src=$(cd "$2" && pwd)
 shift 2
 duration=60
 seed=$$
-domain=65
+domain=67
 while [ $# -gt 0 ]; do
   case "$1" in
     --duration) duration=$2; shift 2 ;;

@@ -160,19 +160,32 @@ bool ManagerClient::wait_matched(const wire::Writer<T>& writer, Clock::time_poin
 }
 
 // Requests and hints share the client's sequence and the reply topic.
+// Unanswered, the same sample (client and sequence number) is sent again
+// every kResend until the deadline: a manager restarted meanwhile is a new
+// participant whose reader never had the first (a volatile sample), and a
+// reply may be lost with the manager that was writing it. The manager
+// answers a repeat as it answered the first (manager_dds::ReplyBook), so a
+// request is served once however often it is sent.
 template <class T>
 std::variant<wire::UserReply, NoAnswer> ManagerClient::send_and_wait(wire::Writer<T>& writer, T sample,
                                                                      Clock::duration timeout) {
+  constexpr auto kResend = std::chrono::seconds(1);
   const auto deadline = Clock::now() + timeout;
   if (!wait_matched(writer, deadline))
     return NoAnswer{"no manager found on domain " + std::to_string(node_->options().domain)};
   const std::uint64_t seq = next_seq_++;
   sample.client(name_);
   sample.seq(seq);
-  if (!writer.write(sample)) return NoAnswer{"the request could not be sent"};
+  bool sent = false;
   std::unique_lock lock(mutex_);
-  if (!changed_.wait_until(lock, deadline, [&] { return reply_by_seq_.count(seq) > 0; })) {
-    return NoAnswer{"the manager did not answer in time"};
+  const auto answered = [&] { return reply_by_seq_.count(seq) > 0; };
+  while (!answered()) {
+    if (Clock::now() >= deadline)
+      return NoAnswer{sent ? "the manager did not answer in time" : "the request could not be sent"};
+    lock.unlock();
+    sent = writer.write(sample) || sent;
+    lock.lock();
+    changed_.wait_until(lock, std::min(deadline, Clock::now() + kResend), answered);
   }
   auto reply = reply_by_seq_.at(seq);
   reply_by_seq_.erase(seq);

@@ -59,7 +59,9 @@ struct Options {
   std::uint64_t seed{1};
   std::string workload;
   bool json{false};
-  double timeout_s{5.0};
+  // Long enough for a manager's restart: an unanswered request is sent
+  // again meanwhile (ManagerClient), and lost only if no manager answers.
+  double timeout_s{30.0};
   Clock::duration timeout() const {
     return std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(timeout_s));
   }

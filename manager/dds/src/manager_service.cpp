@@ -28,6 +28,7 @@ ManagerService::ManagerService(const core::PlantConfig& cfg, WireSink& sink, Ser
     return;
   }
   store_outputs_ = std::make_unique<store::StoreOutputs>(static_cast<core::ManagerOutputs&>(*this), *store_.store);
+  for (const auto& given : store_.store->replies()) replies_.add(from_given(given));
   if (!store_.stored) start_fresh(wall_clock());  // a new store; else restart() once the agents are heard
 }
 
@@ -95,9 +96,7 @@ bool ManagerService::handle(const ManagerEvent& event, TimeUs wall_now) {
   } else if (const auto* request = std::get_if<wire::UserRequest>(&event)) {
     handle_request_event(*request, now);
   } else if (const auto* hint = std::get_if<wire::Hint>(&event)) {
-    wire::UserReply reply;
-    call(now, [&] { reply = handle_hint(*manager_, *hint, now); });
-    sink_.reply(reply);
+    answer_once(hint->client().to_string(), hint->seq(), now, [&] { return handle_hint(*manager_, *hint, now); });
   } else if (const auto* report = std::get_if<wire::Report>(&event)) {
     call(now, [&] { on_report(*report); });
   }
@@ -244,6 +243,10 @@ void ManagerService::publish_snapshot(TimeUs wall_now) {
     return std::nullopt;
   };
   wire::PlantSnapshot s = make_snapshot(*manager_, core_time(wall_now), starting);
+  // Told to the agents themselves: one that hears this while its own links
+  // look matched has a one-sided link (Agent, ManagerLinkWatch).
+  for (const core::AgentId a : all_agents(config_))
+    if (entered_.count(a) && !agents_.ready(a)) s.lost().push_back(wire::to_wire(a));
   const auto latency = [](const LatencyWindow& w) {
     wire::DispatchLatency l;
     l.samples(w.samples());

@@ -17,7 +17,8 @@ void ReplyBook::add(const wire::UserReply& reply) {
 }
 
 store::GivenReply to_given(const wire::UserReply& r) {
-  return {r.client().to_string(), r.seq(), r.ok(), r.code(), r.reason().to_string(), r.request_id(), r.text().to_string()};
+  return {r.client().to_string(), r.seq(), r.ok(), r.code(), r.reason().to_string(), r.request_id(),
+          r.text().to_string()};
 }
 
 wire::UserReply from_given(const store::GivenReply& g) {

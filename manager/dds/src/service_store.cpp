@@ -61,13 +61,35 @@ void ManagerService::wait_for_agents() {
 
 void ManagerService::handle_request_event(const wire::UserRequest& request, TimeUs now) {
   if (request.kind() == static_cast<std::uint8_t>(RequestKind::Audit)) {
-    sink_.reply(audit(request, now));
+    if (const auto* given = replies_.find(request.client().to_string(), request.seq())) return sink_.reply(*given);
+    const wire::UserReply reply = audit(request, now);
+    replies_.add(reply);  // an audit changes only what a second one would find again: not stored
+    sink_.reply(reply);
+    return;
+  }
+  answer_once(request.client().to_string(), request.seq(), now,
+              [&] { return handle_request(*manager_, request, now); });
+}
+
+void ManagerService::answer_once(const std::string& client, std::uint64_t seq, TimeUs now,
+                                 const std::function<wire::UserReply()>& produce) {
+  if (const auto* given = replies_.find(client, seq)) {
+    spdlog::debug("{}#{} sent again: answered as before", client, seq);
+    sink_.reply(*given);
     return;
   }
   // The reply leaves after the commit, like the statuses the call published.
   wire::UserReply reply;
-  call(now, [&] { reply = handle_request(*manager_, request, now); });
+  call(now, [&] {
+    reply = produce();
+    remember(reply);
+  });
   sink_.reply(reply);
+}
+
+void ManagerService::remember(const wire::UserReply& reply) {
+  replies_.add(reply);
+  if (store_outputs_) store_outputs_->store().reply_given(to_given(reply));
 }
 
 wire::UserReply ManagerService::audit(const wire::UserRequest& request, TimeUs now) {

@@ -42,6 +42,9 @@ CREATE TABLE IF NOT EXISTS users(user TEXT PRIMARY KEY, active INTEGER NOT NULL,
   disqualified_until INTEGER NOT NULL, disqualified_because TEXT NOT NULL, attempts BLOB);
 CREATE TABLE IF NOT EXISTS disqualifications(user TEXT NOT NULL, until INTEGER NOT NULL, because TEXT NOT NULL,
   PRIMARY KEY(user, until));
+CREATE TABLE IF NOT EXISTS replies(client TEXT NOT NULL, seq INTEGER NOT NULL, ok INTEGER NOT NULL,
+  code INTEGER NOT NULL, reason TEXT NOT NULL, request_id INTEGER NOT NULL, text TEXT NOT NULL,
+  PRIMARY KEY(client, seq));
 )";
 
 std::string shape_of(const core::PlantConfig& c) {
@@ -62,6 +65,7 @@ struct Store::Statements {
   Statement put_request, end_request;
   Statement put_user, delete_user, put_disqualification;
   Statement count_final, prune_final;
+  Statement put_reply, prune_replies;
 };
 
 Store::Store(Database db, std::string path, const core::PlantConfig& cfg, StoreOptions options)
@@ -212,6 +216,9 @@ void Store::prepare() {
   st_->delete_user = db_.prepare("DELETE FROM users WHERE user=?");
   st_->put_disqualification =
       db_.prepare("INSERT OR IGNORE INTO disqualifications(user, until, because) VALUES(?,?,?)");
+  st_->put_reply = db_.prepare(
+      "INSERT OR REPLACE INTO replies(client, seq, ok, code, reason, request_id, text) VALUES(?,?,?,?,?,?,?)");
+  st_->prune_replies = db_.prepare("DELETE FROM replies WHERE rowid <= (SELECT MAX(rowid) FROM replies) - ?");
   st_->count_final = db_.prepare("SELECT COUNT(*) FROM requests WHERE final=1");
   st_->prune_final = db_.prepare(
       "DELETE FROM requests WHERE final=1 AND id IN (SELECT id FROM requests WHERE final=1 ORDER BY id LIMIT ?)");
@@ -230,6 +237,7 @@ void Store::rollback() {
   open_ = false;
   ended_.clear();
   users_.clear();
+  replies_.clear();
   last_.reset();  // what the file holds is no longer known exactly: write all next time
 }
 
@@ -250,6 +258,7 @@ std::optional<StoreError> Store::commit(const PersistedState& state) {
   last_ = state;
   ended_.clear();
   users_.clear();
+  replies_.clear();
   return std::nullopt;
 }
 
@@ -259,9 +268,35 @@ void Store::request_changed(const RequestStatus& status) {
 
 void Store::user_changed(const core::UserRecord& record) { users_[record.user] = record; }
 
+void Store::reply_given(const GivenReply& reply) { replies_.push_back(reply); }
+
+std::vector<GivenReply> Store::replies() {
+  Statement get =
+      db_.prepare("SELECT client, seq, ok, code, reason, request_id, text FROM replies ORDER BY rowid DESC LIMIT ?");
+  get.bind(1, static_cast<std::int64_t>(options_.replies));
+  std::vector<GivenReply> out;
+  while (get.step()) {
+    out.push_back({get.text(0), static_cast<std::uint64_t>(get.integer(1)), get.integer(2) != 0,
+                   static_cast<int>(get.integer(3)), get.text(4), static_cast<std::uint64_t>(get.integer(5)),
+                   get.text(6)});
+  }
+  std::reverse(out.begin(), out.end());
+  return out;
+}
+
+bool Store::write_replies() {
+  for (const GivenReply& r : replies_) {
+    auto& put = st_->put_reply;
+    put.bind(1, r.client).bind(2, static_cast<std::int64_t>(r.seq)).bind(3, std::int64_t{r.ok ? 1 : 0});
+    put.bind(4, std::int64_t{r.code}).bind(5, r.reason).bind(6, static_cast<std::int64_t>(r.request_id));
+    if (!put.bind(7, r.text).run()) return false;
+  }
+  return true;
+}
+
 bool Store::write(const PersistedState& s) {
   return write_plant(s.plant, s.uncertain) && write_statistics(s.statistics) && write_requests(s.requests) &&
-         write_users(s.users) && write_meta(s) && prune();
+         write_users(s.users) && write_replies() && write_meta(s) && prune();
 }
 
 bool Store::write_plant(const PlantState& p, const std::vector<DiscId>& uncertain) {
@@ -367,6 +402,7 @@ bool Store::write_meta(const PersistedState& s) {
 
 bool Store::prune() {
   if (commits_ % 1000 != 999) return true;
+  if (!st_->prune_replies.bind(1, static_cast<std::int64_t>(options_.replies)).run()) return false;
   std::int64_t n = 0;
   if (st_->count_final.step()) n = st_->count_final.integer(0);
   st_->count_final.reset();

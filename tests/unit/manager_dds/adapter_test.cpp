@@ -1,7 +1,8 @@
 // The DDS adapter without DDS: ManagerService driven by hand with a fake
 // WireSink. Every request gets one reply; a malformed sample is answered
-// Malformed and never reaches the core; agents enter service only once
-// ready; final statuses are forgotten after a while.
+// Malformed and never reaches the core; a request sent again is answered as
+// before and served once, across a restart too; agents enter service only
+// once ready; final statuses are forgotten after a while.
 
 #include <algorithm>
 #include <chrono>
@@ -9,11 +10,13 @@
 #include <gtest/gtest.h>
 
 #include "mhm/manager_dds/manager_service.hpp"
+#include "mhm/manager_dds/store_bridge.hpp"
 #include "mhm/manager_dds/protocol.hpp"
 #include "mhm/manager_dds/snapshot.hpp"
 #include "mhm/wire/agent_status.hpp"
 #include "mhm/wire/convert.hpp"
 #include "mhm/wire/partitions.hpp"
+#include "temp_dir.hpp"
 
 namespace mhm::manager_dds {
 namespace {
@@ -36,10 +39,13 @@ TimeUs wall_now() {
       .count();
 }
 
+// Each a request of its own (a sequence number of its own): the same one
+// twice is a repeat (ReplyBook).
 wire::UserRequest request(RequestKind kind, const std::string& user, int post, int disc) {
+  static std::uint64_t next_seq = 1000;
   wire::UserRequest r;
   r.client("test");
-  r.seq(1);
+  r.seq(next_seq++);
   r.kind(static_cast<std::uint8_t>(kind));
   r.user(user);
   r.post(post);
@@ -197,6 +203,94 @@ TEST_F(AdapterTest, AnAuditDoesNotCompareAnAgentWhoseStatusIsOlderThanItsReport)
                   t_);  // the status after the report
   audit.seq(2);
   EXPECT_EQ(ask(audit).text().to_string().find(behind), std::string::npos);
+}
+
+// A client that heard no answer sends the same request again (the manager
+// restarted, or the reply was lost): the same answer, one request served.
+TEST_F(AdapterTest, ARequestSentAgainIsAnsweredAsBeforeAndServedOnce) {
+  every_agent_seen();
+  const auto play = request(RequestKind::Play, "ann", 1, 2);
+  const auto first = ask(play);
+  ASSERT_TRUE(first.ok()) << first.reason().to_string();
+  const std::size_t commands = sink_.commands.size();
+  const auto again = ask(play);
+  EXPECT_TRUE(again.ok()) << "not refused as a second play of a user already served: " << again.reason().to_string();
+  EXPECT_EQ(again.request_id(), first.request_id());
+  EXPECT_EQ(again.seq(), play.seq());
+  EXPECT_EQ(service_.manager().requests().size(), 1u);
+  EXPECT_EQ(sink_.commands.size(), commands) << "nothing sent for the repeat";
+  // A stop sent twice stops once; the second is not "not listening".
+  const auto stop = request(RequestKind::Stop, "ann", -1, -1);
+  const auto stopped = ask(stop);
+  ASSERT_TRUE(stopped.ok()) << stopped.reason().to_string();
+  EXPECT_TRUE(ask(stop).ok());
+  // Another client's request with the same number is its own.
+  auto other = request(RequestKind::Play, "bob", 3, 7);
+  other.client("another");
+  other.seq(play.seq());
+  const auto bob = ask(other);
+  ASSERT_TRUE(bob.ok()) << bob.reason().to_string();
+  EXPECT_NE(bob.request_id(), first.request_id());
+}
+
+// With a store the answers are kept with their effect: a manager restarted
+// on it answers a repeat as its predecessor did.
+TEST(AdapterStore, ARepeatAfterARestartIsAnsweredAsBefore) {
+  testing::TempDir dir;
+  const core::PlantConfig cfg;
+  const std::string db = dir.file("mhm.db");
+  auto play = request(RequestKind::Play, "ann", 1, 2);
+  wire::UserReply first;
+  {
+    auto opened = open_store(db, cfg);
+    ASSERT_TRUE(std::holds_alternative<StoreStart>(opened));
+    FakeSink sink;
+    ServiceOptions o;
+    o.agents_start_unknown = false;  // every agent in service: the play is accepted at once
+    ManagerService service(cfg, sink, o, std::move(std::get<StoreStart>(opened)));
+    service.handle(play, wall_now());
+    ASSERT_EQ(sink.replies.size(), 1u);
+    first = sink.replies.back();
+    ASSERT_TRUE(first.ok()) << first.reason().to_string();
+  }  // killed: its reply may never have left
+  auto opened = open_store(db, cfg);
+  ASSERT_TRUE(std::holds_alternative<StoreStart>(opened));
+  ASSERT_TRUE(std::get<StoreStart>(opened).stored);
+  FakeSink sink;
+  ServiceOptions o;
+  o.agents_start_unknown = false;
+  ManagerService service(cfg, sink, o, std::move(std::get<StoreStart>(opened)));
+  service.restart(wall_now());
+  service.handle(play, wall_now());
+  ASSERT_EQ(sink.replies.size(), 1u);
+  EXPECT_TRUE(sink.replies.back().ok()) << sink.replies.back().reason().to_string();
+  EXPECT_EQ(sink.replies.back().request_id(), first.request_id());
+  EXPECT_EQ(service.manager().requests().size(), 1u) << "carried over, not served again";
+}
+
+TEST(ReplyBook, KeepsTheLatestAnswersByClientAndSequence) {
+  ReplyBook book(2);
+  const auto reply = [](const std::string& client, std::uint64_t seq, std::uint64_t id) {
+    wire::UserReply r;
+    r.client(client);
+    r.seq(seq);
+    r.ok(true);
+    r.request_id(id);
+    return r;
+  };
+  book.add(reply("a", 1, 10));
+  book.add(reply("b", 1, 11));
+  ASSERT_NE(book.find("a", 1), nullptr);
+  EXPECT_EQ(book.find("a", 1)->request_id(), 10u);
+  EXPECT_EQ(book.find("b", 1)->request_id(), 11u);
+  EXPECT_EQ(book.find("a", 2), nullptr);
+  book.add(reply("a", 2, 12));
+  EXPECT_EQ(book.find("a", 1), nullptr) << "the oldest goes first";
+  EXPECT_EQ(book.size(), 2u);
+  const auto back = from_given(to_given(reply("c", 7, 13)));
+  EXPECT_EQ(back.client().to_string(), "c");
+  EXPECT_EQ(back.seq(), 7u);
+  EXPECT_EQ(back.request_id(), 13u);
 }
 
 TEST_F(AdapterTest, FinalStatusesAreForgottenAfterAWhile) {

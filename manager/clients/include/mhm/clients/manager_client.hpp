@@ -46,7 +46,9 @@ class ManagerClient {
 
   // Sends one request and waits for its reply. Waits first (within the same
   // deadline) for the manager's request reader and reply writer to match,
-  // so the reply of a volatile topic cannot be missed.
+  // so the reply of a volatile topic cannot be missed. Unanswered, the same
+  // request is sent again each second until the timeout (a manager that
+  // restarted meanwhile never had it), and answered once.
   std::variant<wire::UserReply, NoAnswer> call(wire::UserRequest request, Clock::duration timeout);
   // Sends one hint and waits for the manager's answer (accepted, or refused with the reason).
   std::variant<wire::UserReply, NoAnswer> call(wire::Hint hint, Clock::duration timeout);

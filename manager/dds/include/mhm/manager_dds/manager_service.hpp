@@ -14,6 +14,7 @@
 // statuses, then reconciles.
 
 #include <deque>
+#include <functional>
 #include <map>
 #include <memory>
 #include <optional>
@@ -25,6 +26,7 @@
 #include "mhm/manager_dds/agent_directory.hpp"
 #include "mhm/manager_dds/event_queue.hpp"
 #include "mhm/manager_dds/latency.hpp"
+#include "mhm/manager_dds/reply_book.hpp"
 #include "mhm/manager_dds/store_bridge.hpp"
 #include "mhm/store/store_outputs.hpp"
 
@@ -119,6 +121,7 @@ class ManagerService : private core::ManagerOutputs {
   // Builds the Manager from the stored state and the statuses heard so far.
   void restart(TimeUs wall_now);
   const AgentTruth& agents_truth() const { return truth_; }
+  const ReplyBook& replies() const { return replies_; }
   std::size_t remembered_final() const { return finished_.size(); }
 
  private:
@@ -132,6 +135,12 @@ class ManagerService : private core::ManagerOutputs {
   void on_readiness(const std::vector<Readiness>& changes, TimeUs wall_now);
   void mark_agents_unknown(TimeUs now);
   void handle_request_event(const wire::UserRequest& request, TimeUs now);
+  // A request or a hint answered once: a repeat gets the answer given
+  // before (ReplyBook); `produce` runs only for a new one, in one Manager
+  // call, its answer kept with its effect.
+  void answer_once(const std::string& client, std::uint64_t seq, TimeUs now,
+                   const std::function<wire::UserReply()>& produce);
+  void remember(const wire::UserReply& reply);
   wire::UserReply audit(const wire::UserRequest& request, TimeUs now);
   void wait_for_agents();
   void start_fresh(TimeUs wall_now);
@@ -188,6 +197,7 @@ class ManagerService : private core::ManagerOutputs {
   std::deque<ManagerEvent> deferred_;          // arrived while restarting
   std::vector<Readiness> deferred_readiness_;  // changed while restarting
   std::unique_ptr<core::Manager> manager_;
+  ReplyBook replies_;
   std::deque<Finished> finished_;
   std::optional<core::ManagerSnapshot> last_snapshot_;
   TimeUs last_snapshot_wall_{-1};

@@ -31,6 +31,19 @@ struct StoreError {
 
 struct NoState {};  // a new store: nothing to restart from
 
+// The manager's answer to one request of a client (its name and sequence
+// number): a request sent again, after a restart or a lost reply, is the
+// same request and gets the same answer, never a second service.
+struct GivenReply {
+  std::string client;
+  std::uint64_t seq{0};
+  bool ok{false};
+  int code{0};
+  std::string reason;
+  std::uint64_t request_id{0};
+  std::string text;
+};
+
 using Loaded = std::variant<NoState, core::PersistedState, StoreError>;
 
 struct StoreOptions {
@@ -45,6 +58,9 @@ struct StoreOptions {
   // meet a commit: rarely, so its cost is shared by many commits; the WAL
   // grows some 10-20 KB a commit meanwhile.
   std::chrono::milliseconds checkpoint_period{10'000};
+  // The latest answers kept (GivenReply); a client sends a request again
+  // within seconds, so these cover minutes of requests.
+  std::size_t replies{4096};
 };
 
 class Store {
@@ -66,6 +82,10 @@ class Store {
   // Hooks (StoreOutputs calls them); what they give is written at the next commit.
   void request_changed(const core::RequestStatus& status);
   void user_changed(const core::UserRecord& record);
+  // The answer of the request the open transaction handles, kept with its effect.
+  void reply_given(const GivenReply& reply);
+  // The latest `StoreOptions::replies` answers, oldest first.
+  std::vector<GivenReply> replies();
 
   // --- for operators and tests
   std::optional<core::RequestStatus> request(core::RequestId id);  // final ones too, while in history
@@ -86,6 +106,7 @@ class Store {
   bool write_meta(const core::PersistedState& s);
   bool write_users(const std::vector<core::UserRecord>& all);
   bool write_user(const core::UserRecord& r);
+  bool write_replies();
   bool prune();
   std::optional<StoreError> failed(const std::string& what);
 
@@ -99,6 +120,7 @@ class Store {
   std::optional<core::PersistedState> last_;
   std::map<core::RequestId, core::RequestStatus> ended_;  // final statuses seen in this transaction
   std::map<core::UserId, core::UserRecord> users_;        // user records changed in this transaction
+  std::vector<GivenReply> replies_;                       // answers given in this transaction
   struct Statements;
   std::unique_ptr<Statements> st_;
   class Checkpointer;
