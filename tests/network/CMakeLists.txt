@@ -32,13 +32,18 @@ mhm_bed_test(network_discovery_server 62 server 180 serve audit)
 # No audit after it: a disc whose recovery failed 3 times in a row under the
 # loss can be left uncertain (docs/RESULTS.md, "Across a network").
 mhm_bed_test(network_loss 63 peer 180 loss)
-# A board's link lost one way, each way, past the participant lease. Known
-# broken (docs/RESULTS.md, "Across a network"): after board a was not heard
-# for 15 s the manager may never hear it again. Disabled until mended, so
-# that the label stays green; run it by hand:
-#   flock /tmp/mhm-dds.lock bash tests/network/plant_bed_test.sh build . 64 peer oneway-out oneway-in audit
-mhm_bed_test(network_one_way 64 peer 240 oneway-out oneway-in audit)
-set_tests_properties(network_one_way PROPERTIES DISABLED TRUE)
+# A board's link lost one way, each way, for 15 s (past the participant
+# lease) under load: detected (its agents out of service) and every agent
+# back in service after the link's return, without a restart (the agents
+# join again as new participants: ManagerLinkWatch, wire::LinkWatch).
+mhm_bed_test(network_one_way 64 peer 240 oneway-out oneway-in)
+# The same, and nothing lost through it. Known to fail: as with a cut both
+# ways, the actions in flight on the board time out and an audit finds discs
+# where the manager does not have them (docs/RESULTS.md, "Across a
+# network"). Disabled until mended; by hand:
+#   flock /tmp/mhm-dds.lock bash tests/network/plant_bed_test.sh build . 69 peer oneway-out oneway-in audit
+mhm_bed_test(network_one_way_nothing_lost 69 peer 240 oneway-out oneway-in audit)
+set_tests_properties(network_one_way_nothing_lost PROPERTIES DISABLED TRUE)
 
 # mhm_chaos: random agent kills, manager kills and board link cuts under
 # load for a bounded time; fails when a request is lost (unanswered or

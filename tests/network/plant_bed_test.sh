@@ -82,7 +82,7 @@ cut_both() {
 
 board_a_agents="linear_element/0 linear_element/1 linear_element/2 linear_element/3 linear_element/4 carousel"
 one_way() {
-  local dir=$1 cut healed agent back last=0
+  local dir=$1 cut healed agent back out last=0
   start_load "oneway-$dir" 40
   sleep 3
   cut=$(now_ms)
@@ -92,7 +92,12 @@ one_way() {
   healed=$(now_ms)
   wait_status '"out_of_service":\[\]' 20 || fail "one way ($dir): not every agent back 20 s after the link returned: $(status_json)"
   finish_load "oneway-$dir"
-  grep -a "joining again" "$logs/a.log" | sort | uniq -c | sed 's/^/  /' || true
+  grep -a "joining again" "$logs/a.log" | sed -E 's/[0-9]+ ms/N ms/; s/[0-9a-f.]{20,}/P/' | sort | uniq -c | sed 's/^/  /' || true
+  # Detected: the manager took board a's agents out (it cannot hear them, or
+  # their links with it are gone).
+  out=$(log_time_after "linear_element/0 out of service" "$cut")
+  [ -n "$out" ] || fail "one way ($dir): the manager never took linear_element/0 out of service"
+  say "one way ($dir) 15 s: linear_element/0 out of service $((out - cut)) ms after the cut"
   # Each of board a's agents: its first return to service after the link's.
   for agent in $board_a_agents; do
     back=$(log_time_after "$agent back in service" "$cut")
