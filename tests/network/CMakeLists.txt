@@ -47,8 +47,8 @@ mhm_bed_test(network_one_way 64 peer 240 oneway-in oneway-out)
 # empty"), so later plays fail and an audit finds discs where the manager
 # does not have them (docs/RESULTS.md, "Across a network"). Disabled until
 # mended; by hand:
-#   flock /tmp/mhm-dds.lock bash tests/network/plant_bed_test.sh build . 69 peer oneway-out oneway-in audit
-mhm_bed_test(network_one_way_nothing_lost 69 peer 300 oneway-out oneway-in audit)
+#   flock /tmp/mhm-dds.lock bash tests/network/plant_bed_test.sh build . 69 peer oneway-out oneway-in lossless audit
+mhm_bed_test(network_one_way_nothing_lost 69 peer 300 oneway-out oneway-in lossless audit)
 set_tests_properties(network_one_way_nothing_lost PROPERTIES DISABLED TRUE)
 
 # mhm_chaos: random agent kills, manager kills and board link cuts under
