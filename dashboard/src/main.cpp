@@ -155,7 +155,7 @@ int run(const Options& o, const core::PlantConfig& cfg) {
     token = std::get<std::string>(t);
   }
 
-  auto made = wire::Node::create(wire::node_options(o.common, "mhm_dashboard"));
+  auto made = wire::Node::create(wire::node_options(o.common, "mhm_dashboard", "viewer"));
   if (auto* err = std::get_if<wire::NodeError>(&made)) {
     std::cerr << "mhm_dashboard: " << err->message << "\n";
     return 3;
@@ -175,7 +175,7 @@ int run(const Options& o, const core::PlantConfig& cfg) {
   std::unique_ptr<clients::ManagerClient> manager;
   std::mutex manager_mutex;
   if (token) {
-    auto c = clients::ManagerClient::create(wire::node_options(o.common, "mhm_dashboard/actions"));
+    auto c = clients::ManagerClient::create(wire::node_options(o.common, "mhm_dashboard/actions", "operator"));
     if (auto* err = std::get_if<wire::NodeError>(&c)) {
       std::cerr << "mhm_dashboard: " << err->message << "\n";
       return 3;

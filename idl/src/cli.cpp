@@ -30,6 +30,13 @@ void add_common_options(CLI::App& app, CommonOptions& o, unsigned which, bool co
           auto* err = std::get_if<std::string>(&parsed);
           return err ? *err : std::string();
         });
+    // Checked at start (Node::create names the missing file), not here: a
+    // directory that exists may still lack this process's identity.
+    app.add_option("--security", o.security,
+                   "DDS Security from this launch/make-pki.sh directory: only its identities join, each with its "
+                   "permissions, all traffic encrypted")
+        ->envname("MHM_SECURITY");
+    app.add_option("--identity", o.identity, "the identity in the --security directory (default: the process's own)");
   }
   if (which & static_cast<unsigned>(CommonFlag::Config)) {
     auto* opt = app.add_option("--config", o.config, "plant file (launch/plant.yaml)")->check(CLI::ExistingFile);
@@ -64,9 +71,11 @@ std::optional<std::string> enter_realtime(int priority) {
          " (needs root or CAP_SYS_NICE)";
 }
 
-NodeOptions node_options(const CommonOptions& o, const std::string& participant_name) {
+NodeOptions node_options(const CommonOptions& o, const std::string& participant_name, const std::string& own_identity) {
   NodeOptions n;
   n.name = participant_name;
+  n.security_dir = o.security;
+  n.identity = !o.identity.empty() ? o.identity : !own_identity.empty() ? own_identity : participant_name;
   n.domain = o.domain;
   n.transport = parse_transport(o.transport).value_or(Transport::Udp);
   n.initial_peers = o.peers;

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <fstream>
 #include <iostream>
 #include <sstream>
 #include <stdexcept>
@@ -100,6 +101,38 @@ std::variant<ServerAddress, std::string> parse_server_address(const std::string&
   return ServerAddress{text.substr(0, colon), static_cast<std::uint16_t>(std::stoi(port))};
 }
 
+namespace {
+
+// An identity names a directory below the security directory: no way out of it.
+std::optional<std::string> bad_identity(const std::string& id) {
+  if (id.empty()) return "the identity is empty";
+  if (id.front() == '/' || id.back() == '/') return "identity '" + id + "' starts or ends with '/'";
+  std::size_t from = 0;
+  while (from <= id.size()) {
+    const auto to = std::min(id.find('/', from), id.size());
+    const std::string part = id.substr(from, to - from);
+    if (part.empty() || part == "." || part == "..") return "identity '" + id + "' has an empty, . or .. part";
+    from = to + 1;
+  }
+  return std::nullopt;
+}
+
+}  // namespace
+
+std::variant<SecurityFiles, std::string> security_files(const NodeOptions& options) {
+  const std::string& dir = options.security_dir;
+  if (auto why = bad_identity(options.identity)) return *why;
+  const std::string own = dir + "/" + options.identity + "/";
+  SecurityFiles f{dir + "/ca.pem", own + "cert.pem",        own + "key.pem",
+                  dir + "/ca.pem", dir + "/governance.p7s", own + "permissions.p7s"};
+  for (const std::string* file : {&f.identity_ca, &f.governance, &f.certificate, &f.private_key, &f.permissions}) {
+    if (std::ifstream(*file).good()) continue;
+    return "security: cannot read " + *file + " (identity '" + options.identity + "' of " + dir +
+           ": make it with launch/make-pki.sh)";
+  }
+  return f;
+}
+
 std::vector<std::string> own_addresses() {
   std::vector<std::string> out;
   std::vector<std::string> loopback;
@@ -179,13 +212,22 @@ std::optional<NodeError> Node::start() {
       eprosima::fastrtps::Duration_t(static_cast<std::int32_t>(kParticipantLease.count()), 0);
   qos.wire_protocol().builtin.discovery_config.leaseDuration_announcementperiod = eprosima::fastrtps::Duration_t(1, 0);
   if (auto err = choose_discovery(qos)) return err;
+  if (auto err = choose_security(qos)) return err;
   // Discovery events only (no status mask): data stays with each entity's own listener.
   discovery_listener_ = std::make_unique<DiscoveryListener>(*this);
   participant_ = dds::DomainParticipantFactory::get_instance()->create_participant(
       static_cast<dds::DomainId_t>(options_.domain), qos, discovery_listener_.get(), dds::StatusMask::none());
   if (!participant_) {
+    // With security the likely cause is the identity's files disagreeing
+    // (a certificate of another CA, permissions for another subject, a
+    // permissions file not signed by the CA): Fast DDS only logs it.
     return NodeError{"cannot create a DDS participant on domain " + std::to_string(options_.domain) +
-                     " with transport " + to_string(options_.transport)};
+                     " with transport " + to_string(options_.transport) +
+                     (options_.security_dir.empty()
+                          ? std::string()
+                          : " and the identity '" + options_.identity + "' of " + options_.security_dir +
+                                " (its certificate, key and permissions must be signed by its ca.pem, the "
+                                "permissions' subject the certificate's)")};
   }
   if (!publisher_in({}) || !subscriber_in({})) return NodeError{"cannot create the DDS publisher/subscriber"};
   if (discovery_ != "multicast") std::clog << options_.name << ": discovery " << discovery_ << std::endl;
@@ -236,6 +278,36 @@ std::optional<NodeError> Node::choose_discovery(dds::DomainParticipantQos& qos) 
   discovery_ = "by unicast peers " + joined(options_.initial_peers) + " and this host's " + joined(added) +
                " (no multicast, participant ids 0.." + std::to_string(kInitialPeersRange - 1) + " probed)";
   return std::nullopt;
+}
+
+// The builtin plugins of the DDS Security specification, as Fast DDS 2.9
+// names them; what is protected is the governance's to say (make-pki.sh:
+// everything), what this identity may do its permissions'.
+std::optional<NodeError> Node::choose_security(dds::DomainParticipantQos& qos) {
+  if (options_.security_dir.empty()) return std::nullopt;
+  auto files = security_files(options_);
+  if (auto* err = std::get_if<std::string>(&files)) return NodeError{*err};
+  const auto& f = std::get<SecurityFiles>(files);
+  auto& props = qos.properties().properties();
+  const auto uri = [](const std::string& path) { return "file://" + path; };
+  props.emplace_back("dds.sec.auth.plugin", "builtin.PKI-DH");
+  props.emplace_back("dds.sec.auth.builtin.PKI-DH.identity_ca", uri(f.identity_ca));
+  props.emplace_back("dds.sec.auth.builtin.PKI-DH.identity_certificate", uri(f.certificate));
+  props.emplace_back("dds.sec.auth.builtin.PKI-DH.private_key", uri(f.private_key));
+  props.emplace_back("dds.sec.access.plugin", "builtin.Access-Permissions");
+  props.emplace_back("dds.sec.access.builtin.Access-Permissions.permissions_ca", uri(f.permissions_ca));
+  props.emplace_back("dds.sec.access.builtin.Access-Permissions.governance", uri(f.governance));
+  props.emplace_back("dds.sec.access.builtin.Access-Permissions.permissions", uri(f.permissions));
+  props.emplace_back("dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
+  return std::nullopt;
+}
+
+std::string Node::refusal(const std::string& what, const std::string& topic, const Partitions& partitions) const {
+  if (options_.security_dir.empty()) return "cannot create a DDS " + what + " on " + topic + " (inconsistent QoS?)";
+  std::string in;
+  for (const auto& p : partitions) in += (in.empty() ? "" : ", ") + p;
+  return "cannot create a DDS " + what + " on " + topic + " in partition " + (in.empty() ? "(default)" : in) +
+         ": not allowed by the permissions of identity '" + options_.identity + "' (" + options_.security_dir + ")";
 }
 
 Node::Node(NodeOptions options) : options_(std::move(options)) {}
@@ -295,7 +367,7 @@ dds::DataWriter* Node::make_writer(dds::Topic* t, const dds::DataWriterQos& qos,
   dds::Publisher* publisher = publisher_in(partitions);
   if (!publisher) throw std::logic_error("cannot create a DDS publisher for " + t->get_name());
   dds::DataWriter* w = publisher->create_datawriter(t, qos, l);
-  if (!w) throw std::logic_error("cannot create a DDS writer on " + t->get_name() + " (inconsistent QoS?)");
+  if (!w) throw std::logic_error(refusal("writer", t->get_name(), partitions));
   return w;
 }
 
@@ -304,7 +376,7 @@ dds::DataReader* Node::make_reader(dds::Topic* t, const dds::DataReaderQos& qos,
   dds::Subscriber* subscriber = subscriber_in(partitions);
   if (!subscriber) throw std::logic_error("cannot create a DDS subscriber for " + t->get_name());
   dds::DataReader* r = subscriber->create_datareader(t, qos, l);
-  if (!r) throw std::logic_error("cannot create a DDS reader on " + t->get_name() + " (inconsistent QoS?)");
+  if (!r) throw std::logic_error(refusal("reader", t->get_name(), partitions));
   return r;
 }
 

@@ -28,6 +28,7 @@
 #include "mhm/wire/cli.hpp"
 #include "mhm/wire/qos.hpp"
 #include "mhm/wire/topics.hpp"
+#include "pki.hpp"
 #include "plan.hpp"
 
 namespace mhm::launch {
@@ -269,6 +270,10 @@ int main(int argc, char** argv) {
   auto* dashboard_opt =
       app.add_option("--dashboard", dashboard_port, "start mhm_dashboard on this HTTP port (loopback)")
           ->check(CLI::Range(1, 65535));
+  std::string pki_dir;
+  auto* pki_opt = app.add_option("--pki-documents", pki_dir,
+                                 "write the plant's unsigned DDS Security documents (governance, each identity's "
+                                 "permissions) into DIR and exit: launch/make-pki.sh signs them");
   bool compose = false;
   app.add_flag("--compose", compose, "print the plant as a docker-compose file and exit (docker-compose.yml)");
   bool verbose = false;
@@ -300,11 +305,23 @@ int main(int argc, char** argv) {
   }
   options.peers = common.peers;
   options.discovery_server = common.discovery_server;
+  if (!common.security.empty()) {
+    // Absolute, as every child gets it; a child's missing identity is named
+    // by the child (Node::create) as it starts.
+    std::error_code bad;
+    options.security = std::filesystem::absolute(common.security, bad).string();
+    common.security = options.security;
+  }
 
   auto loaded = core::load_plant_config(options.plant_file);
   if (auto* err = std::get_if<core::ConfigError>(&loaded)) {
     std::cerr << "config refused: " << err->message() << "\n";
     return 2;
+  }
+  if (pki_opt->count()) {
+    const auto err = launch::write_pki_documents(std::get<core::PlantConfig>(loaded), pki_dir);
+    if (!err.empty()) std::cerr << "mhm_launch: " << err << "\n";
+    return err.empty() ? 0 : 2;
   }
   if (compose) {
     std::cout << launch::compose_file(std::get<core::PlantConfig>(loaded), options.plant_file);
@@ -356,5 +373,5 @@ int main(int argc, char** argv) {
   launcher.options = options;
   launcher.cfg = std::get<core::PlantConfig>(loaded);
   launcher.startup = std::chrono::milliseconds(static_cast<long>(startup_s * 1000));
-  return launcher.run(signal_fd, wire::node_options(common, "mhm_launch"));
+  return launcher.run(signal_fd, wire::node_options(common, "mhm_launch", "viewer"));
 }

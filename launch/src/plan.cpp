@@ -27,6 +27,7 @@ std::vector<ProcessSpec> plant_processes(const core::PlantConfig& cfg, const Lau
   std::vector<std::string> dds{"--domain", std::to_string(o.domain), "--transport", o.transport};
   for (const auto& peer : o.peers) dds.insert(dds.end(), {"--peer", peer});
   if (!o.discovery_server.empty()) dds.insert(dds.end(), {"--discovery-server", o.discovery_server});
+  if (!o.security.empty()) dds.insert(dds.end(), {"--security", o.security});
   // Every process reads the plant and joins the domain.
   auto spec = [&](std::string name, const std::string& binary, std::vector<std::string> args) {
     ProcessSpec p{std::move(name), o.bin_dir + "/" + binary, std::move(args)};
@@ -40,6 +41,7 @@ std::vector<ProcessSpec> plant_processes(const core::PlantConfig& cfg, const Lau
     ProcessSpec p = spec(std::move(name), binary, std::move(args));
     if (o.state_dir) p.args.insert(p.args.end(), {"--state-file", state_file(*o.state_dir, p.name)});
     if (o.verbose) p.args.push_back("--verbose");
+    if (!o.security.empty()) p.args.insert(p.args.end(), {"--identity", p.name});
     return p;
   };
   std::vector<ProcessSpec> out;
@@ -54,6 +56,7 @@ std::vector<ProcessSpec> plant_processes(const core::PlantConfig& cfg, const Lau
     out.push_back(spec("manager", "mhm_manager", {}));
     if (o.state_dir) out.back().args.insert(out.back().args.end(), {"--db", *o.state_dir + "/mhm.db"});
     if (o.verbose) out.back().args.push_back("--verbose");
+    if (!o.security.empty()) out.back().args.insert(out.back().args.end(), {"--identity", "manager"});
   }
   for (int c = 0; c < cfg.columns; ++c)
     out.push_back(device(core::to_string(core::linear_element(c)), "mhm_linear_element", {"--id", std::to_string(c)}));

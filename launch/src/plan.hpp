@@ -37,6 +37,10 @@ struct LaunchOptions {
   // Discovery Server's ADDR:PORT.
   std::vector<std::string> peers;
   std::string discovery_server;
+  // DDS Security for every process (--security DIR): the manager and each
+  // agent prove the identity of their name, the dashboard a viewer's and an
+  // operator's, the load generator a kiosk's (launch/make-pki.sh makes them).
+  std::string security;
   // Start fast-discovery-server (id 0) on discovery_server's address first.
   std::string discovery_server_binary;  // empty: do not start one
   // Only the processes whose names start with one of these (a board's share

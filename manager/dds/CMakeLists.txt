@@ -2,10 +2,11 @@
 # tests link all of it; mhm_manager: its thin main.
 find_package(spdlog REQUIRED)
 
-# The request numbering shared with the clients, without the adapter itself.
-add_library(mhm_manager_protocol INTERFACE)
-target_include_directories(mhm_manager_protocol INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(mhm_manager_protocol INTERFACE mhm_wire)
+# The request numbering and roles shared with the clients, without the adapter itself.
+add_library(mhm_manager_protocol STATIC src/protocol.cpp)
+target_include_directories(mhm_manager_protocol PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(mhm_manager_protocol PUBLIC mhm_wire)
+mhm_target(mhm_manager_protocol)
 
 add_library(mhm_manager_dds STATIC
   src/agent_directory.cpp src/request_handler.cpp src/manager_service.cpp src/snapshot.cpp src/manager_node.cpp

@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <random>
+#include <stdexcept>
 #include <thread>
 
 #include "mhm/manager_dds/protocol.hpp"
@@ -125,16 +126,25 @@ class ManagerClient::Listener final : public dds::DataReaderListener {
   ManagerClient& client_;
 };
 
-std::variant<std::unique_ptr<ManagerClient>, wire::NodeError> ManagerClient::create(const wire::NodeOptions& options) {
+std::variant<std::unique_ptr<ManagerClient>, wire::NodeError> ManagerClient::create(const wire::NodeOptions& options,
+                                                                                    manager_dds::Role role) {
   auto made = wire::Node::create(options);
   if (auto* err = std::get_if<wire::NodeError>(&made)) return *err;
-  return std::unique_ptr<ManagerClient>(new ManagerClient(std::get<std::unique_ptr<wire::Node>>(std::move(made))));
+  try {
+    return std::unique_ptr<ManagerClient>(
+        new ManagerClient(std::get<std::unique_ptr<wire::Node>>(std::move(made)), role));
+  } catch (const std::logic_error& e) {
+    // Under DDS Security: an identity whose permissions do not let it write
+    // in the role's partition (a kiosk's certificate asking as an operator).
+    return wire::NodeError{std::string(e.what()) + " (role " + manager_dds::to_string(role) + ")"};
+  }
 }
 
-ManagerClient::ManagerClient(std::unique_ptr<wire::Node> node)
+ManagerClient::ManagerClient(std::unique_ptr<wire::Node> node, manager_dds::Role role)
     : name_(unique_client_name()), node_(std::move(node)), listener_(std::make_unique<Listener>(*this)) {
   const wire::QosLimits limits;
-  requests_ = node_->writer<wire::UserRequest>(wire::topics::kUserRequest, wire::qos::stream_writer());
+  requests_ = node_->writer<wire::UserRequest>(wire::topics::kUserRequest, wire::qos::stream_writer(), nullptr,
+                                               manager_dds::request_partition(role));
   hints_ = node_->writer<wire::Hint>(wire::topics::kHint, wire::qos::stream_writer());
   replies_ =
       node_->reader<wire::UserReply>(wire::topics::kUserReply, wire::qos::user_reply_reader(limits), listener_.get());

@@ -54,6 +54,7 @@ constexpr auto kFinishWall = std::chrono::seconds(5);
 
 struct Options {
   wire::CommonOptions common;
+  std::string role{"kiosk"};
   double rate_per_min{-1.0};
   std::optional<double> duration_s;  // none: until SIGINT or SIGTERM
   std::uint64_t seed{1};
@@ -443,6 +444,9 @@ int main(int argc, char** argv) {
       ->check(CLI::ExistingFile);
   app.add_option("--timeout", o.timeout_s, "seconds to wait for each answer")->check(CLI::PositiveNumber);
   app.add_flag("--json", o.json, "print the summary as JSON");
+  app.add_option("--role", o.role, "its users ask as a kiosk's or an operator's (with --security: that identity)")
+      ->check(CLI::IsMember({"kiosk", "operator"}))
+      ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
 
   const auto workload = workload_of(o);
@@ -458,7 +462,8 @@ int main(int argc, char** argv) {
   // signal before the run starts ends it at once, with its (empty) summary.
   wire::ShutdownSignals signals;
   signals.on_signal([&events](int sig) { events.push(Stop{sig}); });
-  auto made = ManagerClient::create(wire::node_options(o.common, "mhm_loadgen"));
+  auto made =
+      ManagerClient::create(wire::node_options(o.common, "mhm_loadgen", o.role), *mhm::manager_dds::parse_role(o.role));
   if (const auto* err = std::get_if<wire::NodeError>(&made)) {
     std::cerr << "mhm_loadgen: " << err->message << "\n";
     return 3;

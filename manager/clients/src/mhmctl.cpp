@@ -39,6 +39,7 @@ struct Options {
   std::string agent;
   std::string service_state;
   bool json{false};
+  std::string role{"operator"};
 };
 
 std::chrono::steady_clock::duration seconds(double s) {
@@ -259,6 +260,11 @@ int main(int argc, char** argv) {
   Options o;
   wire::add_common_options(app, o.common, static_cast<unsigned>(wire::CommonFlag::Dds));
   app.add_option("--timeout", o.timeout_s, "seconds to wait for the manager")->check(CLI::PositiveNumber);
+  app.add_option("--role", o.role,
+                 "ask as a kiosk (play, stop, hint) or an operator (everything); with --security "
+                 "the identity of that name, unless --identity says otherwise")
+      ->check(CLI::IsMember({"kiosk", "operator"}))
+      ->capture_default_str();
 
   auto* play = app.add_subcommand("play", "play a disc for a user at a post");
   play->add_option("--user", o.user)->required();
@@ -288,7 +294,8 @@ int main(int argc, char** argv) {
   hint->add_option("--disc", o.disc)->required();
   CLI11_PARSE(app, argc, argv);
 
-  auto made = ManagerClient::create(wire::node_options(o.common, "mhmctl"));
+  const auto role = *mhm::manager_dds::parse_role(o.role);
+  auto made = ManagerClient::create(wire::node_options(o.common, "mhmctl", o.role), role);
   if (const auto* err = std::get_if<wire::NodeError>(&made)) return no_answer({err->message});
   ManagerClient& client = *std::get<std::unique_ptr<ManagerClient>>(made);
 

@@ -73,6 +73,8 @@ const char* to_string(RejectReason r) {
       return "overloaded";
     case RejectReason::Malformed:
       return "malformed";
+    case RejectReason::NotPermitted:
+      return "not_permitted";
   }
   return "unknown";
 }

@@ -44,7 +44,7 @@ int main(int argc, char** argv) {
     store = std::move(std::get<mhm::manager_dds::StoreStart>(opened));
   }
 
-  auto made = mhm::manager_dds::ManagerNode::create(mhm::wire::node_options(common, "mhm_manager"), cfg);
+  auto made = mhm::manager_dds::ManagerNode::create(mhm::wire::node_options(common, "mhm_manager", "manager"), cfg);
   if (const auto* err = std::get_if<mhm::wire::NodeError>(&made)) {
     spdlog::error("{}", err->message);
     return 3;

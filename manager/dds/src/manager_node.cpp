@@ -44,7 +44,20 @@ class ManagerNode::CommandMatchListener final : public dds::DataWriterListener {
   core::AgentId partition_;
 };
 
-// Commands' reports, user requests and hints: take every sample and post it.
+// User requests of one role's partition: each posted with that role.
+class ManagerNode::RequestListener final : public dds::DataReaderListener {
+ public:
+  RequestListener(PostEvent post, Role role) : post_(std::move(post)), role_(role) {}
+  void on_data_available(dds::DataReader* reader) override {
+    for (wire::UserRequest& r : wire::Reader<wire::UserRequest>(reader).take()) post_(RoleRequest{std::move(r), role_});
+  }
+
+ private:
+  PostEvent post_;
+  Role role_;
+};
+
+// Commands' reports and hints: take every sample and post it.
 class ManagerNode::StreamListener final : public dds::DataReaderListener {
  public:
   explicit StreamListener(PostEvent post) : post_(std::move(post)) {}
@@ -52,10 +65,8 @@ class ManagerNode::StreamListener final : public dds::DataReaderListener {
     const std::string topic = reader->get_topicdescription()->get_name();
     if (topic == wire::topics::kReport) {
       take<wire::Report>(reader);
-    } else if (topic == wire::topics::kHint) {
-      take<wire::Hint>(reader);
     } else {
-      take<wire::UserRequest>(reader);
+      take<wire::Hint>(reader);
     }
   }
   void on_subscription_matched(dds::DataReader* reader, const dds::SubscriptionMatchedStatus& status) override {
@@ -141,7 +152,15 @@ void ManagerNode::listen(PostEvent post) {
   }
   auto streams = std::make_unique<StreamListener>(post);
   node_->reader<wire::Report>(wire::topics::kReport, wire::qos::stream_reader(), streams.get(), wire::kEveryAgent);
-  node_->reader<wire::UserRequest>(wire::topics::kUserRequest, wire::qos::stream_reader(), streams.get());
+  // A reader per role's partition tells the manager the role of each
+  // request (protocol.hpp); the default partition is a kiosk's.
+  for (const Role role : kRoles) {
+    auto& listener = listeners_.emplace_back(std::make_unique<RequestListener>(post, role));
+    node_->reader<wire::UserRequest>(wire::topics::kUserRequest, wire::qos::stream_reader(), listener.get(),
+                                     request_partition(role));
+  }
+  auto& unroled = listeners_.emplace_back(std::make_unique<RequestListener>(post, Role::Kiosk));
+  node_->reader<wire::UserRequest>(wire::topics::kUserRequest, wire::qos::stream_reader(), unroled.get());
   node_->reader<wire::Hint>(wire::topics::kHint, wire::qos::stream_reader(), streams.get());
   auto status = std::make_unique<StatusListener>(post, config_);
   node_->reader<wire::AgentStatus>(wire::topics::kAgentStatus, wire::qos::agent_status_reader(limits_), status.get(),

@@ -70,7 +70,7 @@ void ManagerService::run() {
 }
 
 bool ManagerService::handle(const ManagerEvent& event, TimeUs wall_now, Clock::time_point arrived) {
-  if (std::holds_alternative<wire::UserRequest>(event) || std::holds_alternative<wire::Hint>(event))
+  if (std::holds_alternative<RoleRequest>(event) || std::holds_alternative<wire::Hint>(event))
     cause_ = Cause{&request_latency_, arrived};
   else if (std::holds_alternative<wire::Report>(event))
     cause_ = Cause{&report_latency_, arrived};
@@ -92,7 +92,7 @@ bool ManagerService::handle(const ManagerEvent& event, TimeUs wall_now) {
   changed_ = true;
   if (restarting()) {
     deferred_.push_back(event);
-  } else if (const auto* request = std::get_if<wire::UserRequest>(&event)) {
+  } else if (const auto* request = std::get_if<RoleRequest>(&event)) {
     handle_request_event(*request, now);
   } else if (const auto* hint = std::get_if<wire::Hint>(&event)) {
     wire::UserReply reply;

@@ -141,6 +141,17 @@ wire::UserReply handle_request(core::Manager& manager, const wire::UserRequest& 
   return reply;
 }
 
+std::optional<wire::UserReply> not_permitted(const wire::UserRequest& request, Role role) {
+  if (request.kind() > kLastRequestKind) return std::nullopt;
+  const auto kind = static_cast<RequestKind>(request.kind());
+  if (allowed(role, kind)) return std::nullopt;
+  wire::UserReply reply = reply_to(request);
+  reject(reply, core::RejectReason::NotPermitted,
+         std::string("a ") + to_string(role) + " may not ask for " + to_string(kind) +
+             " (a kiosk: play, stop and hints; an operator also cancel, priority, service and audit)");
+  return reply;
+}
+
 wire::UserReply handle_hint(core::Manager& manager, const wire::Hint& hint, core::TimeUs now) {
   wire::UserReply reply = reply_to(hint);
   for (auto why : {name_past_bound("client", hint.client().size()), name_past_bound("user", hint.user().size())}) {

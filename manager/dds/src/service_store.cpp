@@ -59,7 +59,15 @@ void ManagerService::wait_for_agents() {
   spdlog::info("serving again after {}", core::duration_text_us(wall_clock() - (until - options_.restart_wait_us)));
 }
 
-void ManagerService::handle_request_event(const wire::UserRequest& request, TimeUs now) {
+void ManagerService::handle_request_event(const RoleRequest& in, TimeUs now) {
+  const wire::UserRequest& request = in.request;
+  // Before anything else, the audit too: the permissions may let a role
+  // write requests at all, never choose their kinds.
+  if (auto refused = not_permitted(request, in.role)) {
+    spdlog::warn("refused a request from {}: {}", request.client().to_string(), refused->reason().to_string());
+    sink_.reply(*refused);
+    return;
+  }
   if (request.kind() == static_cast<std::uint8_t>(RequestKind::Audit)) {
     sink_.reply(audit(request, now));
     return;

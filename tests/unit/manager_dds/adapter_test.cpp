@@ -59,9 +59,9 @@ class AdapterTest : public ::testing::Test {
     return o;
   }
   // The reply to one request handled at `t_`.
-  wire::UserReply ask(const wire::UserRequest& r) {
+  wire::UserReply ask(const wire::UserRequest& r, Role role = Role::Operator) {
     const std::size_t before = sink_.replies.size();
-    service_.handle(r, t_);
+    service_.handle(RoleRequest{r, role}, t_);
     EXPECT_EQ(sink_.replies.size(), before + 1) << "one reply per request";
     return sink_.replies.back();
   }
@@ -273,15 +273,41 @@ TEST(LatencyWindow, NearestRankPercentilesOverTheLatestSamples) {
   EXPECT_EQ(w.samples(), 200u);
 }
 
+// The role of a request is the partition it came in: a kiosk asks for a
+// listener's play and stop, the rest is an operator's, whatever the bus lets
+// a client write.
+TEST_F(AdapterTest, AKioskMayPlayAndStopButNotServiceCancelPriorityOrAudit) {
+  every_agent_seen();
+  auto out = request(RequestKind::Service, "", -1, -1);
+  out.agent("linear_element/1");
+  out.in_service(false);
+  const auto refused = ask(out, Role::Kiosk);
+  EXPECT_FALSE(refused.ok());
+  EXPECT_EQ(refused.code(), static_cast<std::uint8_t>(core::RejectReason::NotPermitted));
+  EXPECT_NE(refused.reason().to_string().find("a kiosk may not ask for service"), std::string::npos)
+      << refused.reason().to_string();
+  auto audit = request(RequestKind::Audit, "", -1, -1);
+  auto cancel = request(RequestKind::Cancel, "", -1, -1);
+  cancel.request_id(1);
+  auto priority = request(RequestKind::Priority, "ann", -1, -1);
+  priority.factor(0.5);
+  for (const auto& r : {audit, cancel, priority})
+    EXPECT_EQ(ask(r, Role::Kiosk).code(), static_cast<std::uint8_t>(core::RejectReason::NotPermitted));
+  EXPECT_TRUE(ask(request(RequestKind::Play, "ann", 1, 2), Role::Kiosk).ok());
+  EXPECT_TRUE(ask(request(RequestKind::Stop, "ann", -1, -1), Role::Kiosk).ok());
+  EXPECT_TRUE(ask(out, Role::Operator).ok()) << "an operator may";
+}
+
 TEST_F(AdapterTest, ARequestThatLeadsToACommandCountsInTheDispatchLatency) {
   every_agent_seen();
   const auto arrived = ManagerService::Clock::now() - std::chrono::milliseconds(5);
-  service_.handle(request(RequestKind::Play, "ann", 1, 2), t_, arrived);
+  service_.handle(RoleRequest{request(RequestKind::Play, "ann", 1, 2), Role::Kiosk}, t_, arrived);
   ASSERT_FALSE(sink_.commands.empty());
   ASSERT_EQ(service_.request_latency().samples(), 1u) << "one sample per request, not per command";
   EXPECT_GE(service_.request_latency().percentile(0.5), 5000) << "from its arrival, not from its handling";
   // A request that sends nothing (a rejection) is not a dispatch.
-  service_.handle(request(RequestKind::Play, "bob", 2, 99999), t_, ManagerService::Clock::now());
+  service_.handle(RoleRequest{request(RequestKind::Play, "bob", 2, 99999), Role::Kiosk}, t_,
+                  ManagerService::Clock::now());
   EXPECT_EQ(service_.request_latency().samples(), 1u);
   EXPECT_EQ(service_.report_latency().samples(), 0u);
   advance(1'000'000);

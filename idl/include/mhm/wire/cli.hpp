@@ -10,6 +10,11 @@
 //   --posts N         listening posts, replacing the plant file's (a
 //                     workload's posts: mhm_launch --workload passes them)
 //   --time-scale X    simulated devices run X times faster than real
+//   --security DIR    DDS Security on, from launch/make-pki.sh's DIR (else
+//                     $MHM_SECURITY): authentication, access control and
+//                     encryption of everything on the bus
+//   --identity NAME   the identity (DIR/NAME/) this process proves; default:
+//                     the process's own (its agent name, manager, ...)
 
 #include <optional>
 #include <string>
@@ -33,6 +38,8 @@ struct CommonOptions {
   std::string transport{"udp"};
   std::vector<std::string> peers;
   std::string discovery_server;  // ADDR:PORT
+  std::string security;          // a make-pki.sh directory; empty: no DDS Security
+  std::string identity;          // empty: the process's own
   std::string config;
   std::optional<int> posts;  // replaces the plant file's
   double time_scale{1.0};
@@ -51,8 +58,10 @@ std::optional<std::string> enter_realtime(int priority);
 void add_common_options(CLI::App& app, CommonOptions& o, unsigned which = kAllFlags, bool config_required = true);
 
 // The NodeOptions of these flags; the domain and transport were validated by
-// CLI11 already.
-NodeOptions node_options(const CommonOptions& o, const std::string& participant_name);
+// CLI11 already. `own_identity` is the identity proved without --identity
+// (empty: the participant's name).
+NodeOptions node_options(const CommonOptions& o, const std::string& participant_name,
+                         const std::string& own_identity = {});
 
 // Loads --config with --posts applied; the error names the file, key and
 // problem.

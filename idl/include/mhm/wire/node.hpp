@@ -54,7 +54,19 @@ struct NodeOptions {
   // ADDR:PORT of a Fast DDS Discovery Server (fast-discovery-server -i 0):
   // the participant is its CLIENT and uses no multicast. Empty: none.
   std::string discovery_server;
+  // DDS Security (PKI-DH, Access-Permissions, AES-GCM-GMAC) from a
+  // directory of launch/make-pki.sh: ca.pem, governance.p7s and
+  // <identity>/{cert.pem,key.pem,permissions.p7s}. Empty: no security.
+  std::string security_dir;
+  std::string identity;  // a name of that directory ("linear_element/2", "manager", "kiosk")
 };
+
+// The files of `options`' identity, each checked readable; the error names
+// the first that is not. Nothing to check without a security directory.
+struct SecurityFiles {
+  std::string identity_ca, certificate, private_key, permissions_ca, governance, permissions;
+};
+std::variant<SecurityFiles, std::string> security_files(const NodeOptions& options);
 
 // The host and port of a Discovery Server's ADDR:PORT, or the error.
 struct ServerAddress {
@@ -164,6 +176,9 @@ class Node {
   dds::Subscriber* subscriber_in(const Partitions& partitions);
 
   std::optional<NodeError> choose_discovery(dds::DomainParticipantQos& qos);
+  std::optional<NodeError> choose_security(dds::DomainParticipantQos& qos);
+  // Why an entity could not be made: under security, the permissions.
+  std::string refusal(const std::string& what, const std::string& topic, const Partitions& partitions) const;
   class DiscoveryListener;
 
   NodeOptions options_;

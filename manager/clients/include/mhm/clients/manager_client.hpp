@@ -41,7 +41,10 @@ struct NoAnswer {
 
 class ManagerClient {
  public:
-  static std::variant<std::unique_ptr<ManagerClient>, wire::NodeError> create(const wire::NodeOptions& options);
+  // Requests go in the partition of `role` (manager_dds/protocol.hpp); the
+  // manager refuses the kinds the role may not ask for.
+  static std::variant<std::unique_ptr<ManagerClient>, wire::NodeError> create(
+      const wire::NodeOptions& options, manager_dds::Role role = manager_dds::Role::Operator);
   ~ManagerClient();
 
   // Sends one request and waits for its reply. Waits first (within the same
@@ -71,7 +74,7 @@ class ManagerClient {
 
  private:
   class Listener;
-  explicit ManagerClient(std::unique_ptr<wire::Node> node);
+  ManagerClient(std::unique_ptr<wire::Node> node, manager_dds::Role role);
   template <class T>
   bool wait_matched(const wire::Writer<T>& writer, Clock::time_point deadline);
   template <class T>

@@ -37,6 +37,7 @@ enum class RejectReason : std::uint8_t {
   BadPriority,
   Overloaded,  // the manager sheds load
   Malformed,
+  NotPermitted,  // the request's role may not ask for its kind (a kiosk taking an agent out of service)
 };
 const char* to_string(RejectReason r);
 

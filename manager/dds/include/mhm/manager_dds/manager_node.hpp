@@ -45,6 +45,7 @@ class ManagerNode final : public WireSink {
 
  private:
   class StreamListener;
+  class RequestListener;
   class StatusListener;
   class CommandMatchListener;
   ManagerNode(std::unique_ptr<wire::Node> node, const core::PlantConfig& cfg);

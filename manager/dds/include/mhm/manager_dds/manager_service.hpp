@@ -25,6 +25,7 @@
 #include "mhm/manager_dds/agent_directory.hpp"
 #include "mhm/manager_dds/event_queue.hpp"
 #include "mhm/manager_dds/latency.hpp"
+#include "mhm/manager_dds/protocol.hpp"
 #include "mhm/manager_dds/store_bridge.hpp"
 #include "mhm/store/store_outputs.hpp"
 
@@ -56,9 +57,14 @@ struct ReportWriterMatch {
   bool matched{false};
 };
 struct Shutdown {};
+// A user request and the role it came in (the partition of the reader that took it).
+struct RoleRequest {
+  wire::UserRequest request;
+  Role role{Role::Kiosk};
+};
 
-using ManagerEvent = std::variant<wire::UserRequest, wire::Hint, wire::Report, StatusHeard, StatusLost,
-                                  CommandReaderMatch, ReportWriterMatch, Shutdown>;
+using ManagerEvent = std::variant<RoleRequest, wire::Hint, wire::Report, StatusHeard, StatusLost, CommandReaderMatch,
+                                  ReportWriterMatch, Shutdown>;
 
 // Everything the manager writes. Calls come from the manager thread only.
 class WireSink {
@@ -131,7 +137,7 @@ class ManagerService : private core::ManagerOutputs {
   void on_fact(const ManagerEvent& event, Clock::time_point steady_now);
   void on_readiness(const std::vector<Readiness>& changes, TimeUs wall_now);
   void mark_agents_unknown(TimeUs now);
-  void handle_request_event(const wire::UserRequest& request, TimeUs now);
+  void handle_request_event(const RoleRequest& request, TimeUs now);
   wire::UserReply audit(const wire::UserRequest& request, TimeUs now);
   void wait_for_agents();
   void start_fresh(TimeUs wall_now);
