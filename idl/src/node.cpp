@@ -163,16 +163,35 @@ class Node::DiscoveryListener : public dds::DomainParticipantListener {
     switch (info.status) {
       case Status::DISCOVERED_PARTICIPANT:
         node_.watch_.discovered(guid.str());
+        // Announcements are heard before authentication (Fast DDS starts it
+        // on discovery): the watch waits for it.
+        if (node_.secured()) {
+          node_.auth_watch_.discovered(guid.str(), info.info.m_participantName.to_string(),
+                                       std::chrono::steady_clock::now());
+        }
         break;
       case Status::DROPPED_PARTICIPANT:
         node_.watch_.dropped(guid.str(), info.info.m_participantName.to_string());
+        node_.auth_watch_.gone(guid.str());
         break;
       case Status::REMOVED_PARTICIPANT:
         node_.watch_.left(guid.str());
+        node_.auth_watch_.gone(guid.str());
         break;
       case Status::CHANGED_QOS_PARTICIPANT:
         break;
     }
+  }
+  void onParticipantAuthentication(dds::DomainParticipant*,
+                                   eprosima::fastrtps::rtps::ParticipantAuthenticationInfo&& info) override {
+    using Status = eprosima::fastrtps::rtps::ParticipantAuthenticationInfo::AUTHENTICATION_STATUS;
+    std::ostringstream guid;
+    guid << info.guid.guidPrefix;
+    std::lock_guard<std::mutex> lock(node_.watch_mutex_);
+    if (info.status == Status::AUTHORIZED_PARTICIPANT)
+      node_.auth_watch_.authorized(guid.str());
+    else
+      node_.auth_watch_.refused(guid.str());
   }
 
  private:

@@ -106,10 +106,11 @@ std::vector<PkiIdentity> pki_identities(const core::PlantConfig& cfg, std::time_
                             rule("publish", {topics::kHint}, {}), rule("subscribe", to_clients, {})},
                            now));
   }
-  out.push_back(identity("viewer",
-                         {rule("subscribe", {topics::kRequestStatus, topics::kPlantState}, {}),
-                          rule("subscribe", {topics::kAgentStatus, topics::kCommand, topics::kReport}, wire::kEveryAgent)},
-                         now));
+  out.push_back(
+      identity("viewer",
+               {rule("subscribe", {topics::kRequestStatus, topics::kPlantState}, {}),
+                rule("subscribe", {topics::kAgentStatus, topics::kCommand, topics::kReport}, wire::kEveryAgent)},
+               now));
   return out;
 }
 

@@ -44,6 +44,12 @@ if(TARGET mhm_linear_element AND TARGET mhm_launch)
       LIBS mhm_wire mhm_it_support PROPERTIES RESOURCE_LOCK mhm_whole_plant)
     add_dependencies(agents_launch_test mhm_manager mhm_loadgen mhmctl)
     list(APPEND agent_tests agents_launch_test)
+    # The secured plant (launch/make-pki.sh) and the attacks it keeps out.
+    mhm_gtest(security_test LABEL integration TIMEOUT 300 SOURCES security_test.cpp
+      LIBS mhm_wire mhm_it_support PROPERTIES RESOURCE_LOCK mhm_whole_plant)
+    target_compile_definitions(security_test PRIVATE MHM_MAKE_PKI="${PROJECT_SOURCE_DIR}/launch/make-pki.sh")
+    add_dependencies(security_test mhm_manager mhm_loadgen mhmctl)
+    list(APPEND agent_tests security_test)
   endif()
   foreach(t ${agent_tests})
     target_compile_definitions(${t} PRIVATE

@@ -24,6 +24,7 @@
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
+#include "mhm/wire/auth_watch.hpp"
 #include "mhm/wire/link_watch.hpp"
 #include "mhm/wire/types.hpp"
 
@@ -43,6 +44,11 @@ inline constexpr int kMaxDomain = 232;
 // How long a participant may be silent before its peers drop it (node.cpp
 // says why it is long); an agent stalled about this long joins again.
 inline constexpr std::chrono::seconds kParticipantLease{10};
+// How long a secured peer may stay discovered and not authenticated before
+// this process joins again (AuthWatch). Fast DDS 2.9 resends a handshake
+// message after 0.5, 1, 2, 4 and 8 s: past the fourth resend the handshake
+// is taken for lost, not slow.
+inline constexpr std::chrono::seconds kAuthenticationBound{20};
 
 struct NodeOptions {
   std::string name{"mhm"};  // participant name, for tools and logs
@@ -152,12 +158,16 @@ class Node {
   // the unicast peers it probes (with the own host's), or the server.
   const std::string& discovery() const { return discovery_; }
   dds::DomainParticipant* participant() const { return participant_; }
-  // Why this participant should be replaced by a new one (LinkWatch: a
-  // participant dropped by its lease is heard again), once; nullopt if not.
+  // Why this participant should be replaced by a new one, once; nullopt if
+  // not: a participant dropped by its lease is heard again (LinkWatch), or,
+  // secured, a peer discovered has not authenticated within
+  // kAuthenticationBound (AuthWatch).
   std::optional<std::string> one_sided() {
     std::lock_guard<std::mutex> lock(watch_mutex_);
-    return watch_.take_reason();
+    if (auto why = watch_.take_reason()) return why;
+    return auth_watch_.overdue(std::chrono::steady_clock::now());
   }
+  bool secured() const { return !options_.security_dir.empty(); }
 
  private:
   explicit Node(NodeOptions options);
@@ -185,6 +195,7 @@ class Node {
   std::string discovery_{"multicast"};
   std::mutex watch_mutex_;  // the discovery thread feeds watch_
   LinkWatch watch_;
+  AuthWatch auth_watch_{kAuthenticationBound};
   std::unique_ptr<DiscoveryListener> discovery_listener_;  // outlives participant_
   dds::DomainParticipant* participant_{nullptr};
   std::map<Partitions, dds::Publisher*> publishers_;  // {} is the default partition
