@@ -14,6 +14,8 @@ namespace mhm::launch {
 
 // `plant_file` as the user gave it: bind-mounted read-only into every
 // container (a relative path is relative to the compose file's folder).
-std::string compose_file(const core::PlantConfig& cfg, const std::string& plant_file);
+// `pki_dir` (launch/make-pki.sh's, likewise): a secured plant, every
+// process with --security and its identity; empty: unsecured.
+std::string compose_file(const core::PlantConfig& cfg, const std::string& plant_file, const std::string& pki_dir = {});
 
 }  // namespace mhm::launch

@@ -305,6 +305,7 @@ int main(int argc, char** argv) {
   }
   options.peers = common.peers;
   options.discovery_server = common.discovery_server;
+  const std::string raw_security = common.security;
   if (!common.security.empty()) {
     // Absolute, as every child gets it; a child's missing identity is named
     // by the child (Node::create) as it starts.
@@ -324,7 +325,8 @@ int main(int argc, char** argv) {
     return err.empty() ? 0 : 2;
   }
   if (compose) {
-    std::cout << launch::compose_file(std::get<core::PlantConfig>(loaded), options.plant_file);
+    // The directory as given (relative to the compose file), not made absolute.
+    std::cout << launch::compose_file(std::get<core::PlantConfig>(loaded), options.plant_file, raw_security);
     return 0;
   }
   if (workload_opt->count()) {

@@ -56,16 +56,15 @@ class SecuredPlant : public ::testing::Test {
   CommandResult mhmctl(int domain, const std::vector<std::string>& args, const std::string& role = "operator") {
     // A new secured participant authenticates with every process of the
     // plant first: seconds, not the 5 s mhmctl waits by default.
-    std::vector<std::string> all{"--domain", std::to_string(domain), "--security", pki().string(),
-                                 "--role",   role,                   "--timeout",  "30"};
+    std::vector<std::string> all{
+        "--domain", std::to_string(domain), "--security", pki().string(), "--role", role, "--timeout", "30"};
     all.insert(all.end(), args.begin(), args.end());
     return run_mhmctl(all, fs::temp_directory_path().string(), 90s);
   }
   // The agent statuses a participant hears within `within` (all of them: sooner).
   static std::size_t statuses_heard(wire::Node& n, const core::PlantConfig& cfg, std::chrono::seconds within) {
-    auto reader = n.reader<wire::AgentStatus>(wire::topics::kAgentStatus,
-                                              wire::qos::agent_status_reader(wire::limits_for(cfg)), nullptr,
-                                              wire::kEveryAgent);
+    auto reader = n.reader<wire::AgentStatus>(
+        wire::topics::kAgentStatus, wire::qos::agent_status_reader(wire::limits_for(cfg)), nullptr, wire::kEveryAgent);
     std::set<std::pair<int, int>> seen;
     const auto until = Clock::now() + within;
     while (Clock::now() < until && static_cast<int>(seen.size()) < wire::agent_count(cfg)) {
@@ -154,7 +153,8 @@ TEST_F(SecuredPlant, ServesAndKeepsOutWhoHasNoRight) {
   // kiosk's play is served.
   const auto status = mhmctl(domain, {"status"});
   EXPECT_NE(status.out.find("out of service: none"), std::string::npos) << status.out << status.err;
-  const auto played = mhmctl(domain, {"play", "--user", "ana", "--post", "3", "--disc", "117", "--wait", "60"}, "kiosk");
+  const auto played =
+      mhmctl(domain, {"play", "--user", "ana", "--post", "3", "--disc", "117", "--wait", "60"}, "kiosk");
   EXPECT_EQ(played.code, 0) << played.out << played.err;
   group.signal(name, SIGTERM);
   EXPECT_TRUE(group.wait_exit(name, 30s)) << log();

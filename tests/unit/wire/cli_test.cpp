@@ -64,6 +64,35 @@ TEST(Cli, TransportDefaultsToUdp) {
   EXPECT_FALSE(parse({"--transport", "tcp"}).ok);
 }
 
+TEST(Cli, SecurityFromFlagThenEnvironmentAndTheIdentityDefaultsToTheProcesss) {
+  ::unsetenv("MHM_SECURITY");
+  EXPECT_TRUE(node_options(parse({}).options, "n").security_dir.empty()) << "no security unless asked";
+  ::setenv("MHM_SECURITY", "/etc/mhm/pki", 1);
+  const auto from_env = node_options(parse({}).options, "mhm_manager", "manager");
+  EXPECT_EQ(from_env.security_dir, "/etc/mhm/pki");
+  EXPECT_EQ(from_env.identity, "manager");
+  ::unsetenv("MHM_SECURITY");
+  EXPECT_EQ(node_options(parse({"--security", "d"}).options, "player/4").identity, "player/4");
+  EXPECT_EQ(node_options(parse({"--security", "d", "--identity", "kiosk"}).options, "mhmctl", "operator").identity,
+            "kiosk");
+}
+
+TEST(Cli, AMissingSecurityFileIsNamedAndAnIdentityCannotLeaveItsDirectory) {
+  NodeOptions o;
+  o.security_dir = "/nonexistent/pki";
+  o.identity = "player/4";
+  const auto missing = security_files(o);
+  ASSERT_TRUE(std::holds_alternative<std::string>(missing));
+  EXPECT_NE(std::get<std::string>(missing).find("cannot read /nonexistent/pki/ca.pem"), std::string::npos)
+      << std::get<std::string>(missing);
+  for (const char* bad : {"../manager", "player/../manager", "/etc", ""}) {
+    o.identity = bad;
+    const auto refused = security_files(o);
+    ASSERT_TRUE(std::holds_alternative<std::string>(refused)) << bad;
+    EXPECT_EQ(std::get<std::string>(refused).find("cannot read"), std::string::npos) << std::get<std::string>(refused);
+  }
+}
+
 TEST(Cli, TimeScaleMustBePositive) {
   EXPECT_DOUBLE_EQ(parse({"--time-scale", "50"}).options.time_scale, 50.0);
   EXPECT_FALSE(parse({"--time-scale", "0"}).ok);
