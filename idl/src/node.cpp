@@ -165,7 +165,7 @@ class Node::DiscoveryListener : public dds::DomainParticipantListener {
         node_.watch_.discovered(guid.str());
         // Announcements are heard before authentication (Fast DDS starts it
         // on discovery): the watch waits for it.
-        if (node_.secured()) {
+        if (node_.secured() && node_.needs(info.info.m_participantName.to_string())) {
           node_.auth_watch_.discovered(guid.str(), info.info.m_participantName.to_string(),
                                        std::chrono::steady_clock::now());
         }

@@ -5,6 +5,7 @@
 #include "mhm/agents/agent.hpp"
 #include "mhm/sim/devices.hpp"
 #include "mhm/wire/cli.hpp"
+#include "mhm/wire/partitions.hpp"
 
 namespace mhm::agents {
 
@@ -85,7 +86,12 @@ int agent_main(int argc, char** argv, core::AgentKind kind) {
     std::cerr << "no such agent in " << common.config << ": " << wire::error(checked) << "\n";
     return 2;
   }
-  auto node = wire::Node::create(wire::node_options(common, core::to_string(id)));
+  wire::NodeOptions node_options = wire::node_options(common, core::to_string(id));
+  // Secured, a handshake lost with one of these makes the agent join again;
+  // one with a peer it never talks to (another column's player) does not matter.
+  node_options.needed_peers = wire::peer_partitions(id, plant);
+  node_options.needed_peers.emplace_back("mhm_manager");
+  auto node = wire::Node::create(node_options);
   if (auto* err = std::get_if<wire::NodeError>(&node)) {
     std::cerr << err->message << "\n";
     return 3;

@@ -4,6 +4,7 @@
 // publisher, writer (after the Fast DDS 2.x examples); the destructor deletes
 // everything it created. A process has one Node.
 
+#include <algorithm>
 #include <chrono>
 #include <map>
 #include <memory>
@@ -46,8 +47,8 @@ inline constexpr int kMaxDomain = 232;
 inline constexpr std::chrono::seconds kParticipantLease{10};
 // How long a secured peer may stay discovered and not authenticated before
 // this process joins again (AuthWatch). Fast DDS 2.9 resends a handshake
-// message after 0.5, 1, 2, 4 and 8 s: past the fourth resend the handshake
-// is taken for lost, not slow.
+// message on a period doubling from 0.5 s: by 20 s it has resent five
+// times, and the handshake is taken for lost, not slow.
 inline constexpr std::chrono::seconds kAuthenticationBound{20};
 
 struct NodeOptions {
@@ -65,6 +66,9 @@ struct NodeOptions {
   // <identity>/{cert.pem,key.pem,permissions.p7s}. Empty: no security.
   std::string security_dir;
   std::string identity;  // a name of that directory ("linear_element/2", "manager", "kiosk")
+  // Secured: the participant names whose authentication matters to this
+  // process (AuthWatch watches only them); empty: every participant.
+  std::vector<std::string> needed_peers;
 };
 
 // The files of `options`' identity, each checked readable; the error names
@@ -168,6 +172,10 @@ class Node {
     return auth_watch_.overdue(std::chrono::steady_clock::now());
   }
   bool secured() const { return !options_.security_dir.empty(); }
+  bool needs(const std::string& participant_name) const {
+    const auto& n = options_.needed_peers;
+    return n.empty() || std::find(n.begin(), n.end(), participant_name) != n.end();
+  }
 
  private:
   explicit Node(NodeOptions options);
