@@ -50,7 +50,15 @@ namespace {
 // host (23) gets its own participant id, and 2.9 probes only ids 0 to 4.
 constexpr uint32_t kInitialPeersRange = 32;
 
-void choose_transport(dds::DomainParticipantQos& qos, Transport t, bool has_peers) {
+// A secured participant's socket buffers. Fast DDS 2.9 sends each PKI-DH
+// handshake message (2-3 KB, certificates in it) to every participant it
+// knows, so a plant that starts at once overflows the kernel's default
+// receive buffer (212992 bytes) and loses handshake messages: the host's
+// "receive buffer errors" (/proc/net/snmp) count them. The kernel caps it
+// at net.core.rmem_max.
+constexpr uint32_t kSecuredSocketBuffer = 4 * 1024 * 1024;
+
+void choose_transport(dds::DomainParticipantQos& qos, Transport t, bool has_peers, bool secured) {
   auto& tq = qos.transport();
   switch (t) {
     case Transport::Builtin:
@@ -59,6 +67,10 @@ void choose_transport(dds::DomainParticipantQos& qos, Transport t, bool has_peer
       tq.use_builtin_transports = false;
       auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
       if (has_peers) udp->maxInitialPeersRange = kInitialPeersRange;
+      if (secured) {
+        udp->receiveBufferSize = kSecuredSocketBuffer;
+        udp->sendBufferSize = kSecuredSocketBuffer;
+      }
       tq.user_transports.push_back(udp);
       return;
     }
@@ -211,7 +223,7 @@ std::variant<std::unique_ptr<Node>, NodeError> Node::create(const NodeOptions& o
 std::optional<NodeError> Node::start() {
   dds::DomainParticipantQos qos = dds::PARTICIPANT_QOS_DEFAULT;
   qos.name(options_.name);
-  choose_transport(qos, options_.transport, !options_.initial_peers.empty());
+  choose_transport(qos, options_.transport, !options_.initial_peers.empty(), secured());
   // A whole plant starts at once on a loaded host: keep announcing for about
   // a second (default 5 x 100 ms), so a participant that was not up yet is
   // found now, not at the next periodic announcement 3 s later.
