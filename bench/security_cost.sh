@@ -10,7 +10,7 @@
 # manager's dispatch latency p50 / p99 (mhmctl status --json:
 # request_to_command, report_to_command), the CPU seconds the 24 processes
 # used in those 60 s, and their resident memory at the end.
-set -euo pipefail
+set -uo pipefail
 cd "$(dirname "$0")/.."
 domain=${1:-231} runs=${2:-3}
 bin=${MHM_BIN_DIR:-build/bin}
@@ -20,7 +20,7 @@ bash launch/make-pki.sh launch/plant.yaml "$work/pki" --bin-dir "$bin" >/dev/nul
 
 pids_of() {  # the processes whose command line has --domain $domain, the launcher's children
   for p in /proc/[0-9]*; do
-    tr '\0' ' ' < "$p/cmdline" 2>/dev/null | grep -q -- "--domain $domain " && echo "${p#/proc/}"
+    if tr '\0' ' ' < "$p/cmdline" 2>/dev/null | grep -q -- "--domain $domain "; then echo "${p#/proc/}"; fi
   done
 }
 cpu_ticks() {  # utime + stime of the given pids
