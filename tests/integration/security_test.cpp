@@ -1,7 +1,7 @@
 // The secured plant (DDS Security, launch/make-pki.sh) over loopback: it
 // comes up and serves, and who has no right is kept out. Each attack is
 // tried against the running plant, which serves a play after them all.
-// Domains 233 and 234.
+// Domain 230.
 #include <chrono>
 #include <filesystem>
 #include <set>
@@ -76,7 +76,7 @@ class SecuredPlant : public ::testing::Test {
 };
 
 TEST_F(SecuredPlant, ServesAndKeepsOutWhoHasNoRight) {
-  const int domain = 233;
+  const int domain = 230;
   const auto cfg = std::get<core::PlantConfig>(core::load_plant_config(MHM_PLANT_YAML));
   ProcessGroup group(fs::temp_directory_path().string());
   const std::string name = "mhm_security_test_233";
