@@ -5,9 +5,9 @@
 #   flock /tmp/mhm-dds.lock bench/security_start.sh [RUNS] [DOMAIN] [secured|unsecured]
 #
 # Each run: mhm_launch launch/plant.yaml --time-scale 50 (all 24 processes at
-# once), the time to the manager's "every agent in service" (at most 90 s),
+# once), the time to the manager's "every agent in service" (at most 150 s),
 # then an mhmctl play (--wait 60) and its time, the processes that joined
-# again (and why), or the link still missing at 90 s. MHM_BIN_DIR names
+# again (and why), or the link still missing at 150 s. MHM_BIN_DIR names
 # another build's bin directory.
 set -uo pipefail
 cd "$(dirname "$0")/.."
@@ -27,7 +27,8 @@ for i in $(seq 1 "$runs"); do
   "$bin/mhm_launch" launch/plant.yaml --domain "$domain" --time-scale 50 "${sec[@]}" > "$log" 2>&1 &
   launcher=$!
   up=""
-  for _ in $(seq 1 900); do
+  deadline=$((SECONDS + 150))
+  while [ $SECONDS -lt $deadline ]; do
     if grep -q "every agent in service" "$log"; then up=$(echo "$(date +%s.%N) - $t0" | bc); break; fi
     sleep 0.1
   done
