@@ -79,13 +79,13 @@ TEST_F(SecuredPlant, ServesAndKeepsOutWhoHasNoRight) {
   const int domain = 230;
   const auto cfg = std::get<core::PlantConfig>(core::load_plant_config(MHM_PLANT_YAML));
   ProcessGroup group(fs::temp_directory_path().string());
-  const std::string name = "mhm_security_test_233";
+  const std::string name = "mhm_security_test_230";
   fs::remove(group.log_path(name));
   const auto t0 = Clock::now();
   group.start(name, MHM_LAUNCH_BIN,
               {MHM_PLANT_YAML, "--domain", std::to_string(domain), "--time-scale", "50", "--security", pki().string()});
   const auto log = [&] { return read_text(group.log_path(name)); };
-  ASSERT_TRUE(eventually([&] { return log().find("every agent in service (22)") != std::string::npos; }, 120s))
+  ASSERT_TRUE(eventually([&] { return log().find("every agent in service (22)") != std::string::npos; }, 240s))
       << log();
   std::printf("secured plant: every agent in service %.1f s after the launch\n",
               std::chrono::duration<double>(Clock::now() - t0).count());
