@@ -4,6 +4,7 @@
 // publisher, writer (after the Fast DDS 2.x examples); the destructor deletes
 // everything it created. A process has one Node.
 
+#include <algorithm>
 #include <chrono>
 #include <map>
 #include <memory>
@@ -24,6 +25,7 @@
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
+#include "mhm/wire/auth_watch.hpp"
 #include "mhm/wire/link_watch.hpp"
 #include "mhm/wire/types.hpp"
 
@@ -43,6 +45,11 @@ inline constexpr int kMaxDomain = 232;
 // How long a participant may be silent before its peers drop it (node.cpp
 // says why it is long); an agent stalled about this long joins again.
 inline constexpr std::chrono::seconds kParticipantLease{10};
+// How long a secured peer may stay discovered and not authenticated before
+// this process joins again (AuthWatch). Fast DDS 2.9 resends a handshake
+// message on a period doubling from 0.5 s: by 20 s it has resent five
+// times, and the handshake is taken for lost, not slow.
+inline constexpr std::chrono::seconds kAuthenticationBound{20};
 
 // How long Node::close() waits in all for the writers' last samples to be
 // acknowledged (a reader of a peer that stops with us never acknowledges).
@@ -58,7 +65,22 @@ struct NodeOptions {
   // ADDR:PORT of a Fast DDS Discovery Server (fast-discovery-server -i 0):
   // the participant is its CLIENT and uses no multicast. Empty: none.
   std::string discovery_server;
+  // DDS Security (PKI-DH, Access-Permissions, AES-GCM-GMAC) from a
+  // directory of launch/make-pki.sh: ca.pem, governance.p7s and
+  // <identity>/{cert.pem,key.pem,permissions.p7s}. Empty: no security.
+  std::string security_dir;
+  std::string identity;  // a name of that directory ("linear_element/2", "manager", "kiosk")
+  // Secured: the participant names whose authentication matters to this
+  // process (AuthWatch watches only them); empty: every participant.
+  std::vector<std::string> needed_peers;
 };
+
+// The files of `options`' identity, each checked readable; the error names
+// the first that is not. Nothing to check without a security directory.
+struct SecurityFiles {
+  std::string identity_ca, certificate, private_key, permissions_ca, governance, permissions;
+};
+std::variant<SecurityFiles, std::string> security_files(const NodeOptions& options);
 
 // The host and port of a Discovery Server's ADDR:PORT, or the error.
 struct ServerAddress {
@@ -162,11 +184,19 @@ class Node {
   // the unicast peers it probes (with the own host's), or the server.
   const std::string& discovery() const { return discovery_; }
   dds::DomainParticipant* participant() const { return participant_; }
-  // Why this participant should be replaced by a new one (LinkWatch: a
-  // participant dropped by its lease is heard again), once; nullopt if not.
+  // Why this participant should be replaced by a new one, once; nullopt if
+  // not: a participant dropped by its lease is heard again (LinkWatch), or,
+  // secured, a peer discovered has not authenticated within
+  // kAuthenticationBound (AuthWatch).
   std::optional<std::string> one_sided() {
     std::lock_guard<std::mutex> lock(watch_mutex_);
-    return watch_.take_reason();
+    if (auto why = watch_.take_reason()) return why;
+    return auth_watch_.overdue(std::chrono::steady_clock::now());
+  }
+  bool secured() const { return !options_.security_dir.empty(); }
+  bool needs(const std::string& participant_name) const {
+    const auto& n = options_.needed_peers;
+    return n.empty() || std::find(n.begin(), n.end(), participant_name) != n.end();
   }
 
  private:
@@ -186,6 +216,9 @@ class Node {
   dds::Subscriber* subscriber_in(const Partitions& partitions);
 
   std::optional<NodeError> choose_discovery(dds::DomainParticipantQos& qos);
+  std::optional<NodeError> choose_security(dds::DomainParticipantQos& qos);
+  // Why an entity could not be made: under security, the permissions.
+  std::string refusal(const std::string& what, const std::string& topic, const Partitions& partitions) const;
   class DiscoveryListener;
 
   NodeOptions options_;
@@ -193,6 +226,7 @@ class Node {
   std::string discovery_{"multicast"};
   std::mutex watch_mutex_;  // the discovery thread feeds watch_
   LinkWatch watch_;
+  AuthWatch auth_watch_{kAuthenticationBound};
   std::unique_ptr<DiscoveryListener> discovery_listener_;  // outlives participant_
   dds::DomainParticipant* participant_{nullptr};
   std::map<Partitions, dds::Publisher*> publishers_;  // {} is the default partition
