@@ -248,7 +248,7 @@ TEST(AdapterStore, ARepeatAfterARestartIsAnsweredAsBefore) {
     ServiceOptions o;
     o.agents_start_unknown = false;  // every agent in service: the play is accepted at once
     ManagerService service(cfg, sink, o, std::move(std::get<StoreStart>(opened)));
-    service.handle(play, wall_now());
+    service.handle(RoleRequest{play, Role::Kiosk}, wall_now());
     ASSERT_EQ(sink.replies.size(), 1u);
     first = sink.replies.back();
     ASSERT_TRUE(first.ok()) << first.reason().to_string();
@@ -261,7 +261,7 @@ TEST(AdapterStore, ARepeatAfterARestartIsAnsweredAsBefore) {
   o.agents_start_unknown = false;
   ManagerService service(cfg, sink, o, std::move(std::get<StoreStart>(opened)));
   service.restart(wall_now());
-  service.handle(play, wall_now());
+  service.handle(RoleRequest{play, Role::Kiosk}, wall_now());
   ASSERT_EQ(sink.replies.size(), 1u);
   EXPECT_TRUE(sink.replies.back().ok()) << sink.replies.back().reason().to_string();
   EXPECT_EQ(sink.replies.back().request_id(), first.request_id());
