@@ -12,20 +12,18 @@ endfunction()
 # cut both ways for 30 s: its agents out of service with the reason and back
 # in service after the link's return.
 mhm_bed_test(network_peers_cuts 61 peer 300 serve audit cut30)
-# The same cut, and nothing lost through it. Known to fail: the actions in
-# flight on the cut board time out, their discs become uncertain (an audit
-# finds them where they were) and some requests fail (docs/RESULTS.md,
+# The same cut, and nothing lost through it (no request failed, the audit
+# clean). Known to fail: after 30 s, past the participant lease, the
+# peers' reports of the gap are lost to each other too, and a gripper may be
+# sent to pick a disc from a player whose tray it takes for empty (docs/RESULTS.md,
 # "Across a network"). Disabled until mended; by hand:
-#   flock /tmp/mhm-dds.lock bash tests/network/plant_bed_test.sh build . 66 peer serve cut30 audit
-mhm_bed_test(network_cut_nothing_lost 66 peer 300 serve cut30 audit)
+#   flock /tmp/mhm-dds.lock bash tests/network/plant_bed_test.sh build . 66 peer serve cut30 lossless audit
+mhm_bed_test(network_cut_nothing_lost 66 peer 300 serve cut30 lossless audit)
 set_tests_properties(network_cut_nothing_lost PROPERTIES DISABLED TRUE)
-# The same for a 3 s cut. Known to fail about one run in three: a disconnect
-# reported after its action was withdrawn is sent again, the matrix refuses
-# it, and the manager takes the switching matrix out of service for good
-# (docs/RESULTS.md, "Across a network"). Disabled until mended; by hand:
-#   flock /tmp/mhm-dds.lock bash tests/network/plant_bed_test.sh build . 65 peer serve cut3 audit
-mhm_bed_test(network_cut_short 65 peer 240 serve cut3 audit)
-set_tests_properties(network_cut_short PROPERTIES DISABLED TRUE)
+# A 3 s cut, within the participant lease, under load: nothing lost. The
+# actions in flight there wait for their agents' word (a late report, or the
+# status's last end of action) rather than being taken as lost.
+mhm_bed_test(network_cut_short 65 peer 240 cut3 lossless audit)
 # A Discovery Server started by the manager host's mhm_launch.
 mhm_bed_test(network_discovery_server 62 server 180 serve audit)
 # 5 % loss on a board's link under load: plays served, the latency measured.
