@@ -67,7 +67,9 @@ class Timeline final : public dds::DataReaderListener {
     node_ = std::get<std::unique_ptr<wire::Node>>(std::move(made));
     node_->reader<wire::Command>(wire::topics::kCommand, wire::qos::stream_reader(), this, wire::kEveryAgent);
     node_->reader<wire::Report>(wire::topics::kReport, wire::qos::stream_reader(), this, wire::kEveryAgent);
-    node_->reader<wire::UserRequest>(wire::topics::kUserRequest, wire::qos::stream_reader(), this);
+    // Requests come in their role's partition (role/kiosk, role/operator).
+    node_->reader<wire::UserRequest>(wire::topics::kUserRequest, wire::qos::stream_reader(), this,
+                                     {"role/kiosk", "role/operator"});
   }
   ~Timeline() override { node_.reset(); }
 

@@ -168,10 +168,7 @@ void AgentLoop::start_next(Clock::time_point now) {
     }
     pending_.pop_front();
     if (b.hangs) {
-      // A hung device is busy with the action for good: its status says so.
       log(std::string(core::to_string(a.kind)) + " " + std::to_string(a.id) + " hangs (injected): no report");
-      current_ = InFlight{a, Clock::time_point::max()};
-      out_.status_changed = true;
       continue;
     }
     current_ = InFlight{a, now + scaled(b.duration)};
