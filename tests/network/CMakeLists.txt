@@ -44,14 +44,13 @@ mhm_bed_test(network_loss 63 peer 180 loss)
 #   flock /tmp/mhm-dds.lock bash tests/network/plant_bed_test.sh build . 64 peer oneway-in oneway-out
 mhm_bed_test(network_one_way 64 peer 240 oneway-in oneway-out)
 set_tests_properties(network_one_way PROPERTIES DISABLED TRUE)
-# The same, and nothing lost through it. Known to fail: the manager waits
-# for a silent agent's word for 60 s of plant time (1.2 s at the bed's time
-# scale 50), so the actions in flight on board a end with their discs
-# unknown and their requests failed; and the commands board a carried out
-# unheard leave the manager placing discs again and again on players it
-# takes for empty ("place: player 8 is not empty"), so later plays fail and
-# an audit finds discs where the manager does not have them
-# (docs/RESULTS.md, "Across a network"). Disabled until mended; by hand:
+# The same, and nothing lost through it. Seen failing while the wait for a
+# silent agent's word counted plant time (1.2 s at the bed's time scale 50):
+# the actions in flight on board a ended with their discs unknown, and the
+# commands it carried out unheard left players the manager took for empty.
+# Since, the wait is wall time and the statuses carry the last end of
+# action: one run of network_one_way then failed no request; this one with
+# the audit is not yet run again. Disabled until it passes; by hand:
 #   flock /tmp/mhm-dds.lock bash tests/network/plant_bed_test.sh build . 69 peer oneway-out oneway-in lossless audit
 mhm_bed_test(network_one_way_nothing_lost 69 peer 300 oneway-out oneway-in lossless audit)
 set_tests_properties(network_one_way_nothing_lost PROPERTIES DISABLED TRUE)
@@ -67,12 +66,10 @@ function(mhm_chaos_test name label domain seed duration timeout)
 endfunction()
 mhm_chaos_test(network_chaos network 67 7 45 420)
 mhm_chaos_test(network_chaos_soak soak 68 11 900 1500)
-# Known to fail: no request is lost (a request sent while the manager is
-# down is sent again and answered once), but an agent killed during an
-# action leaves its disc uncertain, and the manager takes the disc from the
-# agent's status only at an audit, which then finds it (docs/RESULTS.md,
-# "Across a network"). Disabled until mended, so that the label stays
-# green; by hand:
+# Passed once (nothing lost, the audit clean: an agent killed during an
+# action tells from its record how it ended); disabled until repeated runs,
+# with link cuts among their faults, pass too (docs/RESULTS.md, "Across a
+# network"); by hand:
 #   flock /tmp/mhm-dds.lock bash tests/network/mhm_chaos.sh build . --duration 45 --seed 7 --domain 67
 set_tests_properties(network_chaos PROPERTIES DISABLED TRUE)
 
