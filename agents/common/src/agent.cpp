@@ -281,11 +281,13 @@ void Agent::flush() {
   for (const auto& line : out.log) log(line);
   // The record before the reports: what the manager hears done is on disk
   // for a restart to read back.
-  if (out.status_changed && !out.reports.empty()) save_record(current_status());
+  std::optional<wire::AgentStatus> status;
+  if (out.status_changed) status = current_status();
+  if (status && !out.reports.empty()) save_record(*status);
   for (const auto& r : out.reports)
     if (!report_writer_.write(r))
       log("report of action " + std::to_string(r.action().action_id()) + " could not be written");
-  if (out.status_changed) publish_status();
+  if (status) publish(*status, false);
 }
 
 wire::AgentStatus Agent::current_status() const {
@@ -302,8 +304,9 @@ void Agent::save_record(const wire::AgentStatus& s) {
     log("state file " + options_.state_file + " could not be written");
 }
 
-void Agent::publish_status(bool force) {
-  const wire::AgentStatus s = current_status();
+void Agent::publish_status(bool force) { publish(current_status(), force); }
+
+void Agent::publish(const wire::AgentStatus& s, bool force) {
   if (!force && last_status_ && s == *last_status_) return;
   save_record(s);
   if (!status_writer_.write(s)) log("status could not be written");

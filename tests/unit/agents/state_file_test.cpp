@@ -53,35 +53,34 @@ TEST(StateFile, TheRecordAndItsLatestEndOfActionAreReadBackAsWritten) {
                           }())));
 }
 
-TEST(StateFile, ARecordWithoutAnEndOfActionIsStillRead) {
+// What load_state makes of a file holding `text`, as player 2's record.
+struct Loaded {
+  std::optional<std::string> why;
+  wire::Report last;
+  bool loaded{false};
+};
+Loaded load_text(const std::string& text) {
   const core::PlantConfig cfg;
   TempFile f;
-  {
-    std::ofstream out(f.path);
-    out << "mhm-agent-state-1\n0 -1 0\n2 -1 0\n";
-  }
+  std::ofstream(f.path) << text;
   core::PlantState truth = core::PlantState::initial(cfg);
-  wire::Report last;
-  bool loaded = false;
-  EXPECT_EQ(load_state(f.path, core::player(2), cfg, truth, last, loaded), std::nullopt) << "a player's record";
-  EXPECT_TRUE(loaded);
-  EXPECT_EQ(last.action().action_id(), 0u);
+  Loaded l;
+  l.why = load_state(f.path, core::player(2), cfg, truth, l.last, l.loaded);
+  return l;
+}
+
+TEST(StateFile, ARecordWithoutAnEndOfActionIsStillRead) {
+  const Loaded l = load_text("mhm-agent-state-1\n0 -1 0\n2 -1 0\n");
+  EXPECT_EQ(l.why, std::nullopt) << "a player's record";
+  EXPECT_TRUE(l.loaded);
+  EXPECT_EQ(l.last.action().action_id(), 0u);
 }
 
 TEST(StateFile, ATruncatedEndOfActionIsNamed) {
-  const core::PlantConfig cfg;
-  TempFile f;
-  {
-    std::ofstream out(f.path);
-    out << "mhm-agent-state-2\n0 -1 0\n2 -1 0\n17 2\n";
-  }
-  core::PlantState truth = core::PlantState::initial(cfg);
-  wire::Report last;
-  bool loaded = false;
-  const auto why = load_state(f.path, core::player(2), cfg, truth, last, loaded);
-  ASSERT_TRUE(why.has_value());
-  EXPECT_NE(why->find("latest end of action"), std::string::npos) << *why;
-  EXPECT_FALSE(loaded);
+  const Loaded l = load_text("mhm-agent-state-2\n0 -1 0\n2 -1 0\n17 2\n");
+  ASSERT_TRUE(l.why.has_value());
+  EXPECT_NE(l.why->find("latest end of action"), std::string::npos) << *l.why;
+  EXPECT_FALSE(l.loaded);
 }
 
 }  // namespace

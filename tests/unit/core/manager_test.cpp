@@ -444,6 +444,12 @@ struct Silence {
     return false;
   }
   void back(const AgentReturn& status) { r.manager.on_agent_alive(gripper, true, r.plant.now(), status); }
+  // The plant runs on: the request plays, and no device saw a command it could not do.
+  void expect_served() {
+    r.plant.run_all();
+    EXPECT_EQ(r.state(id), RequestState::Playing) << r.manager.request(id)->reason;
+    EXPECT_TRUE(r.plant.violations().empty()) << r.plant.violations().front();
+  }
 };
 
 TEST(AgentSilence, AnActionEndedUnheardIsLearntFromTheStatusAndTheRequestPlays) {
@@ -452,9 +458,7 @@ TEST(AgentSilence, AnActionEndedUnheardIsLearntFromTheStatusAndTheRequestPlays) 
   const std::vector<ActionReport> lost = s.r.plant.heal(s.gripper);  // past the lease: never delivered
   ASSERT_EQ(lost.size(), 1u);
   s.back(AgentReturn{.current = 0, .last = lost.back(), .restarted = false});
-  s.r.plant.run_all();
-  EXPECT_EQ(s.r.state(s.id), RequestState::Playing) << s.r.manager.request(s.id)->reason;
-  EXPECT_TRUE(s.r.plant.violations().empty()) << s.r.plant.violations().front();
+  s.expect_served();
 }
 
 TEST(AgentSilence, AReportHeldUpByAShortCutEndsTheActionWhenItArrives) {
@@ -464,18 +468,14 @@ TEST(AgentSilence, AReportHeldUpByAShortCutEndsTheActionWhenItArrives) {
   s.back(AgentReturn{
       .current = held.back().id, .last = std::nullopt, .restarted = false});  // its status written before its end
   for (const ActionReport& rep : held) s.r.manager.on_report(rep, s.r.plant.now());  // resent
-  s.r.plant.run_all();
-  EXPECT_EQ(s.r.state(s.id), RequestState::Playing) << s.r.manager.request(s.id)->reason;
-  EXPECT_TRUE(s.r.plant.violations().empty()) << s.r.plant.violations().front();
+  s.expect_served();
 }
 
 TEST(AgentSilence, ACommandThatNeverReachedItsAgentIsPlannedAgainAfterItsReturn) {
   Silence s(/*lose_commands=*/true);
   EXPECT_TRUE(s.r.plant.heal(s.gripper).empty());
   s.back(AgentReturn{});  // idle, and its latest end is older
-  s.r.plant.run_all();
-  EXPECT_EQ(s.r.state(s.id), RequestState::Playing) << s.r.manager.request(s.id)->reason;
-  EXPECT_TRUE(s.r.plant.violations().empty()) << s.r.plant.violations().front();
+  s.expect_served();
   bool told = false;
   for (const std::string& n : s.r.plant.notes()) told = told || n.find("never received action") != std::string::npos;
   EXPECT_TRUE(told);
@@ -518,9 +518,7 @@ TEST(AgentSilence, AnAgentStartedAgainBeforeItsEndIsPlannedAgainFromItsRecord) {
   // record says, as before the pick.
   s.r.plant.undo_last(s.gripper);
   s.back(AgentReturn{.current = 0, .last = std::nullopt, .restarted = true});
-  s.r.plant.run_all();
-  EXPECT_EQ(s.r.state(s.id), RequestState::Playing) << s.r.manager.request(s.id)->reason;
-  EXPECT_TRUE(s.r.plant.violations().empty()) << s.r.plant.violations().front();
+  s.expect_served();
 }
 
 TEST(AgentSilence, AnAgentStartedAgainWhoseRecordHoldsTheEndGoesOnFromIt) {

@@ -117,6 +117,7 @@ class Agent {
   void arm_from(AgentSignals& signals);
   void flush();  // writes what the loop gave out
   void publish_status(bool force = false);
+  void publish(const wire::AgentStatus& s, bool force);
   wire::AgentStatus current_status() const;
   void save_record(const wire::AgentStatus& s);  // to --state-file, when its record changed
   Clock::duration status_refresh() const;
