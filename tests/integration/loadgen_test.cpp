@@ -289,6 +289,14 @@ TEST(Loadgen, AYearLongRunMakesItsFirstRequestAtOnce) {
   std::cout << "[ loadgen  ] resident " << rss << " MB\n";
   RecordProperty("loadgen_rss_mb", std::to_string(rss));
   EXPECT_LT(rss, 200.0);
+
+  // Stopped before the manager, as mhm_launch stops it: its users' stops
+  // need a manager to answer them. Stopped with the whole group instead, it
+  // would wait its finishing bound for a manager already gone.
+  plant.processes().signal("loadgen", SIGTERM);
+  const auto exit = plant.processes().wait_exit("loadgen", 20s);
+  ASSERT_TRUE(exit.has_value()) << read_text(plant.processes().log_path("loadgen"));
+  EXPECT_EQ(exit->code, 0) << read_text(plant.processes().log_path("loadgen"));
 }
 
 // mhm_launch stops its loadgen with SIGTERM, a terminal with SIGINT: either

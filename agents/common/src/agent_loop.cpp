@@ -90,6 +90,22 @@ void AgentLoop::peer_status(const wire::AgentStatus& s, Clock::time_point now) {
   const core::AgentId* peer = wire::value(checked);
   if (peer == nullptr || *peer == id_) return;
   learn_missed_report(*peer, s, now);
+  const auto [last, first_heard] = peer_heard_.try_emplace(*peer, now);
+  const auto silent = now - last->second;
+  last->second = now;
+  if (!first_heard && silent > options_.resync_after) {
+    synced_peers_.erase(*peer);
+    // The report that would have ended its interlock may be lost too: an
+    // idle peer holds none.
+    if (s.current_action() == 0) {
+      if (peer->kind == AgentKind::Carousel) plant_.carousel_rotating = false;
+      if (peer->kind == AgentKind::LinearElement)
+        plant_.engaged_with_carousel[static_cast<std::size_t>(peer->index)] = false;
+    }
+    log("heard " + core::to_string(*peer) + " again after " +
+        std::to_string(std::chrono::duration_cast<std::chrono::milliseconds>(silent).count()) +
+        " ms: its part is learnt again from its status");
+  }
   if (synced_peers_.count(*peer)) return;
   synced_peers_.insert(*peer);
   // A late starter learns its peers' parts; our own part stays our own truth.
@@ -114,6 +130,7 @@ void AgentLoop::tick(Clock::time_point now) {
 
 void AgentLoop::forget_peers() {
   synced_peers_.clear();
+  peer_heard_.clear();
   std::fill(plant_.engaged_with_carousel.begin(), plant_.engaged_with_carousel.end(), false);
   plant_.carousel_rotating = false;
 }

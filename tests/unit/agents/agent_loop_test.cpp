@@ -135,6 +135,45 @@ TEST_F(AgentLoopTest, AHandOffWhoseReportWasLostIsLearntFromThePeersStatus) {
   EXPECT_EQ(restarted.plant().truth.player_mode(0), core::PlayerMode::Empty);
 }
 
+// A peer cut off past the participant lease acted meanwhile on commands this
+// process never heard (the player ejected a disc onto its tray): neither the
+// report nor its begin came. Heard again after a silence, the peer's part is
+// learnt again from its status, as at a start; a status heard without such a
+// silence never overrides the mirror.
+TEST_F(AgentLoopTest, APeerHeardAgainAfterASilenceIsLearntAgainFromItsStatus) {
+  const core::AgentId player = core::player(0);
+  const wire::AgentStatus empty = wire::status_of(player, core::PlantState::initial(cfg), wire::AgentActivity{});
+  core::PlantState ejected = core::PlantState::initial(cfg);
+  ejected.put(1, core::player_place(0, 0));  // disc 1: from column 1, not the gripper's own
+  const wire::AgentStatus on_tray = wire::status_of(player, ejected, wire::AgentActivity{});
+
+  AgentLoop gripper = make(core::linear_element(0));
+  gripper.peer_status(empty, t0);
+  gripper.peer_status(on_tray, t0 + milliseconds(200));
+  EXPECT_EQ(gripper.plant().truth.player_disc(0), core::kNoDisc) << "not a start: the mirror holds";
+
+  gripper.peer_status(empty, t0 + milliseconds(400));
+  gripper.peer_status(on_tray, t0 + milliseconds(400) + std::chrono::seconds(6));
+  EXPECT_EQ(gripper.plant().truth.player_disc(0), 1) << "heard again after 6 s: learnt again";
+  const auto log = gripper.take().log;
+  EXPECT_TRUE(std::any_of(log.begin(), log.end(),
+                          [](const std::string& l) { return l.find("player/0 again after 6000 ms") != std::string::npos; }))
+      << (log.empty() ? "no line" : log.front());
+}
+
+// An idle peer heard again holds no interlock, though the report that would
+// have ended it was lost in the silence.
+TEST_F(AgentLoopTest, AnIdlePeerHeardAgainAfterASilenceHoldsNoInterlock) {
+  AgentLoop gripper = make(core::linear_element(0));
+  const wire::AgentStatus idle =
+      wire::status_of(core::carousel(), core::PlantState::initial(cfg), wire::AgentActivity{});
+  gripper.peer_status(idle, t0);
+  gripper.peer_command(rotate(72.0), t0 + milliseconds(100));
+  EXPECT_TRUE(gripper.plant().carousel_rotating);
+  gripper.peer_status(idle, t0 + std::chrono::seconds(7));
+  EXPECT_FALSE(gripper.plant().carousel_rotating);
+}
+
 TEST_F(AgentLoopTest, TheCarouselRefusesToRotateWhileAGripperIsEngaged) {
   AgentLoop carousel = make(core::carousel());
   const core::Action pick = pick_at_port(2, 0);

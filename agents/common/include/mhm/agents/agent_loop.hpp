@@ -45,6 +45,12 @@ struct LoopOptions {
   // its refusal is reported. Below the manager's timeout margin, so the
   // manager hears the refusal before it calls the action missing.
   Clock::duration cause_wait{std::chrono::milliseconds(1500)};
+  // A peer not heard from for this long may have had its link cut past the
+  // participant lease, and its reports of the gap are lost to us: its part
+  // is learnt again from its next status, as at a start. Shorter gaps lose
+  // nothing (reports are reliable within the participant lease,
+  // wire::kParticipantLease, 10 s); half of it leaves room.
+  Clock::duration resync_after{std::chrono::seconds(5)};
   Fault inject{Fault::None};  // armed at start
   // A line for every action's end; by default only what an operator acts
   // on (a failure, a refusal, a fault) is logged, so a plant's console
@@ -127,6 +133,7 @@ class AgentLoop {
   std::deque<Pending> pending_;  // own commands waiting for the device
   std::optional<InFlight> current_;
   std::set<core::AgentId> synced_peers_;  // peers whose first status was adopted
+  std::map<core::AgentId, Clock::time_point> peer_heard_;  // each peer's latest status
   wire::AgentActivity activity_;
   // Peers' reports heard, by action id: the latest ones (kHeardKept),
   // oldest first in heard_order_.
