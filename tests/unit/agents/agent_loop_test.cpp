@@ -156,9 +156,9 @@ TEST_F(AgentLoopTest, APeerHeardAgainAfterASilenceIsLearntAgainFromItsStatus) {
   gripper.peer_status(on_tray, t0 + milliseconds(400) + std::chrono::seconds(6));
   EXPECT_EQ(gripper.plant().truth.player_disc(0), 1) << "heard again after 6 s: learnt again";
   const auto log = gripper.take().log;
-  EXPECT_TRUE(std::any_of(log.begin(), log.end(),
-                          [](const std::string& l) { return l.find("player/0 again after 6000 ms") != std::string::npos; }))
-      << (log.empty() ? "no line" : log.front());
+  EXPECT_TRUE(std::any_of(log.begin(), log.end(), [](const std::string& l) {
+    return l.find("player/0 again after 6000 ms") != std::string::npos;
+  })) << (log.empty() ? "no line" : log.front());
 }
 
 // An idle peer heard again holds no interlock, though the report that would

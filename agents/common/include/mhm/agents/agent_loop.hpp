@@ -132,7 +132,7 @@ class AgentLoop {
 
   std::deque<Pending> pending_;  // own commands waiting for the device
   std::optional<InFlight> current_;
-  std::set<core::AgentId> synced_peers_;  // peers whose first status was adopted
+  std::set<core::AgentId> synced_peers_;                   // peers whose first status was adopted
   std::map<core::AgentId, Clock::time_point> peer_heard_;  // each peer's latest status
   wire::AgentActivity activity_;
   // Peers' reports heard, by action id: the latest ones (kHeardKept),
