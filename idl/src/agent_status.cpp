@@ -123,6 +123,8 @@ AgentStatus status_of(core::AgentId agent, const core::PlantState& truth, const 
   s.actions_done(activity.actions_done);
   s.actions_failed(activity.actions_failed);
   s.last_report(activity.last_report);
+  s.handoffs(activity.handoffs);
+  s.place_actions(activity.place_actions);
   // Who commands us (a manager) first, so peers never crowd it out; the
   // bound is more than 8 peers and the participants killed within a
   // participant lease.

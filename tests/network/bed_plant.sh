@@ -22,7 +22,7 @@ launch() {
   shift
   # shellcheck disable=SC2046
   bed_start "$host" "$logs/$host.log" "$build/bin/mhm_launch" "$plant" --domain "$domain" --time-scale "$scale" \
-    $(discovery "$host") "$@"
+    $(discovery "$host") ${MHM_BED_VERBOSE:+--verbose} "$@"
 }
 ctl() {
   # shellcheck disable=SC2046

@@ -66,11 +66,11 @@ Agent::Agent(core::AgentId id, const core::PlantConfig& cfg, AgentOptions option
       node_(std::move(node)) {
   if (!options_.state_file.empty()) {
     bool loaded = false;
-    wire::Report last;
-    if (auto why = load_state(options_.state_file, id_, cfg, loop_.plant().truth, last, loaded)) {
+    wire::AgentActivity record;
+    if (auto why = load_state(options_.state_file, id_, cfg, loop_.plant().truth, record, loaded)) {
       log("state file ignored: " + *why);
     } else if (loaded) {
-      loop_.resume(last);
+      loop_.resume(record);
       log("resumed from " + options_.state_file);
     }
   }

@@ -20,6 +20,29 @@ bool engages_carousel(const core::Action& a) {
          a.place.kind == PlaceKind::CarouselSlot;
 }
 
+// Where a linear element's pick or place hands a disc to or from a peer (a
+// player's tray, a carousel slot): that peer, and the place's index among the
+// peer's place_actions (mhm.idl AgentStatus).
+struct HandoffPlace {
+  core::AgentId peer;
+  std::size_t index;
+};
+std::optional<HandoffPlace> handoff_place(const core::Action& a) {
+  if (a.agent.kind != AgentKind::LinearElement || (a.kind != ActionKind::Pick && a.kind != ActionKind::Place))
+    return std::nullopt;
+  if (a.place.kind == PlaceKind::Player) return HandoffPlace{core::player(a.place.index), 0};
+  if (a.place.kind == PlaceKind::CarouselSlot && a.place.index >= 0)
+    return HandoffPlace{core::carousel(), static_cast<std::size_t>(a.place.index)};
+  return std::nullopt;
+}
+
+// The hand-off places an agent owns: a player its tray, the carousel its slots.
+std::size_t own_places(core::AgentId id, const core::PlantConfig& cfg) {
+  if (id.kind == AgentKind::Player) return 1;
+  if (id.kind == AgentKind::Carousel) return std::min<std::size_t>(cfg.carousel.slots, wire::kMaxStatusHandoffs);
+  return 0;
+}
+
 std::string ids_text(const std::vector<core::ActionId>& ids) {
   std::string out;
   for (core::ActionId id : ids) out += (out.empty() ? "" : ", ") + std::to_string(id);
@@ -32,6 +55,14 @@ AgentLoop::AgentLoop(core::AgentId id, const core::PlantConfig& cfg, LoopOptions
                      std::unique_ptr<Device> device)
     : id_(id), options_(options), plant_(cfg), device_(std::make_unique<FaultyDevice>(std::move(device))) {
   device_->inject(options_.inject);
+  activity_.place_actions.assign(own_places(id_, cfg), 0);
+}
+
+void AgentLoop::resume(const wire::AgentActivity& record) {
+  activity_.last_report = record.last_report;
+  activity_.handoffs = record.handoffs;
+  // A record older than the hand-offs knows no place's latest action.
+  if (record.place_actions.size() == activity_.place_actions.size()) activity_.place_actions = record.place_actions;
 }
 
 // ---------------------------------------------------------------- events
@@ -77,6 +108,7 @@ void AgentLoop::peer_report(const core::Action& a, bool ok, const std::string& r
     // We hear only our peers (mhm/wire/partitions.hpp): the report is the
     // truth even where our picture of the rest of the plant is stale.
     plant_.truth.mirror(a);
+    if (const auto place = handoff_place(a); place && place->peer == id_) mark_place(place->index, a.id);
     out_.status_changed = true;  // only published if our own part changed (a disc on our tray, in our slot)
   }
   if (!current_) start_next(now);
@@ -90,6 +122,7 @@ void AgentLoop::peer_status(const wire::AgentStatus& s, Clock::time_point now) {
   const core::AgentId* peer = wire::value(checked);
   if (peer == nullptr || *peer == id_) return;
   learn_missed_report(*peer, s, now);
+  learn_missed_handoffs(*peer, s, now);
   const auto [last, first_heard] = peer_heard_.try_emplace(*peer, now);
   const auto silent = now - last->second;
   last->second = now;
@@ -112,6 +145,8 @@ void AgentLoop::peer_status(const wire::AgentStatus& s, Clock::time_point now) {
   const wire::AgentStatus mine = wire::status_of(id_, plant_.truth, activity_);
   if (auto err = wire::adopt_status(s, plant_.config, plant_.truth))
     log("status of " + core::to_string(*peer) + " refused: " + *err);
+  else
+    replay_handoffs_to(*peer, s);
   wire::adopt_status(mine, plant_.config, plant_.truth);
   out_.status_changed = true;
   if (!current_) start_next(now);
@@ -217,6 +252,22 @@ void AgentLoop::report(const core::Action& a, bool ok, const std::string& reason
   out_.reports.push_back(wire::to_wire(a, core::ActionReport{a.id, a.agent, ok, reason}));
   activity_.last_report = out_.reports.back();
   out_.status_changed = true;
+  if (!ok) return;
+  if (id_.kind == AgentKind::Player) mark_place(0, a.id);  // all a player does is at its tray
+  if (handoff_place(a)) handed_off(out_.reports.back());
+}
+
+// Ours, one per peer's place: the newest replaces the one before it there.
+void AgentLoop::handed_off(const wire::Report& r) {
+  auto& list = activity_.handoffs;
+  std::erase_if(list, [&](const wire::Report& h) { return h.action().place() == r.action().place(); });
+  list.push_back(r);
+  if (list.size() > wire::kMaxStatusHandoffs) list.erase(list.begin());
+}
+
+void AgentLoop::mark_place(std::size_t index, core::ActionId id) {
+  if (index < activity_.place_actions.size())
+    activity_.place_actions[index] = std::max(activity_.place_actions[index], id);
 }
 
 void AgentLoop::interlock(const core::Action& peer_action, bool on) {
@@ -251,6 +302,45 @@ void AgentLoop::learn_missed_report(const core::AgentId& peer, const wire::Agent
     log("learnt the end of " + core::to_string(peer) + "'s action " + std::to_string(id) +
         " from its status (its report not heard)");
   peer_report(*a, last.ok(), last.reason().to_string(), now);
+}
+
+// A linear element's hand-off at one of our places whose report we never
+// heard (we were cut off past the participant lease; nor did we see it
+// begin), newer than what we know happened there: it is in the linear
+// element's status, and it is applied as its report.
+void AgentLoop::learn_missed_handoffs(const core::AgentId& peer, const wire::AgentStatus& s, Clock::time_point now) {
+  for (const wire::Report& r : s.handoffs()) {
+    const core::ActionId id = r.action().action_id();
+    if (!r.ok() || heard_.contains(id)) continue;
+    const auto converted = wire::from_wire(r.action(), plant_.config);
+    const core::Action* a = wire::value(converted);
+    if (a == nullptr || a->agent != peer) continue;
+    const auto place = handoff_place(*a);
+    if (!place || place->peer != id_ || place->index >= activity_.place_actions.size() ||
+        id <= activity_.place_actions[place->index])
+      continue;
+    log("learnt " + core::to_string(peer) + "'s " + core::to_string(a->kind) + " " + std::to_string(id) + " at " +
+        core::to_string(a->place) + " from its status (its report not heard)");
+    peer_report(*a, true, "", now);
+  }
+}
+
+// Adopting a peer's part from its status: a hand-off of ours at its place
+// that is newer than what its status knows happened there was missed by it,
+// and stays in our picture. Oldest first, so the latest at a place wins.
+void AgentLoop::replay_handoffs_to(const core::AgentId& peer, const wire::AgentStatus& s) {
+  std::vector<core::Action> newer;
+  for (const wire::Report& r : activity_.handoffs) {
+    const auto converted = wire::from_wire(r.action(), plant_.config);
+    const core::Action* a = wire::value(converted);
+    if (a == nullptr) continue;
+    const auto place = handoff_place(*a);
+    if (!place || place->peer != peer) continue;
+    const core::ActionId known = place->index < s.place_actions().size() ? s.place_actions()[place->index] : 0;
+    if (a->id > known) newer.push_back(*a);
+  }
+  std::sort(newer.begin(), newer.end(), [](const core::Action& x, const core::Action& y) { return x.id < y.id; });
+  for (const core::Action& a : newer) plant_.truth.mirror(a);
 }
 
 std::optional<std::string> AgentLoop::failed_cause(const core::Action& a) const {

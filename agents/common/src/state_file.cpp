@@ -9,8 +9,10 @@
 namespace mhm::agents {
 
 namespace {
-// 2 adds the latest end of action; a file of 1 (without it) is still read.
-constexpr const char* kMagic = "mhm-agent-state-2";
+// 2 adds the latest end of action, 3 the hand-offs and the latest action at
+// each hand-off place; files of 1 and 2 (without them) are still read.
+constexpr const char* kMagic = "mhm-agent-state-3";
+constexpr const char* kMagicWithoutHandoffs = "mhm-agent-state-2";
 constexpr const char* kMagicWithoutReport = "mhm-agent-state-1";
 
 void write_report(std::ostream& out, const wire::Report& r) {
@@ -74,6 +76,11 @@ bool save_state(const std::string& path, const wire::AgentStatus& status) {
     for (const auto v : status.contents()) out << " " << v;
     out << "\n";
     write_report(out, status.last_report());
+    out << status.handoffs().size() << "\n";
+    for (const auto& r : status.handoffs()) write_report(out, r);
+    out << status.place_actions().size();
+    for (const auto id : status.place_actions()) out << " " << id;
+    out << "\n";
     if (!out) return false;
   }
   return std::rename(tmp.c_str(), path.c_str()) == 0;  // atomic: a reader sees one whole file
@@ -81,11 +88,27 @@ bool save_state(const std::string& path, const wire::AgentStatus& status) {
 
 bool same_record(const wire::AgentStatus& a, const wire::AgentStatus& b) {
   return a.level() == b.level() && a.holding() == b.holding() && a.angle_deg() == b.angle_deg() &&
-         a.contents() == b.contents() && a.last_report() == b.last_report();
+         a.contents() == b.contents() && a.last_report() == b.last_report() && a.handoffs() == b.handoffs() &&
+         a.place_actions() == b.place_actions();
 }
 
+namespace {
+bool read_handoffs(std::istream& in, wire::AgentActivity& record) {
+  std::size_t n = 0;
+  if (!(in >> n) || n > wire::kMaxStatusHandoffs) return false;
+  record.handoffs.resize(n);
+  for (auto& r : record.handoffs)
+    if (!read_report(in, r)) return false;
+  if (!(in >> n) || n > wire::kMaxStatusHandoffs) return false;
+  record.place_actions.resize(n);
+  for (auto& id : record.place_actions)
+    if (!(in >> id)) return false;
+  return true;
+}
+}  // namespace
+
 std::optional<std::string> load_state(const std::string& path, core::AgentId agent, const core::PlantConfig& cfg,
-                                      core::PlantState& truth, wire::Report& last_report, bool& loaded) {
+                                      core::PlantState& truth, wire::AgentActivity& record, bool& loaded) {
   loaded = false;
   std::ifstream in(path);
   if (!in) return std::nullopt;
@@ -94,8 +117,8 @@ std::optional<std::string> load_state(const std::string& path, core::AgentId age
   std::int32_t holding = -1;
   double angle = 0.0;
   std::size_t n = 0;
-  if (!(in >> magic) || (magic != kMagic && magic != kMagicWithoutReport) || !(in >> level >> holding >> angle >> n) ||
-      n > wire::kMaxStatusContents)
+  if (!(in >> magic) || (magic != kMagic && magic != kMagicWithoutHandoffs && magic != kMagicWithoutReport) ||
+      !(in >> level >> holding >> angle >> n) || n > wire::kMaxStatusContents)
     return path + ": not an agent state file";
   wire::AgentStatus s;
   s.kind(static_cast<std::uint8_t>(agent.kind));
@@ -107,10 +130,14 @@ std::optional<std::string> load_state(const std::string& path, core::AgentId age
   for (auto& v : contents)
     if (!(in >> v)) return path + ": truncated";
   s.contents(contents);
-  wire::Report last;
-  if (magic == kMagic && !read_report(in, last)) return path + ": its latest end of action is truncated";
+  wire::AgentActivity read;
+  if (magic != kMagicWithoutReport && !read_report(in, read.last_report))
+    return path + ": its latest end of action is truncated";
+  if (magic == kMagic && !read_handoffs(in, read)) return path + ": its hand-offs are truncated";
   if (auto why = wire::adopt_status(s, cfg, truth)) return path + ": " + *why;
-  last_report = last;
+  record.last_report = read.last_report;
+  record.handoffs = std::move(read.handoffs);
+  record.place_actions = std::move(read.place_actions);
   loaded = true;
   return std::nullopt;
 }

@@ -174,6 +174,72 @@ TEST_F(AgentLoopTest, AnIdlePeerHeardAgainAfterASilenceHoldsNoInterlock) {
   EXPECT_FALSE(gripper.plant().carousel_rotating);
 }
 
+// A 30 s cut between the boards: the gripper placed a disc on the player's
+// tray as the cut began, the player heard neither the place nor its report.
+// The gripper's status lists its latest hand-off at each peer's place: the
+// player learns it from there, unless the player has done something newer
+// at its tray since.
+TEST_F(AgentLoopTest, APlayerLearnsAHandOffAtItsTrayFromTheGrippersStatus) {
+  const core::Action place = place_on_tray();
+  core::PlantState after_place = core::PlantState::initial(cfg);
+  after_place.put(0, core::player_place(0, 0));
+  wire::AgentActivity gripper;
+  gripper.handoffs = {wire::to_wire(place, core::ActionReport{place.id, place.agent, true, ""})};
+  const wire::AgentStatus status = wire::status_of(place.agent, after_place, gripper);
+
+  AgentLoop player = make(core::player(0));
+  player.peer_status(status, t0);
+  EXPECT_EQ(player.plant().truth.player_disc(0), 0);
+  EXPECT_EQ(player.plant().truth.player_mode(0), core::PlayerMode::Tray);
+  EXPECT_EQ(player.activity().place_actions, std::vector<core::ActionId>{place.id});
+
+  // It loads the disc; a gripper status still listing an older pick from the
+  // tray (one it heard, then forgot) changes nothing.
+  const core::Action load = act(ActionKind::Load, core::player(0));
+  player.command(load, t0);
+  player.tick(*player.next_wake());
+  EXPECT_EQ(player.plant().truth.player_mode(0), core::PlayerMode::Loaded);
+  core::Action old_pick = place;
+  old_pick.id = place.id - 50;
+  old_pick.kind = ActionKind::Pick;
+  gripper.handoffs = {wire::to_wire(old_pick, core::ActionReport{old_pick.id, place.agent, true, ""})};
+  player.peer_status(wire::status_of(place.agent, after_place, gripper), t0 + milliseconds(100));
+  EXPECT_EQ(player.plant().truth.player_mode(0), core::PlayerMode::Loaded);
+}
+
+// The other side of the same cut: the gripper joined again and adopts the
+// player's part from its status, which does not know of the gripper's place.
+// The gripper's own hand-off is newer than the latest action the player's
+// status names at its tray, so it stays; a status that knows a newer one
+// (the player loaded the disc) is taken as it is.
+TEST_F(AgentLoopTest, AGrippersOwnHandOffIsKeptOverAPeersStatusThatMissedIt) {
+  AgentLoop gripper = make(core::linear_element(0));
+  gripper.plant().truth.put(0, core::gripper_place(0));
+  gripper.plant().truth.set_gripper_level(0, cfg.player_level(0));
+  const core::Action place = place_on_tray();
+  gripper.command(place, t0);
+  gripper.tick(*gripper.next_wake());
+  ASSERT_EQ(reports(gripper.take()), std::vector<std::string>{std::to_string(place.id) + " ok"});
+  ASSERT_EQ(gripper.activity().handoffs.size(), 1u);
+
+  wire::AgentActivity player;
+  player.place_actions = {place.id - 10};  // its eject before the place
+  const wire::AgentStatus missed = wire::status_of(core::player(0), core::PlantState::initial(cfg), player);
+  gripper.forget_peers();
+  gripper.peer_status(missed, t0 + milliseconds(100));
+  EXPECT_EQ(gripper.plant().truth.player_disc(0), 0) << "our place stays";
+  EXPECT_EQ(gripper.plant().truth.player_mode(0), core::PlayerMode::Tray);
+
+  core::PlantState loaded = core::PlantState::initial(cfg);
+  const core::Action load = act(ActionKind::Load, core::player(0));
+  loaded.mirror(place);
+  loaded.mirror(load);
+  player.place_actions = {load.id};
+  gripper.forget_peers();
+  gripper.peer_status(wire::status_of(core::player(0), loaded, player), t0 + milliseconds(200));
+  EXPECT_EQ(gripper.plant().truth.player_mode(0), core::PlayerMode::Loaded);
+}
+
 TEST_F(AgentLoopTest, TheCarouselRefusesToRotateWhileAGripperIsEngaged) {
   AgentLoop carousel = make(core::carousel());
   const core::Action pick = pick_at_port(2, 0);

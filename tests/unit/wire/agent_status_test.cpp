@@ -15,7 +15,8 @@ TEST(AgentStatus, LinearElementCarriesItsColumnAndGripper) {
   core::PlantState truth = core::PlantState::initial(cfg);
   truth.put(15, core::gripper_place(0));  // picked from level 3 of column 0
   truth.set_gripper_level(0, 3);
-  const AgentStatus s = status_of(core::linear_element(0), truth, AgentActivity{AgentState::Busy, 9, 4, 1, {}, {}});
+  const AgentStatus s =
+      status_of(core::linear_element(0), truth, AgentActivity{AgentState::Busy, 9, 4, 1, {}, {}, {}, {}});
   EXPECT_EQ(s.holding(), 15);
   EXPECT_EQ(s.level(), 3);
   ASSERT_EQ(s.contents().size(), 100u);

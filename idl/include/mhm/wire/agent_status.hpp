@@ -26,7 +26,8 @@ inline constexpr std::size_t kMaxStatusContents = 1024;  // the IDL's sequence b
 
 using Participant = eprosima::fastrtps::rtps::GuidPrefix_t;
 using MatchedBy = std::map<Participant, Matched>;
-inline constexpr std::size_t kMaxStatusMatched = 32;  // the IDL's sequence bound
+inline constexpr std::size_t kMaxStatusMatched = 32;   // the IDL's sequence bound
+inline constexpr std::size_t kMaxStatusHandoffs = 32;  // the IDL's bound of handoffs and place_actions
 
 struct AgentActivity {
   AgentState state{AgentState::Idle};
@@ -34,6 +35,10 @@ struct AgentActivity {
   std::uint64_t actions_done{0};
   std::uint64_t actions_failed{0};
   Report last_report;  // action_id 0: none yet
+  // mhm.idl AgentStatus: a linear element's latest hand-off at each peer's
+  // place, and the latest action at each of our own hand-off places.
+  std::vector<Report> handoffs;
+  std::vector<core::ActionId> place_actions;
   // By participant: managers (command writers) first in a status, then peers.
   MatchedBy matched;
 };

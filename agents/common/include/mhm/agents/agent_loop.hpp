@@ -21,6 +21,15 @@
 // peers' statuses, so a cause in the past never holds a command. A cause heard
 // as failed refuses the command at once; a refusal with every cause heard is
 // the device's own and is reported at once.
+//
+// A link cut past the participant lease loses the reports written meanwhile,
+// for good. What a picture misses then is learnt from statuses, which always
+// arrive: a peer's part from its status when it is heard again after a
+// silence (as at a start); a hand-off at one of our places from the
+// hand-offs listed in the status of the linear element that made it; and our
+// own hand-off at a peer's place that the peer's status does not know yet is
+// kept over that status. At one place the action with the larger id is the
+// newer: the manager plans the actions at a place one after another.
 
 #include <chrono>
 #include <deque>
@@ -85,8 +94,9 @@ class AgentLoop {
   // to us, so their parts are learnt again from their statuses, as at a
   // start, and no interlock from before is held.
   void forget_peers();
-  // A restart read its latest end of action back from its record.
-  void resume(const wire::Report& last_report) { activity_.last_report = last_report; }
+  // A restart read back from its record its latest end of action, its
+  // hand-offs and the latest action at each of its hand-off places.
+  void resume(const wire::AgentActivity& record);
 
   // --- what to do
   // When tick() is next due; none: only on an event.
@@ -120,6 +130,10 @@ class AgentLoop {
   void interlock(const core::Action& peer_action, bool on);
   void heard(core::ActionId id, bool ok, const std::string& reason);
   void learn_missed_report(const core::AgentId& peer, const wire::AgentStatus& s, Clock::time_point now);
+  void learn_missed_handoffs(const core::AgentId& peer, const wire::AgentStatus& s, Clock::time_point now);
+  void replay_handoffs_to(const core::AgentId& peer, const wire::AgentStatus& s);
+  void handed_off(const wire::Report& r);
+  void mark_place(std::size_t index, core::ActionId id);
   std::optional<std::string> failed_cause(const core::Action& a) const;
   std::vector<core::ActionId> unheard_causes(const core::Action& a) const;
   Clock::duration scaled(core::TimeUs duration) const;

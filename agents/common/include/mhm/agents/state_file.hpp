@@ -11,6 +11,7 @@
 
 #include "mhm/core/config.hpp"
 #include "mhm/core/plant_state.hpp"
+#include "mhm/wire/agent_status.hpp"
 #include "mhm/wire/types.hpp"
 
 namespace mhm::agents {
@@ -23,11 +24,13 @@ bool save_state(const std::string& path, const wire::AgentStatus& status);
 // a status that changed only in its activity or matches needs no new file.
 bool same_record(const wire::AgentStatus& a, const wire::AgentStatus& b);
 
-// Reads the file back into `truth`, and the latest end of action the agent
-// reported into `last_report` (so a restarted agent still tells how its last
-// action ended). nullopt when there is no file (a first start); an error
-// text when it cannot be used (then nothing is changed).
+// Reads the file back into `truth`, and into `record` the latest end of
+// action the agent reported (so a restarted agent still tells how its last
+// action ended), its hand-offs and the latest action at each of its hand-off
+// places (so it neither misses nor replays a peer's hand-off). nullopt when
+// there is no file (a first start); an error text when it cannot be used
+// (then nothing is changed).
 std::optional<std::string> load_state(const std::string& path, core::AgentId agent, const core::PlantConfig& cfg,
-                                      core::PlantState& truth, wire::Report& last_report, bool& loaded);
+                                      core::PlantState& truth, wire::AgentActivity& record, bool& loaded);
 
 }  // namespace mhm::agents
