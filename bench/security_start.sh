@@ -38,6 +38,7 @@ for i in $(seq 1 "$runs"); do
     "$bin/mhmctl" --domain "$domain" "${sec[@]}" --timeout 30 play --user "u$i" --post 3 --disc $((100 + i)) \
       --wait 60 > "$work/ctl-$i.txt" 2>&1 && played=$(echo "$(date +%s.%N) - $t1" | bc) && ok=$((ok + 1))
   fi
+  [ -n "$played" ] || [ -z "$up" ] || echo "run $i: the play: $(tr '\n' ' ' < "$work/ctl-$i.txt")"
   rejoined=$(grep "joining again" "$log" | sed 's/ *|.*: joining again.*//' | sort -u | tr '\n' ' ')
   missing=$(grep "alive but not in service" "$log" | tail -1 | sed 's/.*warning\] //')
   echo "run $i: in service ${up:-never} s, play ${played:-failed} s, joined again: ${rejoined:-none}${up:+}${up:-, missing: $missing}"

@@ -37,6 +37,11 @@ void add_common_options(CLI::App& app, CommonOptions& o, unsigned which, bool co
                    "permissions, all traffic encrypted")
         ->envname("MHM_SECURITY");
     app.add_option("--identity", o.identity, "the identity in the --security directory (default: the process's own)");
+    app.add_option("--join-delay-ms", o.join_delay_ms,
+                   "wait this long before joining the domain, so that processes started together authenticate in "
+                   "turns (mhm_launch --security and its compose file give each its turn)")
+        ->envname("MHM_JOIN_DELAY_MS")
+        ->check(CLI::Range(0, 600000));
   }
   if (which & static_cast<unsigned>(CommonFlag::Config)) {
     auto* opt = app.add_option("--config", o.config, "plant file (launch/plant.yaml)")->check(CLI::ExistingFile);
@@ -77,6 +82,7 @@ NodeOptions node_options(const CommonOptions& o, const std::string& participant_
   n.security_dir = o.security;
   n.identity = !o.identity.empty() ? o.identity : !own_identity.empty() ? own_identity : participant_name;
   n.domain = o.domain;
+  n.join_delay = std::chrono::milliseconds(o.join_delay_ms);
   n.transport = parse_transport(o.transport).value_or(Transport::Udp);
   n.initial_peers = o.peers;
   n.discovery_server = o.discovery_server;

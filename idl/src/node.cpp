@@ -15,6 +15,7 @@
 #include <set>
 #include <sstream>
 #include <stdexcept>
+#include <thread>
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/domain/DomainParticipantListener.hpp>
@@ -228,6 +229,7 @@ std::variant<std::unique_ptr<Node>, NodeError> Node::create(const NodeOptions& o
     return NodeError{"DDS domain " + std::to_string(options.domain) + " is out of range (0.." +
                      std::to_string(kMaxDomain) + ")"};
   }
+  if (options.join_delay.count() > 0) std::this_thread::sleep_for(options.join_delay);
   std::unique_ptr<Node> node(new Node(options));
   if (auto err = node->start()) return *err;
   return node;

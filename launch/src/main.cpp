@@ -285,6 +285,11 @@ int main(int argc, char** argv) {
   app.add_option("--startup-s", startup_s, "a process ending within this time failed to start")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
+  int join_gap_ms = -1;
+  app.add_option("--join-gap-ms", join_gap_ms,
+                 "each process joins the domain this long after the one before it (--join-delay-ms); default: 300 "
+                 "with --security, so the plant authenticates in turns, else 0")
+      ->check(CLI::Range(0, 10000));
   bool start_server = false;
   app.add_flag("--start-discovery-server", start_server,
                "start fast-discovery-server (id 0) on --discovery-server's ADDR:PORT, before the plant");
@@ -352,6 +357,7 @@ int main(int argc, char** argv) {
   if (duration_opt->count()) options.load_duration_s = load_duration;
   if (workload_opt->count()) options.workload = workload;
   options.with_manager = !no_manager;
+  options.join_gap_ms = join_gap_ms >= 0 ? join_gap_ms : options.security.empty() ? 0 : launch::kSecuredJoinGapMs;
   options.verbose = verbose;
   if (dashboard_opt->count()) options.dashboard_port = dashboard_port;
   if (state_opt->count()) {
@@ -378,5 +384,9 @@ int main(int argc, char** argv) {
   // Its summary reader's participant is not deleted (mhm/wire/node.hpp,
   // exit_process): its goodbye would reach every process still running.
   wire::keep_participants_to_exit();
-  wire::exit_process(launcher.run(signal_fd, wire::node_options(common, "mhm_launch", "viewer")));
+  // Its own participant (the summary's reader) takes the last turn.
+  wire::NodeOptions own = wire::node_options(common, "mhm_launch", "viewer");
+  own.join_delay = std::chrono::milliseconds(static_cast<long>(launch::plant_processes(launcher.cfg, options).size()) *
+                                             options.join_gap_ms);
+  wire::exit_process(launcher.run(signal_fd, own));
 }

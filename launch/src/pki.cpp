@@ -94,8 +94,10 @@ std::vector<PkiIdentity> pki_identities(const core::PlantConfig& cfg, std::time_
   for (const std::string& name : wire::every_agent_partition(cfg)) {
     core::AgentId a;
     core::parse_agent(name, a);
+    // The snapshot tells an agent whether the manager hears it (ManagerLinkWatch).
     std::vector<std::string> rules{rule("publish", state, wire::partition_of(a)),
-                                   rule("subscribe", {topics::kCommand}, wire::command_partitions(a, cfg))};
+                                   rule("subscribe", {topics::kCommand}, wire::command_partitions(a, cfg)),
+                                   rule("subscribe", {topics::kPlantState}, {})};
     if (const auto peers = wire::peer_partitions(a, cfg); !peers.empty())
       rules.push_back(rule("subscribe", state, peers));
     out.push_back(identity(name, rules, now));

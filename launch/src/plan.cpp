@@ -76,6 +76,13 @@ std::vector<ProcessSpec> plant_processes(const core::PlantConfig& cfg, const Lau
     if (o.workload) args.insert(args.end(), {"--workload", *o.workload});
     out.push_back(spec(kLoadgenName, "mhm_loadgen", args));
   }
+  // In the order above: the manager first, then the agents its service needs.
+  if (o.join_gap_ms > 0) {
+    int turn = 0;
+    for (auto& p : out)
+      if (p.name != kDiscoveryServerName)
+        p.args.insert(p.args.end(), {"--join-delay-ms", std::to_string(turn++ * o.join_gap_ms)});
+  }
   if (o.only.empty()) return out;
   std::vector<ProcessSpec> chosen;
   for (auto& p : out) {

@@ -41,6 +41,9 @@ struct LaunchOptions {
   // agent prove the identity of their name, the dashboard a viewer's and an
   // operator's, the load generator a kiosk's (launch/make-pki.sh makes them).
   std::string security;
+  // Each process joins the domain this much after the one before it
+  // (--join-delay-ms): a secured plant authenticates in turns. 0: all at once.
+  int join_gap_ms{0};
   // Start fast-discovery-server (id 0) on discovery_server's address first.
   std::string discovery_server_binary;  // empty: do not start one
   // Only the processes whose names start with one of these (a board's share
@@ -57,5 +60,9 @@ std::string state_file(const std::string& state_dir, const std::string& process_
 inline constexpr const char* kLoadgenName = "loadgen";
 inline constexpr const char* kDashboardName = "dashboard";
 inline constexpr const char* kDiscoveryServerName = "discovery_server";
+// A secured plant's join gap (LaunchOptions::join_gap_ms): a join's
+// handshakes with the two dozen processes already there take about this
+// long on a 2-core host (docs/RESULTS.md, "Security").
+inline constexpr int kSecuredJoinGapMs = 300;
 
 }  // namespace mhm::launch

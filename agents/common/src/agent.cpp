@@ -111,7 +111,8 @@ void Agent::open_endpoints() {
 // is kept.
 void Agent::rejoin(const AgentSignals& signals, const std::string& why) {
   log(why + ": joining again as a new participant");
-  const wire::NodeOptions options = node_->options();
+  wire::NodeOptions options = node_->options();
+  options.join_delay = {};  // the turn was for the start
   report_writer_ = {};
   status_writer_ = {};
   command_reader_ = {};

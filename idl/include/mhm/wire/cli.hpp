@@ -15,6 +15,9 @@
 //                     encryption of everything on the bus
 //   --identity NAME   the identity (DIR/NAME/) this process proves; default:
 //                     the process's own (its agent name, manager, ...)
+//   --join-delay-ms N wait N ms before joining the domain (else
+//                     $MHM_JOIN_DELAY_MS): a secured plant's processes that
+//                     start together authenticate in turns
 
 #include <optional>
 #include <string>
@@ -40,6 +43,7 @@ struct CommonOptions {
   std::string discovery_server;  // ADDR:PORT
   std::string security;          // a make-pki.sh directory; empty: no DDS Security
   std::string identity;          // empty: the process's own
+  int join_delay_ms{0};          // wait before joining the domain (a secured start in turns)
   std::string config;
   std::optional<int> posts;  // replaces the plant file's
   double time_scale{1.0};

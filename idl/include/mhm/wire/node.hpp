@@ -73,6 +73,13 @@ struct NodeOptions {
   // Secured: the participant names whose authentication matters to this
   // process (AuthWatch watches only them); empty: every participant.
   std::vector<std::string> needed_peers;
+  // Node::create waits this long first. Each secured participant that joins
+  // authenticates with every one it discovers, and Fast DDS 2.9 sends each
+  // handshake message to every participant it knows: a plant joining all at
+  // once overflows the hosts' sockets and loses handshakes for good
+  // (docs/RESULTS.md, "Security"); joined in turns, each join is a small
+  // exchange with those already there.
+  std::chrono::milliseconds join_delay{0};
 };
 
 // The files of `options`' identity, each checked readable; the error names
