@@ -11,3 +11,5 @@ endif()
 mhm_target(mhm_test_support)
 # Its own test: how it judges the ends of what it stops (shell children, no DDS).
 mhm_gtest(process_group_test LABEL unit SOURCES process_group_test.cpp LIBS mhm_test_support)
+# A client with the plant's type names and unbounded strings (foreign/).
+add_subdirectory(foreign)

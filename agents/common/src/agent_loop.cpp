@@ -11,7 +11,10 @@ using core::PlaceKind;
 namespace {
 
 // Causes are recent (the manager sends a command once it has their reports):
-// this many peers' reports are remembered.
+// this many peers' reports are remembered. As many of our own commands are:
+// a replay is a copy of a recent one (an older one is refused by the device
+// whose state has moved on, or runs a second time: the bound is the cost of
+// a memory that never grows).
 constexpr std::size_t kHeardKept = 4096;
 
 // Peer actions that hold an interlock while they run.
@@ -51,9 +54,24 @@ std::string ids_text(const std::vector<core::ActionId>& ids) {
 
 }  // namespace
 
+bool RecentIds::insert(core::ActionId id) {
+  if (!ids_.insert(id).second) return false;
+  order_.push_back(id);
+  while (order_.size() > kept_) {
+    ids_.erase(order_.front());
+    order_.pop_front();
+  }
+  return true;
+}
+
 AgentLoop::AgentLoop(core::AgentId id, const core::PlantConfig& cfg, LoopOptions options,
                      std::unique_ptr<Device> device)
-    : id_(id), options_(options), plant_(cfg), device_(std::make_unique<FaultyDevice>(std::move(device))) {
+    : id_(id),
+      options_(options),
+      plant_(cfg),
+      device_(std::make_unique<FaultyDevice>(std::move(device))),
+      unreported_(kHeardKept),
+      received_(kHeardKept) {
   device_->inject(options_.inject);
   activity_.place_actions.assign(own_places(id_, cfg), 0);
 }
@@ -63,16 +81,41 @@ void AgentLoop::resume(const wire::AgentActivity& record) {
   activity_.handoffs = record.handoffs;
   // A record older than the hand-offs knows no place's latest action.
   if (record.place_actions.size() == activity_.place_actions.size()) activity_.place_actions = record.place_actions;
+  // What the record says ended here was received before the restart.
+  if (const core::ActionId last = record.last_report.action().action_id(); last != 0) received_.insert(last);
+  for (const wire::Report& h : record.handoffs) received_.insert(h.action().action_id());
 }
 
 // ---------------------------------------------------------------- events
 
 void AgentLoop::command(const core::Action& a, Clock::time_point now) {
+  if (replayed(a.id)) return;
   pending_.push_back(Pending{a, now});
   if (!current_) start_next(now);
 }
 
+// A command received before is not run again, and nothing is sent for it:
+// the earlier end stands. Its report was written once, reliably, and the
+// latest end is in our status too (last_report), where a restarted manager
+// looks for the end of what it sent before its crash; the manager never
+// sends a command twice (a missing report is a fault it replans, with new
+// action ids), so a second report would answer no one. And answering every
+// copy would let whoever records the bus make this agent write reports at
+// will, each the end of an action the manager no longer waits for.
+bool AgentLoop::replayed(core::ActionId id) {
+  if (received_.insert(id)) return false;
+  const bool waiting =
+      std::any_of(pending_.begin(), pending_.end(), [&](const Pending& p) { return p.action.id == id; });
+  log("command " + std::to_string(id) + " replayed: ignored (" +
+      (current_action() == id ? "running"
+       : waiting              ? "waiting for the device"
+                              : "already ended: its report stands") +
+      ")");
+  return true;
+}
+
 void AgentLoop::malformed(const wire::Command& c, const std::string& reason) {
+  if (replayed(c.action_id())) return;
   log("malformed command " + std::to_string(c.action_id()) + ": " + reason);
   ++activity_.actions_failed;
   wire::Report r;
@@ -88,11 +131,7 @@ void AgentLoop::peer_command(const core::Action& a, Clock::time_point now) {
   // Commands and reports come from different writers: a report heard before
   // its command ended the interlock the command would start.
   if (a.agent == id_ || heard_.contains(a.id)) return;
-  if (unreported_.insert(a.id).second) unreported_order_.push_back(a.id);
-  while (unreported_order_.size() > kHeardKept) {
-    unreported_.erase(unreported_order_.front());
-    unreported_order_.pop_front();
-  }
+  unreported_.insert(a.id);
   interlock(a, true);
   if (!current_) start_next(now);
 }

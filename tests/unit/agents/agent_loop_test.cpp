@@ -377,6 +377,95 @@ TEST_F(AgentLoopTest, AnActionEndsAtItsScaledDuration) {
   EXPECT_EQ(gripper.activity().actions_done, 1u);
 }
 
+// A command received again (a recorded copy written on the bus again, a
+// resend) is not run again, whether it still waits, runs or has ended, and
+// nothing new is reported for it: the earlier report stands.
+TEST_F(AgentLoopTest, AReplayedCommandRunsOnce) {
+  AgentLoop gripper = make(core::linear_element(0));
+  core::Action move = act(ActionKind::Move, core::linear_element(0));
+  move.level = 50;
+  gripper.command(move, t0);
+  gripper.command(move, t0 + milliseconds(1));
+  Outbox running = gripper.take();
+  EXPECT_EQ(gripper.waiting(), 0u) << "the copy waits for nothing";
+  ASSERT_EQ(running.log.size(), 1u);
+  EXPECT_EQ(running.log[0], "command " + std::to_string(move.id) + " replayed: ignored (running)");
+  gripper.tick(*gripper.next_wake());
+  EXPECT_EQ(reports(gripper.take()), std::vector<std::string>{std::to_string(move.id) + " ok"});
+
+  // Ended: the copy moves nothing back and reports nothing.
+  core::Action back = act(ActionKind::Move, core::linear_element(0));
+  back.level = 10;
+  gripper.command(back, t0 + milliseconds(2));
+  gripper.tick(*gripper.next_wake());
+  ASSERT_EQ(reports(gripper.take()), std::vector<std::string>{std::to_string(back.id) + " ok"});
+  gripper.command(move, t0 + milliseconds(3));
+  const Outbox ended = gripper.take();
+  EXPECT_TRUE(ended.reports.empty());
+  EXPECT_EQ(ended.log, std::vector<std::string>{"command " + std::to_string(move.id) +
+                                                " replayed: ignored (already ended: its report stands)"});
+  EXPECT_EQ(gripper.current_action(), 0u);
+  EXPECT_EQ(gripper.plant().truth.gripper_level(0), 10) << "the replayed move did not run";
+  EXPECT_EQ(gripper.activity().actions_done, 2u);
+  EXPECT_EQ(gripper.activity().actions_failed, 0u);
+}
+
+TEST_F(AgentLoopTest, AReplayedCommandWaitingForItsCauseIsHeldOnce) {
+  AgentLoop player = make(core::player(0));
+  const core::Action place = place_on_tray();
+  core::Action load = act(ActionKind::Load, core::player(0));
+  load.causes = {place.id};
+  player.command(load, t0);
+  player.command(load, t0 + milliseconds(10));
+  EXPECT_EQ(player.waiting(), 1u);
+  EXPECT_EQ(player.take().log, std::vector<std::string>{"command " + std::to_string(load.id) +
+                                                        " replayed: ignored (waiting for the device)"});
+  player.peer_report(place, true, "", t0 + milliseconds(20));
+  player.tick(*player.next_wake());
+  EXPECT_EQ(reports(player.take()), std::vector<std::string>{std::to_string(load.id) + " ok"});
+  EXPECT_FALSE(player.next_wake()) << "nothing else to run";
+}
+
+// A restarted agent knows from its record its latest end and its hand-offs:
+// a replay of one of them is not run either; a new command is.
+TEST_F(AgentLoopTest, AReplayAfterARestartOfWhatTheRecordSaysEndedIsNotRun) {
+  const core::Action place = place_on_tray();
+  wire::AgentActivity record;
+  record.last_report = wire::to_wire(place, core::ActionReport{place.id, place.agent, true, ""});
+  record.handoffs = {record.last_report};
+  core::Action earlier = act(ActionKind::Pick, core::linear_element(0));
+  earlier.place = core::player_place(0, 1);
+  earlier.level = cfg.player_level(1);
+  record.handoffs.insert(record.handoffs.begin(),
+                         wire::to_wire(earlier, core::ActionReport{earlier.id, earlier.agent, true, ""}));
+  AgentLoop gripper = make(core::linear_element(0));
+  gripper.resume(record);
+  gripper.command(place, t0);
+  gripper.command(earlier, t0);
+  const Outbox replays = gripper.take();
+  EXPECT_TRUE(replays.reports.empty()) << "neither run nor refused";
+  EXPECT_EQ(replays.log.size(), 2u);
+  EXPECT_EQ(gripper.current_action(), 0u);
+  EXPECT_EQ(gripper.waiting(), 0u);
+
+  core::Action move = act(ActionKind::Move, core::linear_element(0));
+  move.level = 30;
+  gripper.command(move, t0);
+  EXPECT_EQ(gripper.current_action(), move.id) << "a new action id runs";
+}
+
+// A malformed command is refused once, however often it comes.
+TEST_F(AgentLoopTest, AReplayedMalformedCommandIsRefusedOnce) {
+  AgentLoop gripper = make(core::linear_element(0));
+  wire::Command c;
+  c.action_id(4242);
+  gripper.malformed(c, "unknown action kind");
+  gripper.malformed(c, "unknown action kind");
+  const Outbox out = gripper.take();
+  EXPECT_EQ(reports(out), std::vector<std::string>{"4242 refused: unknown action kind"});
+  EXPECT_EQ(gripper.activity().actions_failed, 1u);
+}
+
 // A cause is waited for only if its report can reach the agent: each agent
 // reads the reports of every peer whose ends its device's checks depend on.
 TEST(CauseReaders, EveryAgentReadsThePeersWhoseEndsItWaitsFor) {

@@ -7,9 +7,12 @@
 #include <algorithm>
 #include <chrono>
 
+#include <fastcdr/Cdr.h>
+#include <fastcdr/FastBuffer.h>
 #include <gtest/gtest.h>
 
 #include "mhm/manager_dds/manager_service.hpp"
+#include "mhm/manager_dds/request_handler.hpp"
 #include "mhm/manager_dds/store_bridge.hpp"
 #include "mhm/manager_dds/protocol.hpp"
 #include "mhm/manager_dds/snapshot.hpp"
@@ -146,6 +149,55 @@ TEST_F(AdapterTest, ANameAtTheWiresBoundIsRefusedNeverMerged) {
   EXPECT_TRUE(service_.manager().requests().empty()) << "nothing reached the core";
   every_agent_seen();
   EXPECT_TRUE(ask(request(RequestKind::Play, std::string(63, 'u'), 1, 2)).ok()) << "63 characters fit";
+}
+
+// What the generated type support (fastddsgen 2.3, Fast CDR 1.0) does with
+// a UserRequest from a writer whose strings are unbounded: it reads each
+// string whole (Fast CDR checks no bound), then assigns its c_str() to the
+// fixed_string<64>, which keeps the first 64 characters, and stops at a NUL.
+// The fields after a cut string are read right. A name so cut is at the
+// bound, and the manager refuses it.
+wire::UserRequest from_foreign_writer(const std::string& client, const std::string& user) {
+  eprosima::fastrtps::rtps::SerializedPayload_t payload(1024);
+  eprosima::fastcdr::FastBuffer buffer(reinterpret_cast<char*>(payload.data), payload.max_size);
+  eprosima::fastcdr::Cdr cdr(buffer, eprosima::fastcdr::Cdr::DEFAULT_ENDIAN, eprosima::fastcdr::Cdr::DDS_CDR);
+  payload.encapsulation = cdr.endianness() == eprosima::fastcdr::Cdr::BIG_ENDIANNESS ? CDR_BE : CDR_LE;
+  cdr.serialize_encapsulation();
+  // mhm.idl's UserRequest, member by member, every string unbounded.
+  cdr << client << std::uint64_t{7} << std::uint8_t{0} << user << std::int32_t{3} << std::int32_t{11}
+      << std::uint64_t{0} << 1.0 << std::string("player/4") << true;
+  payload.length = static_cast<std::uint32_t>(cdr.getSerializedDataLength());
+  wire::UserRequestPubSubType type;
+  wire::UserRequest r;
+  EXPECT_TRUE(type.deserialize(&payload, &r)) << "read, not refused";
+  return r;
+}
+
+TEST(ForeignWriter, ANameLongerThanItsBoundIsCutToItThenRefused) {
+  const core::PlantConfig cfg;
+  const std::string shared(64, 'n');
+  const wire::UserRequest a = from_foreign_writer("kiosk-1", shared + std::string(36, 'a'));
+  const wire::UserRequest b = from_foreign_writer("kiosk-1", shared + std::string(36, 'b'));
+  EXPECT_EQ(a.user().to_string(), shared) << "cut without a word to its first 64 characters";
+  EXPECT_EQ(a.user(), b.user()) << "two users would be one";
+  EXPECT_EQ(a.seq(), 7u);
+  EXPECT_EQ(a.post(), 3);
+  EXPECT_EQ(a.disc(), 11);
+  EXPECT_EQ(a.agent().to_string(), "player/4");
+  const auto why = malformed(a, cfg);
+  ASSERT_TRUE(why);
+  EXPECT_NE(why->find("the user name has 64 characters or more"), std::string::npos) << *why;
+
+  const wire::UserRequest long_client = from_foreign_writer(std::string(100, 'c'), "ann");
+  EXPECT_EQ(long_client.client().size(), 64u);
+  ASSERT_TRUE(malformed(long_client, cfg));
+  EXPECT_NE(malformed(long_client, cfg)->find("the client name"), std::string::npos);
+
+  // A NUL (which an IDL string never holds) ends the name where it stands:
+  // only a writer that means to can send it, and it could as well send the
+  // shorter name itself (a user name is a claim, not a proof).
+  const wire::UserRequest nul = from_foreign_writer("kiosk-1", std::string("ann\0bob", 7));
+  EXPECT_EQ(nul.user().to_string(), "ann");
 }
 
 TEST_F(AdapterTest, AnIdPastThePlantIsTheCoresQuestion) {

@@ -30,6 +30,13 @@
 // own hand-off at a peer's place that the peer's status does not know yet is
 // kept over that status. At one place the action with the larger id is the
 // newer: the manager plans the actions at a place one after another.
+//
+// A command is run once: a command whose action id this agent has received
+// before (waiting, running or ended) is a replay, a recorded copy written
+// again on the bus or a resend, and is logged and dropped. The ids are
+// unique over the plant's life while the manager keeps its store (it goes
+// on from the stored count), so a remembered id is never a new action's; a
+// manager run without a store starts again at 1 (idl/WIRE.md).
 
 #include <chrono>
 #include <deque>
@@ -74,6 +81,21 @@ struct Outbox {
   std::vector<std::string> log;  // one line each
 };
 
+// The latest `kept` ids put in, the oldest forgotten first.
+class RecentIds {
+ public:
+  explicit RecentIds(std::size_t kept) : kept_(kept) {}
+  // False when it was there already.
+  bool insert(core::ActionId id);
+  void erase(core::ActionId id) { ids_.erase(id); }
+  bool contains(core::ActionId id) const { return ids_.contains(id); }
+
+ private:
+  std::size_t kept_;
+  std::set<core::ActionId> ids_;
+  std::deque<core::ActionId> order_;  // oldest first
+};
+
 class AgentLoop {
  public:
   // Any device: a board's driver or a simulated one. Fault injection
@@ -95,7 +117,9 @@ class AgentLoop {
   // start, and no interlock from before is held.
   void forget_peers();
   // A restart read back from its record its latest end of action, its
-  // hand-offs and the latest action at each of its hand-off places.
+  // hand-offs and the latest action at each of its hand-off places; those
+  // actions of its own are taken for received, so a replay of one is not
+  // run again.
   void resume(const wire::AgentActivity& record);
 
   // --- what to do
@@ -137,6 +161,7 @@ class AgentLoop {
   std::optional<std::string> failed_cause(const core::Action& a) const;
   std::vector<core::ActionId> unheard_causes(const core::Action& a) const;
   Clock::duration scaled(core::TimeUs duration) const;
+  bool replayed(core::ActionId id);
   void log(std::string line) { out_.log.push_back(std::move(line)); }
 
   core::AgentId id_;
@@ -157,10 +182,12 @@ class AgentLoop {
   };
   std::map<core::ActionId, Heard> heard_;
   std::deque<core::ActionId> heard_order_;
-  // Peers' commands heard whose reports are not (kHeardKept, oldest first):
-  // only an end this process saw begin can be learnt from a status later.
-  std::set<core::ActionId> unreported_;
-  std::deque<core::ActionId> unreported_order_;
+  // Peers' commands heard whose reports are not: only an end this process
+  // saw begin can be learnt from a status later.
+  RecentIds unreported_;
+  // Our own commands received (waiting, running or ended; and, after a
+  // restart, the actions of the record): one received again is a replay.
+  RecentIds received_;
   Outbox out_;
 };
 
