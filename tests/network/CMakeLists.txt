@@ -9,17 +9,14 @@ function(mhm_bed_test name domain mode timeout)
     RESOURCE_LOCK mhm_whole_plant)
 endfunction()
 # Unicast peers: plays served, the latency and the audit clean; then a board
-# cut both ways for 30 s: its agents out of service with the reason and back
-# in service after the link's return.
-mhm_bed_test(network_peers_cuts 61 peer 300 serve audit cut30)
-# The same cut, and nothing lost through it (no request failed, the audit
-# clean). Known to fail: after 30 s, past the participant lease, the
-# peers' reports of the gap are lost to each other too, and a gripper may be
-# sent to pick a disc from a player whose tray it takes for empty (docs/RESULTS.md,
-# "Across a network"). Disabled until mended; by hand:
-#   flock /tmp/mhm-dds.lock bash tests/network/plant_bed_test.sh build . 66 peer serve cut30 lossless audit
-mhm_bed_test(network_cut_nothing_lost 66 peer 300 serve cut30 lossless audit)
-set_tests_properties(network_cut_nothing_lost PROPERTIES DISABLED TRUE)
+# cut both ways for 30 s under load: its agents out of service with the
+# reason and back in service after the link's return, and nothing lost
+# through it (no request failed, the audit clean). Past the participant
+# lease the peers' reports of the gap are lost to each other too: a hand-off
+# is learnt from the statuses (a linear element's lists its latest at each
+# peer's place, each agent's the latest action at each of its own places;
+# docs/ARCHITECTURE.md, "Across a cut").
+mhm_bed_test(network_peers_cuts 61 peer 300 serve audit cut30 lossless audit)
 # A 3 s cut, within the participant lease, under load: nothing lost. The
 # actions in flight there wait for their agents' word (a late report, or the
 # status's last end of action) rather than being taken as lost.
@@ -34,23 +31,11 @@ mhm_bed_test(network_loss 63 peer 180 loss)
 # lease) under load: detected (its agents out of service) and every agent
 # back in service after the link's return, without a restart (the agents
 # join again as new participants: ManagerLinkWatch, wire::LinkWatch), plays
-# served and every request answered. Board a not heard last: the commands
-# in flight that it carries out unheard can leave the manager's picture of
-# their discs wrong (below), and plays after it fail on that. Disabled until
-# it has passed 3 runs in a row on the bed: the detection and the returns
-# passed in every run (docs/RESULTS.md, "Across a network"), but some runs
-# served no play after a one-way cut (players the manager took for empty);
-# by hand:
-#   flock /tmp/mhm-dds.lock bash tests/network/plant_bed_test.sh build . 64 peer oneway-in oneway-out
+# served and every request answered (docs/RESULTS.md, "Across a network").
 mhm_bed_test(network_one_way 64 peer 240 oneway-in oneway-out)
-set_tests_properties(network_one_way PROPERTIES DISABLED TRUE)
-# The same, and nothing lost through it. Seen failing while the wait for a
-# silent agent's word counted plant time (1.2 s at the bed's time scale 50):
-# the actions in flight on board a ended with their discs unknown, and the
-# commands it carried out unheard left players the manager took for empty.
-# Since, the wait is wall time and the statuses carry the last end of
-# action: one run of network_one_way then failed no request; this one with
-# the audit is not yet run again. Disabled until it passes; by hand:
+# The same in the other order, and nothing lost through it (no request
+# failed, the audit clean). Passed its one run since the hand-offs are
+# learnt from the statuses; disabled until repeated runs pass; by hand:
 #   flock /tmp/mhm-dds.lock bash tests/network/plant_bed_test.sh build . 69 peer oneway-out oneway-in lossless audit
 mhm_bed_test(network_one_way_nothing_lost 69 peer 300 oneway-out oneway-in lossless audit)
 set_tests_properties(network_one_way_nothing_lost PROPERTIES DISABLED TRUE)
