@@ -67,7 +67,10 @@ bool keeps_state(const ProcessSpec& p) {
 
 std::string compose_file(const core::PlantConfig& cfg, const std::string& plant_file, const std::string& pki_dir) {
   LaunchOptions o;
-  if (!pki_dir.empty()) o.security = kPkiInContainer;
+  if (!pki_dir.empty()) {
+    o.security = kPkiInContainer;
+    o.join_gap_ms = kSecuredJoinGapMs;  // the containers start together: they join in turns
+  }
   o.plant_file = kPlantInContainer;
   o.bin_dir = "/usr/local/bin";
   o.transport = "udp";
