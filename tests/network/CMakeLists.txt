@@ -31,14 +31,9 @@ mhm_bed_test(network_loss 63 peer 180 loss)
 # lease) under load: detected (its agents out of service) and every agent
 # back in service after the link's return, without a restart (the agents
 # join again as new participants: ManagerLinkWatch, wire::LinkWatch), plays
-# served and every request answered (docs/RESULTS.md, "Across a network").
-mhm_bed_test(network_one_way 64 peer 240 oneway-in oneway-out)
-# The same in the other order, and nothing lost through it (no request
-# failed, the audit clean). Passed its one run since the hand-offs are
-# learnt from the statuses; disabled until repeated runs pass; by hand:
-#   flock /tmp/mhm-dds.lock bash tests/network/plant_bed_test.sh build . 69 peer oneway-out oneway-in lossless audit
-mhm_bed_test(network_one_way_nothing_lost 69 peer 300 oneway-out oneway-in lossless audit)
-set_tests_properties(network_one_way_nothing_lost PROPERTIES DISABLED TRUE)
+# served, and nothing lost through it: no request failed, the audit clean
+# (docs/RESULTS.md, "Across a network").
+mhm_bed_test(network_one_way 64 peer 300 oneway-out oneway-in lossless audit)
 
 # mhm_chaos: random agent kills, manager kills and board link cuts under
 # load for a bounded time; fails when a request is lost (unanswered or
