@@ -146,8 +146,10 @@ void AgentLoop::peer_report(const core::Action& a, bool ok, const std::string& r
   if (ok && first) {
     // We hear only our peers (mhm/wire/partitions.hpp): the report is the
     // truth even where our picture of the rest of the plant is stale.
-    plant_.truth.mirror(a);
-    if (const auto place = handoff_place(a); place && place->peer == id_) mark_place(place->index, a.id);
+    const auto place = handoff_place(a);
+    const bool ours = place && place->peer == id_;
+    if (!undone_by_late_report(a)) plant_.truth.mirror(a);
+    if (ours) mark_place(place->index, a.id);
     out_.status_changed = true;  // only published if our own part changed (a disc on our tray, in our slot)
   }
   if (!current_) start_next(now);
@@ -361,7 +363,29 @@ void AgentLoop::learn_missed_handoffs(const core::AgentId& peer, const wire::Age
     log("learnt " + core::to_string(peer) + "'s " + core::to_string(a->kind) + " " + std::to_string(id) + " at " +
         core::to_string(a->place) + " from its status (its report not heard)");
     peer_report(*a, true, "", now);
+    learnt_at_[place->index] = id;
   }
+}
+
+// A report that comes late (a 3 s cut: reliable, it arrives after the
+// status) of an action older than the hand-off learnt from that status at
+// one of our places must not undo it: the pick of the old disc from our tray,
+// or the pick from a shelf of the very disc the learnt place put on our tray,
+// would take the disc there off it. Only after a hand-off learnt: otherwise
+// reports arrive in their order.
+bool AgentLoop::undone_by_late_report(const core::Action& a) const {
+  if (learnt_at_.empty()) return false;
+  std::optional<std::size_t> index;
+  if (const auto place = handoff_place(a); place && place->peer == id_) index = place->index;
+  if (!index && a.disc >= 0 && a.disc < plant_.truth.discs()) {
+    const core::Place w = plant_.truth.where(a.disc);
+    if (id_.kind == AgentKind::Player && w.kind == PlaceKind::Player && w.index == id_.index) index = 0;
+    if (id_.kind == AgentKind::Carousel && w.kind == PlaceKind::CarouselSlot && w.index >= 0)
+      index = static_cast<std::size_t>(w.index);
+  }
+  if (!index) return false;
+  const auto learnt = learnt_at_.find(*index);
+  return learnt != learnt_at_.end() && a.id < learnt->second;
 }
 
 // Adopting a peer's part from its status: a hand-off of ours at its place

@@ -207,6 +207,38 @@ TEST_F(AgentLoopTest, APlayerLearnsAHandOffAtItsTrayFromTheGrippersStatus) {
   EXPECT_EQ(player.plant().truth.player_mode(0), core::PlayerMode::Loaded);
 }
 
+// A 3 s cut, within the lease: the reports come after all, but later than
+// the gripper's status. The player learnt the place of the new disc from the
+// status; the late report of the pick that took the old disc off its tray
+// before must not take the new one off.
+TEST_F(AgentLoopTest, ALateReportOfAnOlderHandOffDoesNotUndoOneLearnt) {
+  core::Action earlier = place_on_tray();  // disc 1, heard
+  earlier.disc = 1;
+  core::Action pick = place_on_tray();
+  pick.kind = ActionKind::Pick;
+  pick.disc = 1;
+  core::Action from_shelf = act(ActionKind::Pick, core::linear_element(0));  // disc 0, for the place
+  from_shelf.place = core::shelf_place(0, 0);
+  from_shelf.level = 0;
+  from_shelf.disc = 0;
+  core::Action place = place_on_tray();  // disc 0, planned after the picks
+  core::PlantState after = core::PlantState::initial(cfg);
+  after.put(0, core::player_place(0, 0));
+  wire::AgentActivity gripper;
+  gripper.handoffs = {wire::to_wire(place, core::ActionReport{place.id, place.agent, true, ""})};
+
+  AgentLoop player = make(core::player(0));
+  player.peer_report(earlier, true, "", t0);
+  player.peer_status(wire::status_of(place.agent, after, gripper), t0 + milliseconds(100));
+  player.peer_report(pick, true, "", t0 + milliseconds(200));
+  EXPECT_EQ(player.plant().truth.player_disc(0), 0) << "the place learnt stands";
+  EXPECT_EQ(player.plant().truth.player_mode(0), core::PlayerMode::Tray);
+  player.peer_report(from_shelf, true, "", t0 + milliseconds(250));
+  EXPECT_EQ(player.plant().truth.player_disc(0), 0) << "the pick of that disc from its shelf, before, does not take it";
+  player.peer_report(place, true, "", t0 + milliseconds(300));  // and its own report changes nothing
+  EXPECT_EQ(player.plant().truth.player_disc(0), 0);
+}
+
 // The other side of the same cut: the gripper joined again and adopts the
 // player's part from its status, which does not know of the gripper's place.
 // The gripper's own hand-off is newer than the latest action the player's

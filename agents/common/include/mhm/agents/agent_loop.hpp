@@ -158,6 +158,7 @@ class AgentLoop {
   void replay_handoffs_to(const core::AgentId& peer, const wire::AgentStatus& s);
   void handed_off(const wire::Report& r);
   void mark_place(std::size_t index, core::ActionId id);
+  bool undone_by_late_report(const core::Action& a) const;
   std::optional<std::string> failed_cause(const core::Action& a) const;
   std::vector<core::ActionId> unheard_causes(const core::Action& a) const;
   Clock::duration scaled(core::TimeUs duration) const;
@@ -173,6 +174,9 @@ class AgentLoop {
   std::optional<InFlight> current_;
   std::set<core::AgentId> synced_peers_;                   // peers whose first status was adopted
   std::map<core::AgentId, Clock::time_point> peer_heard_;  // each peer's latest status
+  // By our hand-off place: the latest hand-off learnt there from a status
+  // before its report, which older reports coming late must not undo.
+  std::map<std::size_t, core::ActionId> learnt_at_;
   wire::AgentActivity activity_;
   // Peers' reports heard, by action id: the latest ones (kHeardKept),
   // oldest first in heard_order_.
