@@ -129,7 +129,7 @@ struct Launcher {
   Children children;
   Console console;
 
-  int run(int signal_fd, const wire::NodeOptions& node_options);
+  int run(int signal_fd, wire::NodeOptions node_options);
 
  private:
   bool start_all();
@@ -179,11 +179,13 @@ bool Launcher::on_exit(const Child& c, bool starting) {
   return !starting && c.spec.name != "manager";
 }
 
-int Launcher::run(int signal_fd, const wire::NodeOptions& node_options) {
+int Launcher::run(int signal_fd, wire::NodeOptions node_options) {
   if (!start_all()) {
     show(children.stop_all(std::chrono::milliseconds(2000)));
     return 1;
   }
+  // Its own participant (the summary's reader) takes the turn after the plant's.
+  node_options.join_delay = std::chrono::milliseconds(static_cast<long>(children.all().size()) * options.join_gap_ms);
   // The summary reader comes after the children: fork from a process with
   // no Fast DDS threads yet.
   auto made = wire::Node::create(node_options);
@@ -384,9 +386,5 @@ int main(int argc, char** argv) {
   // Its summary reader's participant is not deleted (mhm/wire/node.hpp,
   // exit_process): its goodbye would reach every process still running.
   wire::keep_participants_to_exit();
-  // Its own participant (the summary's reader) takes the last turn.
-  wire::NodeOptions own = wire::node_options(common, "mhm_launch", "viewer");
-  own.join_delay = std::chrono::milliseconds(static_cast<long>(launch::plant_processes(launcher.cfg, options).size()) *
-                                             options.join_gap_ms);
-  wire::exit_process(launcher.run(signal_fd, own));
+  wire::exit_process(launcher.run(signal_fd, wire::node_options(common, "mhm_launch", "viewer")));
 }

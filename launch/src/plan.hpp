@@ -60,9 +60,9 @@ std::string state_file(const std::string& state_dir, const std::string& process_
 inline constexpr const char* kLoadgenName = "loadgen";
 inline constexpr const char* kDashboardName = "dashboard";
 inline constexpr const char* kDiscoveryServerName = "discovery_server";
-// A secured plant's join gap (LaunchOptions::join_gap_ms): a join's
-// handshakes with the two dozen processes already there take about this
-// long on a 2-core host (docs/RESULTS.md, "Security").
+// A secured plant's join gap (LaunchOptions::join_gap_ms): the default plant
+// joined in turns this far apart came up in 12.5-29.9 s on a 2-core host,
+// against 78-118 s all at once (docs/RESULTS.md, "Security", with its command).
 inline constexpr int kSecuredJoinGapMs = 300;
 
 }  // namespace mhm::launch

@@ -17,12 +17,6 @@ namespace {
 // a memory that never grows).
 constexpr std::size_t kHeardKept = 4096;
 
-// Peer actions that hold an interlock while they run.
-bool engages_carousel(const core::Action& a) {
-  return a.agent.kind == AgentKind::LinearElement && (a.kind == ActionKind::Pick || a.kind == ActionKind::Place) &&
-         a.place.kind == PlaceKind::CarouselSlot;
-}
-
 // Where a linear element's pick or place hands a disc to or from a peer (a
 // player's tray, a carousel slot): that peer, and the place's index among the
 // peer's place_actions (mhm.idl AgentStatus).
@@ -37,6 +31,12 @@ std::optional<HandoffPlace> handoff_place(const core::Action& a) {
   if (a.place.kind == PlaceKind::CarouselSlot && a.place.index >= 0)
     return HandoffPlace{core::carousel(), static_cast<std::size_t>(a.place.index)};
   return std::nullopt;
+}
+
+// Peer actions that hold an interlock while they run: a hand-off at a slot.
+bool engages_carousel(const core::Action& a) {
+  const auto place = handoff_place(a);
+  return place && place->peer == core::carousel();
 }
 
 // The hand-off places an agent owns: a player its tray, the carousel its slots.
@@ -336,13 +336,21 @@ void AgentLoop::learn_missed_report(const core::AgentId& peer, const wire::Agent
   const wire::Report& last = s.last_report();
   const core::ActionId id = last.action().action_id();
   if (id == 0 || !unreported_.contains(id) || heard_.contains(id)) return;
-  const auto converted = wire::from_wire(last.action(), plant_.config);
-  const core::Action* a = wire::value(converted);
-  if (a == nullptr || a->agent != peer) return;
+  const auto a = action_of(last, peer);
+  if (!a) return;
   if (options_.verbose)
     log("learnt the end of " + core::to_string(peer) + "'s action " + std::to_string(id) +
         " from its status (its report not heard)");
   peer_report(*a, last.ok(), last.reason().to_string(), now);
+}
+
+// The action a report in `by`'s status echoes; none when it does not fit the
+// plant or is another agent's.
+std::optional<core::Action> AgentLoop::action_of(const wire::Report& r, const core::AgentId& by) const {
+  const auto converted = wire::from_wire(r.action(), plant_.config);
+  const core::Action* a = wire::value(converted);
+  if (a == nullptr || a->agent != by) return std::nullopt;
+  return *a;
 }
 
 // A linear element's hand-off at one of our places whose report we never
@@ -353,9 +361,8 @@ void AgentLoop::learn_missed_handoffs(const core::AgentId& peer, const wire::Age
   for (const wire::Report& r : s.handoffs()) {
     const core::ActionId id = r.action().action_id();
     if (!r.ok() || heard_.contains(id)) continue;
-    const auto converted = wire::from_wire(r.action(), plant_.config);
-    const core::Action* a = wire::value(converted);
-    if (a == nullptr || a->agent != peer) continue;
+    const auto a = action_of(r, peer);
+    if (!a) continue;
     const auto place = handoff_place(*a);
     if (!place || place->peer != id_ || place->index >= activity_.place_actions.size() ||
         id <= activity_.place_actions[place->index])
@@ -394,9 +401,8 @@ bool AgentLoop::undone_by_late_report(const core::Action& a) const {
 void AgentLoop::replay_handoffs_to(const core::AgentId& peer, const wire::AgentStatus& s) {
   std::vector<core::Action> newer;
   for (const wire::Report& r : activity_.handoffs) {
-    const auto converted = wire::from_wire(r.action(), plant_.config);
-    const core::Action* a = wire::value(converted);
-    if (a == nullptr) continue;
+    const auto a = action_of(r, id_);
+    if (!a) continue;
     const auto place = handoff_place(*a);
     if (!place || place->peer != peer) continue;
     const core::ActionId known = place->index < s.place_actions().size() ? s.place_actions()[place->index] : 0;

@@ -159,6 +159,7 @@ class AgentLoop {
   void handed_off(const wire::Report& r);
   void mark_place(std::size_t index, core::ActionId id);
   bool undone_by_late_report(const core::Action& a) const;
+  std::optional<core::Action> action_of(const wire::Report& r, const core::AgentId& by) const;
   std::optional<std::string> failed_cause(const core::Action& a) const;
   std::vector<core::ActionId> unheard_causes(const core::Action& a) const;
   Clock::duration scaled(core::TimeUs duration) const;
